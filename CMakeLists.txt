@@ -1,0 +1,53 @@
+# Furrow: a desktop workbench for the vision rigs of field robots.
+# Layers: core (algorithms, no GUI) <- widgets (ImGui/GL/VTK views) <- app (shell + CLI).
+cmake_minimum_required(VERSION 3.25)
+project(furrow VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FURROW_WERROR "Treat warnings as errors (CI turns this on)" OFF)
+option(FURROW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(FURROW_BUILD_TESTS "Build the test executables" ON)
+
+# Warnings apply to our targets only (third-party headers come in as SYSTEM through imported targets).
+add_library(furrow_warnings INTERFACE)
+target_compile_options(furrow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers
+  # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation (GCC bug 105329).
+  -Wno-restrict)
+if(FURROW_WERROR)
+  target_compile_options(furrow_warnings INTERFACE -Werror)
+endif()
+if(FURROW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Threads REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs calib3d features2d videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Ceres REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(glfw3 3.3 REQUIRED)
+find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
+find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel FiltersSources RenderingCore
+             RenderingOpenGL2 InteractionStyle RenderingFreeType)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+find_package(benchmark REQUIRED)
+
+add_subdirectory(core)
+add_subdirectory(widgets)
+add_subdirectory(tests/bench)
+add_subdirectory(app)
+if(FURROW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

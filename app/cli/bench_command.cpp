@@ -1,0 +1,27 @@
+// `furrow bench [SUITE...] [--list] [--min-time S]`: runs the benchmark suites of tests/bench.
+#include <iostream>
+
+#include "app/cli/command.h"
+#include "tests/bench/bench_suite.h"
+
+namespace furrow::app {
+
+void add_bench_command(CLI::App& root, CommandContext& context) {
+  auto* cmd = root.add_subcommand("bench", "Run benchmarks, each timed against a reference in the same run");
+  auto names = std::make_shared<std::vector<std::string>>();
+  auto list = std::make_shared<bool>(false);
+  auto options = std::make_shared<bench::RunOptions>();
+  cmd->add_option("suites", *names, "Suites to run (all when none is given)");
+  cmd->add_flag("--list", *list, "List the suites and exit");
+  cmd->add_option("--min-time", options->min_time_s, "Minimum seconds per case")->check(CLI::PositiveNumber);
+  cmd->callback([&context, names, list, options] {
+    if (*list) {
+      for (const bench::Suite& s : bench::all_suites()) std::cout << s.name << "  " << s.description << "\n";
+      context.exit_code = 0;
+      return;
+    }
+    context.exit_code = bench::run_suites(*names, *options, std::cout);
+  });
+}
+
+}  // namespace furrow::app

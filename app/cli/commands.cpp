@@ -1,0 +1,25 @@
+// The one place CLI subcommands are registered. Add a line per new command file.
+#include "app/cli/command.h"
+
+namespace furrow::app {
+
+void add_gui_commands(CLI::App& root, CommandContext& context);         // open, demo
+void add_screenshot_command(CLI::App& root, CommandContext& context);   // screenshot
+void add_bench_command(CLI::App& root, CommandContext& context);        // bench
+
+CLI::App& subcommand_group(CLI::App& root, const std::string& name, const std::string& description) {
+  for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; })) {
+    if (sub->get_name() == name) return *sub;
+  }
+  CLI::App* sub = root.add_subcommand(name, description);
+  sub->require_subcommand(1);
+  return *sub;
+}
+
+void add_all_commands(CLI::App& root, CommandContext& context) {
+  add_gui_commands(root, context);
+  add_screenshot_command(root, context);
+  add_bench_command(root, context);
+}
+
+}  // namespace furrow::app

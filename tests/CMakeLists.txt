@@ -1,0 +1,27 @@
+# One test executable per layer; ctest names are prefixed with the layer: core/..., widgets/..., app/...
+include(GoogleTest)
+find_package(GTest REQUIRED)
+
+foreach(layer core widgets app)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
+  if(NOT sources)
+    continue()
+  endif()
+  add_executable(furrow_${layer}_tests ${sources})
+  target_include_directories(furrow_${layer}_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_link_libraries(furrow_${layer}_tests PRIVATE GTest::gtest GTest::gtest_main GTest::gmock furrow_warnings)
+  target_compile_definitions(furrow_${layer}_tests PRIVATE
+    FURROW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    FURROW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
+    FURROW_BINARY="$<TARGET_FILE:furrow>")
+  gtest_discover_tests(furrow_${layer}_tests TEST_PREFIX "${layer}/" DISCOVERY_TIMEOUT 60
+                       PROPERTIES ENVIRONMENT "FURROW_TEST=1")
+endforeach()
+target_link_libraries(furrow_core_tests PRIVATE furrow_core)
+if(TARGET furrow_widgets_tests)
+  target_link_libraries(furrow_widgets_tests PRIVATE furrow_widgets furrow_core)
+endif()
+if(TARGET furrow_app_tests)
+  target_link_libraries(furrow_app_tests PRIVATE furrow_app)
+  add_dependencies(furrow_app_tests furrow)
+endif()

@@ -1,0 +1,14 @@
+// The one place benchmark suites are listed; each suite lives in its own bench_*.cpp file.
+#include "tests/bench/bench_suite.h"
+
+namespace furrow::bench {
+
+Suite io_suite();
+
+std::vector<Suite> all_suites() {
+  std::vector<Suite> suites;
+  suites.push_back(io_suite());
+  return suites;
+}
+
+}  // namespace furrow::bench
