@@ -1,15 +1,87 @@
-// `furrow screenshot --panel NAME --out FILE.png [--workspace DIR] [--size WxH]` and `--list`.
+// `furrow screenshot --panel NAME --out FILE.png [--workspace DIR] [--size WxH]` and `--list`:
+// renders the workbench with that panel in front (or `--alone`: the panel by itself) through
+// EGL, with no X server. Used by tests and by the docs' screenshots.
+#include <opencv2/imgcodecs.hpp>
+
+#include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "app/cli/command.h"
+#include "app/panels/panel_registry.h"
+#include "app/shell/headless.h"
+#include "app/shell/shell.h"
 #include "core/util/error.h"
 
 namespace furrow::app {
 
+namespace {
+
+struct ScreenshotOptions {
+  std::string panel;
+  std::string out;
+  std::string workspace;   // empty: the demo workspace
+  std::string size = "1280x800";
+  bool list = false;
+  bool alone = false;
+  float scale = 1.0f;
+  int frames = 4;
+};
+
+void parse_size(const std::string& s, int& w, int& h) {
+  char x = 0;
+  if (std::sscanf(s.c_str(), "%d%c%d", &w, &x, &h) != 3 || (x != 'x' && x != 'X') || w < 64 || h < 64 || w > 8192 || h > 8192)
+    throw Error("--size " + s + ": expected WIDTHxHEIGHT, e.g. 1280x800 (64..8192)");
+}
+
+void run_screenshot(const ScreenshotOptions& o) {
+  if (o.list) {
+    for (const auto& p : make_panels()) std::cout << p->name() << "\n";
+    return;
+  }
+  require(!o.panel.empty(), "screenshot needs --panel NAME (furrow screenshot --list shows the names)");
+  require(!o.out.empty(), "screenshot needs --out FILE.png");
+  int w = 0, h = 0;
+  parse_size(o.size, w, h);
+  // Screenshots never touch the user's own layout: settings live in a throwaway file.
+  const std::filesystem::path settings = std::filesystem::temp_directory_path() /
+                                         ("furrow-screenshot-settings-" + std::to_string(::getpid()) + ".json");
+  HeadlessWorkbench bench(w, h, settings, o.scale);
+  Shell& shell = bench.shell();
+  require(shell.find_panel(o.panel) != nullptr,
+          "no panel named '" + o.panel + "' (furrow screenshot --list shows the names)");
+  const bool opened = o.workspace.empty() ? shell.open_demo() : shell.open_workspace(o.workspace);
+  if (!opened) throw Error(shell.context().log.last().text);
+  shell.focus(o.panel);
+  cv::Mat image = bench.render(o.frames, o.alone ? o.panel : std::string());
+  // Let panels that started background work show its result.
+  if (shell.context().jobs.active_count() > 0) {
+    shell.context().jobs.wait_idle(std::chrono::seconds(30));
+    image = bench.render(o.frames, o.alone ? o.panel : std::string());
+  }
+  std::error_code ec;
+  std::filesystem::remove(settings, ec);
+  if (!cv::imwrite(o.out, image)) throw Error("cannot write " + o.out);
+  std::cout << "wrote " << o.out << " (" << w << "x" << h << ", panel " << o.panel << ")\n";
+}
+
+}  // namespace
+
 void add_screenshot_command(CLI::App& root, CommandContext& context) {
   auto* cmd = root.add_subcommand("screenshot", "Render a panel to a PNG without any display (EGL)");
-  (void)cmd;
-  (void)context;
+  auto o = std::make_shared<ScreenshotOptions>();
+  cmd->add_option("--panel", o->panel, "Panel to show (see --list)");
+  cmd->add_option("--out", o->out, "PNG file to write");
+  cmd->add_option("--workspace", o->workspace, "Workspace folder (default: the demo workspace)");
+  cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT")->capture_default_str();
+  cmd->add_option("--scale", o->scale, "UI scale (HiDPI)")->check(CLI::Range(0.5f, 4.0f));
+  cmd->add_option("--frames", o->frames, "Frames to render before the capture")->check(CLI::Range(2, 100));
+  cmd->add_flag("--alone", o->alone, "The panel by itself, filling the image, without the rest of the shell");
+  cmd->add_flag("--list", o->list, "Print the registered panel names, one a line");
+  cmd->callback([o, &context] {
+    run_screenshot(*o);
+    context.exit_code = 0;
+  });
 }
 
 }  // namespace furrow::app
