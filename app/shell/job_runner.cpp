@@ -98,7 +98,7 @@ void JobRunner::worker_loop() {
       job->info.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - job->start).count();
       if (final_state == JobState::Done) job->info.progress = 1.0;
       job->continuation = std::move(continuation);
-      job->continuation_pending = final_state == JobState::Done || final_state == JobState::Failed;
+      job->continuation_pending = (final_state == JobState::Done && job->continuation) || final_state == JobState::Failed;
       job->work = nullptr;  // free captured inputs early
       --running_;
     }

@@ -222,10 +222,12 @@ std::string Workspace::relative(const fs::path& file) const {
   return rel.string();
 }
 
-std::string Workspace::unique_name(const std::string& wanted, bool dataset) const {
+std::string Workspace::unique_name(const std::string& wanted, bool dataset, std::optional<size_t> except) const {
   auto taken = [&](const std::string& n) {
-    if (dataset) return std::any_of(datasets.begin(), datasets.end(), [&](const Dataset& d) { return d.name == n; });
-    return std::any_of(results.begin(), results.end(), [&](const ResultItem& r) { return r.name == n; });
+    const size_t count = dataset ? datasets.size() : results.size();
+    for (size_t i = 0; i < count; ++i)
+      if (i != except && (dataset ? datasets[i].name : results[i].name) == n) return true;
+    return false;
   };
   if (!taken(wanted)) return wanted;
   for (int i = 2;; ++i) {
@@ -322,7 +324,7 @@ void Workspace::rename_dataset(size_t index, const std::string& new_name) {
   require(index < datasets.size(), "no dataset " + std::to_string(index));
   require(!new_name.empty(), "a dataset name cannot be empty");
   if (datasets[index].name == new_name) return;
-  datasets[index].name = unique_name(new_name, true);
+  datasets[index].name = unique_name(new_name, true, index);
   dirty_ = true;
 }
 void Workspace::remove_dataset(size_t index) {
@@ -334,7 +336,7 @@ void Workspace::rename_result(size_t index, const std::string& new_name) {
   require(index < results.size(), "no result " + std::to_string(index));
   require(!new_name.empty(), "a result name cannot be empty");
   if (results[index].name == new_name) return;
-  results[index].name = unique_name(new_name, false);
+  results[index].name = unique_name(new_name, false, index);
   dirty_ = true;
 }
 void Workspace::remove_result(size_t index) {

@@ -86,7 +86,8 @@ class Workspace {
   static Workspace from_json(const nlohmann::json& j, const std::filesystem::path& root);
 
  private:
-  std::string unique_name(const std::string& wanted, bool dataset) const;
+  // `except`: the index of the item being renamed, which does not collide with itself.
+  std::string unique_name(const std::string& wanted, bool dataset, std::optional<size_t> except = {}) const;
   std::filesystem::path root_;
   bool dirty_ = false;
 };

@@ -1,0 +1,97 @@
+// Runs the real furrow executable the way a user or a script does.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <opencv2/imgcodecs.hpp>
+#include <set>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+CliRun run_furrow(const std::string& args) {
+  const fs::path home = fs::temp_directory_path() / ("furrow-cli-home-" + std::to_string(::getpid()));
+  fs::create_directories(home);
+  const std::string cmd = "env -u DISPLAY HOME=" + home.string() + " XDG_DATA_HOME= XDG_CONFIG_HOME= '" FURROW_BINARY "' " +
+                          args + " 2>&1";
+  CliRun r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
+  const int status = pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+size_t distinct_colours(const cv::Mat& bgr) {
+  std::set<int> colours;
+  for (int y = 0; y < bgr.rows; y += 2)
+    for (int x = 0; x < bgr.cols; x += 2) {
+      const cv::Vec3b c = bgr.at<cv::Vec3b>(y, x);
+      colours.insert((c[0] >> 3) << 10 | (c[1] >> 3) << 5 | (c[2] >> 3));
+    }
+  return colours.size();
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const CliRun r = run_furrow("--help");
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  for (const char* sub : {"open", "demo", "screenshot", "bench"}) EXPECT_NE(r.output.find(sub), std::string::npos) << sub;
+}
+
+TEST(Cli, VersionPrintsTheProjectVersion) {
+  const CliRun r = run_furrow("--version");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find(std::string("furrow ") + FURROW_VERSION), std::string::npos) << r.output;
+}
+
+TEST(Cli, ScreenshotWritesANonBlankPngOfTheRequestedSize) {
+  const fs::path out = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_workspace.png";
+  fs::create_directories(out.parent_path());
+  fs::remove(out);
+  const CliRun r = run_furrow("screenshot --panel Workspace --out " + out.string() + " --size 900x600");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const cv::Mat img = cv::imread(out.string());
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.cols, 900);
+  EXPECT_EQ(img.rows, 600);
+  EXPECT_GE(distinct_colours(img), 8u) << "the screenshot looks blank";
+}
+
+TEST(Cli, ScreenshotListNamesEveryPanelAndUnknownPanelFailsInOneLine) {
+  const CliRun list = run_furrow("screenshot --list");
+  ASSERT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.output.find("Workspace\n"), std::string::npos) << list.output;
+  EXPECT_NE(list.output.find("Jobs\n"), std::string::npos);
+  const CliRun bad = run_furrow("screenshot --panel NoSuchPanel --out /tmp/x.png");
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("no panel named 'NoSuchPanel'"), std::string::npos) << bad.output;
+  EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
+}
+
+TEST(Cli, NoDisplaySaysHowToGetOneInsteadOfCrashing) {
+  const CliRun r = run_furrow("");
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find("xvfb-run"), std::string::npos) << r.output;
+}
+
+TEST(Cli, BenchListsSuitesAndRejectsUnknownOnes) {
+  const CliRun list = run_furrow("bench --list");
+  EXPECT_EQ(list.exit_code, 0);
+  EXPECT_NE(list.output.find("io"), std::string::npos);
+  const CliRun bad = run_furrow("bench no_such_suite");
+  EXPECT_NE(bad.exit_code, 0);
+}
+
+}  // namespace
