@@ -2,6 +2,15 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
+# tests/support: the headless ImGui/EGL harness shared by the widget and app (panel) tests.
+file(GLOB FURROW_TEST_SUPPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support/*.cpp)
+add_library(furrow_test_support STATIC ${FURROW_TEST_SUPPORT_SOURCES})
+target_include_directories(furrow_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(furrow_test_support PUBLIC furrow_widgets GTest::gtest PRIVATE furrow_warnings)
+target_compile_definitions(furrow_test_support PRIVATE
+  FURROW_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  FURROW_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output")
+
 foreach(layer core widgets app)
   file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${layer}/*.cpp)
   if(NOT sources)
@@ -19,9 +28,9 @@ foreach(layer core widgets app)
 endforeach()
 target_link_libraries(furrow_core_tests PRIVATE furrow_core)
 if(TARGET furrow_widgets_tests)
-  target_link_libraries(furrow_widgets_tests PRIVATE furrow_widgets furrow_core)
+  target_link_libraries(furrow_widgets_tests PRIVATE furrow_widgets furrow_core furrow_test_support)
 endif()
 if(TARGET furrow_app_tests)
-  target_link_libraries(furrow_app_tests PRIVATE furrow_app)
+  target_link_libraries(furrow_app_tests PRIVATE furrow_app furrow_test_support)
   add_dependencies(furrow_app_tests furrow)
 endif()
