@@ -97,9 +97,12 @@ Eigen::Vector2d undistort_pinhole(const std::array<double, 5>& d, double xd, dou
 }
 
 // Fisheye: theta_d = theta (1 + k1 t^2 + k2 t^4 + k3 t^6 + k4 t^8); solve for theta by Newton.
-Eigen::Vector2d undistort_fisheye(const std::array<double, 5>& d, double xd, double yd) {
+// Returns nothing when the ray lies at or beyond 90 degrees off axis.
+std::optional<Eigen::Vector2d> undistort_fisheye(const std::array<double, 5>& d, double xd, double yd,
+                                                 double* theta_out) {
   const double theta_d = std::sqrt(xd * xd + yd * yd);
-  if (theta_d < 1e-15) return {xd, yd};
+  *theta_out = 0;
+  if (theta_d < 1e-15) return Eigen::Vector2d(xd, yd);
   double theta = theta_d;
   for (int it = 0; it < 100; ++it) {
     const double t2 = theta * theta;
@@ -110,21 +113,36 @@ Eigen::Vector2d undistort_fisheye(const std::array<double, 5>& d, double xd, dou
     theta -= step;
     if (std::abs(step) < 1e-15 * (1 + theta)) break;
   }
-  require(theta < 1.5707963267948966 - 1e-9,
-          "pixel lies outside the fisheye's forward hemisphere (ray at " + std::to_string(theta * 57.29577951308232) +
-              " deg from the axis): it has no (x, y, 1) ray");
+  *theta_out = theta;
+  if (!(theta > 0 && theta < 1.5707963267948966 - 1e-9)) return std::nullopt;
   const double r = std::tan(theta);
-  return {xd * r / theta_d, yd * r / theta_d};
+  return Eigen::Vector2d(xd * r / theta_d, yd * r / theta_d);
 }
 
 }  // namespace
 
-Eigen::Vector3d unproject(const Intrinsics& in, const Eigen::Vector2d& pixel) {
+std::optional<Eigen::Vector3d> try_unproject(const Intrinsics& in, const Eigen::Vector2d& pixel) {
   const double xd = (pixel.x() - in.cx) / in.fx;
   const double yd = (pixel.y() - in.cy) / in.fy;
-  const Eigen::Vector2d n = in.model == Model::Pinhole ? undistort_pinhole(in.dist, xd, yd)
-                                                       : undistort_fisheye(in.dist, xd, yd);
-  return {n.x(), n.y(), 1.0};
+  if (in.model == Model::Pinhole) {
+    const Eigen::Vector2d n = undistort_pinhole(in.dist, xd, yd);
+    return Eigen::Vector3d(n.x(), n.y(), 1.0);
+  }
+  double theta = 0;
+  const auto n = undistort_fisheye(in.dist, xd, yd, &theta);
+  if (!n) return std::nullopt;
+  return Eigen::Vector3d(n->x(), n->y(), 1.0);
+}
+
+Eigen::Vector3d unproject(const Intrinsics& in, const Eigen::Vector2d& pixel) {
+  const auto ray = try_unproject(in, pixel);
+  if (!ray) {
+    std::ostringstream s;
+    s << "pixel (" << pixel.x() << ", " << pixel.y()
+      << ") lies outside the fisheye's forward hemisphere: it has no (x, y, 1) ray";
+    throw Error(s.str());
+  }
+  return *ray;
 }
 
 }  // namespace furrow::camera

@@ -5,6 +5,7 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <optional>
 #include <string>
 
 #include <Eigen/Core>
@@ -79,5 +80,8 @@ Eigen::Vector2d project(const Intrinsics& intrinsics, const Eigen::Vector3d& p_c
 // Inverse of distortion by Newton iteration: returns the normalised ray (x, y, 1) of a pixel.
 // Round-trips project() to 1e-9 px over the image for realistic distortion.
 Eigen::Vector3d unproject(const Intrinsics& intrinsics, const Eigen::Vector2d& pixel);
+// As unproject, but returns nothing instead of throwing for a pixel with no forward ray
+// (a fisheye pixel beyond 90 degrees off axis); for per-pixel loops such as the renderer.
+std::optional<Eigen::Vector3d> try_unproject(const Intrinsics& intrinsics, const Eigen::Vector2d& pixel);
 
 }  // namespace furrow::camera
