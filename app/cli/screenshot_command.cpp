@@ -54,9 +54,13 @@ void run_screenshot(const ScreenshotOptions& o) {
   if (!opened) throw Error(shell.context().log.last().text);
   shell.focus(o.panel);
   cv::Mat image = bench.render(o.frames, o.alone ? o.panel : std::string());
-  // Let panels that started background work show its result.
-  if (shell.context().jobs.active_count() > 0) {
-    shell.context().jobs.wait_idle(std::chrono::seconds(30));
+  // Let background work (demo data, a panel's first computation) finish and show its result;
+  // a finished job may start another (new data lets a panel compute), hence a few rounds.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(45);
+  for (int round = 0; round < 6 && shell.context().jobs.active_count() > 0; ++round) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) break;
+    shell.context().jobs.wait_idle(left);
     image = bench.render(o.frames, o.alone ? o.panel : std::string());
   }
   std::error_code ec;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "core/io/workspace.h"
+#include "core/synth/capture_set.h"
 
 namespace furrow::app {
 
@@ -23,7 +24,65 @@ bool demo_is_current(const fs::path& dir) {
   }
 }
 
+constexpr const char* kSimulatedTag = "simulated";
+
 }  // namespace
+
+bool demo_needs_simulated_data(const io::Workspace& w) {
+  return std::none_of(w.datasets.begin(), w.datasets.end(),
+                      [](const io::Dataset& d) { return d.meta.value(kSimulatedTag, false); });
+}
+
+std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Progress& progress) {
+  std::vector<io::Dataset> out;
+  auto listed = [&](const fs::path& folder, const std::string& prefix) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(folder))
+      if (e.path().extension() == ".png" && e.path().filename().string().rfind(prefix, 0) == 0)
+        files.push_back(fs::relative(e.path(), dir).string());
+    std::sort(files.begin(), files.end());
+    return files;
+  };
+
+  // A mono set with the captures a technician gets wrong: blur, board cut off, board missed.
+  synth::MonoSetOptions mono;
+  mono.plan.views = 14;
+  mono.plan.motion_blur_views = 1;
+  mono.plan.partly_outside_views = 1;
+  mono.plan.no_board_views = 1;
+  mono.seed = 7;
+  const fs::path mono_dir = dir / "sim-mono";
+  synth::write_mono_set(mono, mono_dir, progress.sub(0.0, 0.5));
+  io::Dataset m;
+  m.name = "simulated 720p camera";
+  m.kind = io::DatasetKind::ImageSet;
+  m.files = listed(mono_dir, "view_");
+  m.meta = {{"board", std::to_string(mono.board.cols) + "x" + std::to_string(mono.board.rows)},
+            {"square_size_m", mono.board.square_size_m},
+            {"truth", fs::relative(mono_dir / "truth.yaml", dir).string()},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(m);
+
+  synth::StereoSetOptions stereo;
+  stereo.plan.views = 10;
+  stereo.seed = 8;
+  const fs::path stereo_dir = dir / "sim-stereo";
+  synth::write_stereo_set(stereo, stereo_dir, progress.sub(0.5, 1.0));
+  io::Dataset s;
+  s.name = "simulated stereo rig";
+  s.kind = io::DatasetKind::StereoPairs;
+  s.files = listed(stereo_dir, "left_");
+  s.right_files = listed(stereo_dir, "right_");
+  s.meta = {{"board", std::to_string(stereo.board.cols) + "x" + std::to_string(stereo.board.rows)},
+            {"square_size_m", stereo.board.square_size_m},
+            {"truth", fs::relative(stereo_dir / "truth.yaml", dir).string()},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(s);
+  progress.report(1.0, "done");
+  return out;
+}
 
 void ensure_demo_workspace(const fs::path& dir, Log& log) {
   if (demo_is_current(dir)) return;

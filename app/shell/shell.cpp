@@ -130,7 +130,21 @@ bool Shell::open_demo() {
   try {
     const fs::path dir = io::default_demo_dir();
     ensure_demo_workspace(dir, context_->log);
-    return open_workspace(dir);
+    if (!open_workspace(dir)) return false;
+    if (demo_needs_simulated_data(context_->workspace)) {
+      const int generation = context_->workspace_generation;
+      context_->jobs.submit("Simulate demo captures", [this, dir, generation](const Progress& progress) -> JobRunner::UiContinuation {
+        auto datasets = write_simulated_demo_data(dir, progress);
+        return [this, datasets = std::move(datasets), generation] {
+          // The user may have opened another workspace meanwhile: then the data waits for next time.
+          if (context_->workspace_generation != generation) return;
+          for (const io::Dataset& d : datasets) context_->workspace.add_dataset(d);
+          context_->workspace.save();
+          context_->log.info("added " + std::to_string(datasets.size()) + " simulated datasets to the demo");
+        };
+      });
+    }
+    return true;
   } catch (const std::exception& e) {
     context_->log.error(std::string("cannot write the demo workspace: ") + e.what());
     return false;
