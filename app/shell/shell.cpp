@@ -126,12 +126,12 @@ bool Shell::open_workspace(const fs::path& dir) {
   }
 }
 
-bool Shell::open_demo() {
+bool Shell::open_demo(bool simulate) {
   try {
     const fs::path dir = io::default_demo_dir();
     ensure_demo_workspace(dir, context_->log);
     if (!open_workspace(dir)) return false;
-    if (demo_needs_simulated_data(context_->workspace)) {
+    if (simulate && demo_needs_simulated_data(context_->workspace)) {
       const int generation = context_->workspace_generation;
       context_->jobs.submit("Simulate demo captures", [this, dir, generation](const Progress& progress) -> JobRunner::UiContinuation {
         auto datasets = write_simulated_demo_data(dir, progress);

@@ -26,8 +26,9 @@ class Shell {
   // Opens a workspace folder (recovering an autosave after a crash). Errors go to the log and
   // leave the current workspace as it was. Returns success.
   bool open_workspace(const std::filesystem::path& dir);
-  // Writes (when missing) and opens the built-in demo workspace.
-  bool open_demo();
+  // Writes (when missing) and opens the built-in demo workspace. With `simulate`, a job also
+  // renders the simulated capture sets into it when they are missing (seconds of work).
+  bool open_demo(bool simulate = true);
   void add_files(const std::vector<std::filesystem::path>& files);  // e.g. dropped on the window
 
   // One frame of the whole workbench, between ImGui::NewFrame() and ImGui::Render().

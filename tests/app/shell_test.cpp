@@ -41,7 +41,7 @@ double mean_brightness(const cv::Mat& bgr) {
 
 TEST_F(ShellTest, EveryPanelRendersAloneAndInTheShell) {
   HeadlessWorkbench bench(1024, 700, settings_);
-  ASSERT_TRUE(bench.shell().open_demo());
+  ASSERT_TRUE(bench.shell().open_demo(/*simulate=*/false));
   for (const std::string& name : bench.shell().panel_names()) {
     const cv::Mat alone = bench.render(3, name);
     ASSERT_EQ(alone.cols, 1024);
@@ -56,7 +56,7 @@ TEST_F(ShellTest, EveryPanelRendersAloneAndInTheShell) {
 
 TEST_F(ShellTest, CtrlTSwitchesToTheLightThemeAndThePictureFollows) {
   HeadlessWorkbench bench(800, 500, settings_);
-  bench.shell().open_demo();
+  bench.shell().open_demo(/*simulate=*/false);
   const cv::Mat dark = bench.render(3);
   EXPECT_EQ(bench.shell().context().settings.theme, "dark");
   ImGuiIO& io = bench.io();
@@ -87,7 +87,7 @@ TEST_F(ShellTest, ClosedPanelsAndRegionSizesAreRestoredOnTheNextStart) {
 TEST_F(ShellTest, DroppedImagesBecomeADatasetAndClickingItSelectsIt) {
   HeadlessWorkbench bench(1000, 640, settings_);
   furrow::app::Shell& shell = bench.shell();
-  shell.open_demo();
+  shell.open_demo(/*simulate=*/false);
   const size_t before = shell.context().workspace.datasets.size();
   fs::create_directories(dir_ / "drop");
   cv::imwrite((dir_ / "drop" / "a.png").string(), cv::Mat(8, 8, CV_8UC3, cv::Scalar(1, 2, 3)));
@@ -118,7 +118,7 @@ TEST_F(ShellTest, DroppedImagesBecomeADatasetAndClickingItSelectsIt) {
 TEST_F(ShellTest, OpeningACorruptWorkspaceKeepsTheCurrentOneAndLogsWhy) {
   HeadlessWorkbench bench(800, 500, settings_);
   furrow::app::Shell& shell = bench.shell();
-  shell.open_demo();
+  shell.open_demo(/*simulate=*/false);
   const std::string before = shell.context().workspace.root().string();
   fs::create_directories(dir_ / "bad");
   std::ofstream(dir_ / "bad" / "workspace.json") << "{ not json";
