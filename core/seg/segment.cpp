@@ -1,0 +1,443 @@
+// Reference and fused fast segmentation pipelines; see segment.h for the contract.
+#include "core/seg/segment.h"
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <cstdint>
+
+#include <opencv2/core/hal/intrin.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/util/error.h"
+#include "core/util/timing.h"
+
+namespace furrow::seg {
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+int parse_int(const std::string& text, const std::string& what) {
+  try {
+    size_t used = 0;
+    const int v = std::stoi(text, &used);
+    if (used == text.size()) return v;
+  } catch (const std::exception&) {
+  }
+  throw Error("cannot read " + what + " from '" + text + "': expected a whole number");
+}
+
+void apply_morphology(cv::Mat& mask, const SegmentOptions& options) {
+  if (options.morphology == Morphology::None) return;
+  require(options.morph_kernel_px >= 1, "morphology kernel must be at least 1 px");
+  const cv::Mat kernel = cv::getStructuringElement(cv::MORPH_RECT, {options.morph_kernel_px, options.morph_kernel_px});
+  if (options.morphology == Morphology::Open || options.morphology == Morphology::OpenClose)
+    cv::morphologyEx(mask, mask, cv::MORPH_OPEN, kernel);
+  if (options.morphology == Morphology::Close || options.morphology == Morphology::OpenClose)
+    cv::morphologyEx(mask, mask, cv::MORPH_CLOSE, kernel);
+}
+
+void check_input(const cv::Mat& bgr) {
+  require(!bgr.empty(), "empty image given to segmentation");
+  require(bgr.type() == CV_8UC3, "segmentation needs an 8-bit 3-channel BGR image, got type " +
+                                     std::to_string(bgr.type()) + " (convert grey or 16-bit images first)");
+}
+
+// Finishes a result whose mask is set: thresholds with local filter / morphology, fraction, total.
+void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& stage, const Stopwatch& total) {
+  if (options.threshold.kind == ThresholdKind::Local) {
+    stage.restart();
+    result.mask = statistical_filter(result.mask, options.threshold.window_cols, options.threshold.window_rows,
+                                     options.threshold.local_gain);
+    result.timings.push_back({"statistical filter", stage.elapsed_ms()});
+  }
+  if (options.morphology != Morphology::None) {
+    stage.restart();
+    apply_morphology(result.mask, options);
+    result.timings.push_back({"morphology", stage.elapsed_ms()});
+  }
+  result.class_fraction = static_cast<double>(cv::countNonZero(result.mask)) / static_cast<double>(result.mask.total());
+  result.total_ms = total.elapsed_ms();
+}
+
+// --- fast path kernels -------------------------------------------------------------------
+
+struct IntWeights {
+  int r = 0, g = 0, b = 0, offset = 0;
+  int lo = 0, hi = 0;  // the smallest and largest index any pixel can have
+};
+
+IntWeights integer_weights(const Factor& f, bool& quantised) {
+  IntWeights w;
+  double r = f.r, g = f.g, b = f.b;
+  quantised = !f.is_small_integer();
+  if (quantised) {
+    // Min-max normalisation is invariant to scale, so scale to sum |w| = 128 and round.
+    const double s = 128.0 / (std::abs(r) + std::abs(g) + std::abs(b));
+    r *= s;
+    g *= s;
+    b *= s;
+  }
+  w.r = static_cast<int>(std::lround(r));
+  w.g = static_cast<int>(std::lround(g));
+  w.b = static_cast<int>(std::lround(b));
+  w.offset = static_cast<int>(std::lround(f.offset));
+  for (int c : {w.r, w.g, w.b}) (c < 0 ? w.lo : w.hi) += 255 * c;
+  return w;
+}
+
+// Computes the int16 index of `n` BGR pixels into `out`.
+inline void index_row(const uint8_t* bgr, int n, const IntWeights& w, int16_t* out) {
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
+  const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
+  const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
+  for (; x + 16 <= n; x += 16) {
+    cv::v_uint8x16 b8, g8, r8;
+    cv::v_load_deinterleave(bgr + 3 * x, b8, g8, r8);
+    cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
+    cv::v_expand(b8, b0, b1);
+    cv::v_expand(g8, g0, g1);
+    cv::v_expand(r8, r0, r1);
+    const cv::v_int16x8 v0 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb);
+    const cv::v_int16x8 v1 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb);
+    cv::v_store(out + x, v0);
+    cv::v_store(out + x + 8, v1);
+  }
+#endif
+  for (; x < n; ++x)
+    out[x] = static_cast<int16_t>(w.r * bgr[3 * x + 2] + w.g * bgr[3 * x + 1] + w.b * bgr[3 * x]);
+}
+
+// mask = index > cut, for `n` pixels.
+inline void threshold_row(const uint8_t* bgr, int n, const IntWeights& w, int16_t cut, uint8_t* mask) {
+  int x = 0;
+#if CV_SIMD128
+  const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
+  const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
+  const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
+  const cv::v_int16x8 vc = cv::v_setall_s16(cut);
+  for (; x + 16 <= n; x += 16) {
+    cv::v_uint8x16 b8, g8, r8;
+    cv::v_load_deinterleave(bgr + 3 * x, b8, g8, r8);
+    cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
+    cv::v_expand(b8, b0, b1);
+    cv::v_expand(g8, g0, g1);
+    cv::v_expand(r8, r0, r1);
+    const cv::v_int16x8 v0 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb);
+    const cv::v_int16x8 v1 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg) +
+                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb);
+    const cv::v_int16x8 m0 = v0 > vc, m1 = v1 > vc;
+    cv::v_store(mask + x, cv::v_reinterpret_as_u8(cv::v_pack(m0, m1)));
+  }
+#endif
+  for (; x < n; ++x) {
+    const int v = w.r * bgr[3 * x + 2] + w.g * bgr[3 * x + 1] + w.b * bgr[3 * x];
+    mask[x] = v > cut ? 255 : 0;
+  }
+}
+
+inline void green_rule_row(const uint8_t* bgr, int n, uint8_t* mask) {
+  int x = 0;
+#if CV_SIMD128
+  for (; x + 16 <= n; x += 16) {
+    cv::v_uint8x16 b8, g8, r8;
+    cv::v_load_deinterleave(bgr + 3 * x, b8, g8, r8);
+    cv::v_store(mask + x, (g8 > r8) & (g8 > b8));
+  }
+#endif
+  for (; x < n; ++x) mask[x] = (bgr[3 * x + 1] > bgr[3 * x + 2] && bgr[3 * x + 1] > bgr[3 * x]) ? 255 : 0;
+}
+
+// Two row bands, one per core: enough to hide the scatter's latency, cheap to merge.
+constexpr int kStripes = 2;
+
+}  // namespace
+
+std::string to_string(RangeMode mode) { return mode == RangeMode::MinMax ? "minmax" : "clamp"; }
+
+RangeMode range_mode_from_string(const std::string& text) {
+  const std::string t = lower(text);
+  if (t == "minmax" || t == "min-max" || t == "normalise" || t == "normalize") return RangeMode::MinMax;
+  if (t == "clamp" || t == "saturate") return RangeMode::Clamp;
+  throw Error("unknown range handling '" + text + "': use minmax or clamp");
+}
+
+ThresholdSpec parse_threshold(const std::string& text) {
+  const std::string t = lower(text);
+  ThresholdSpec spec;
+  if (t == "otsu") return spec;
+  if (t.rfind("fixed:", 0) == 0) {
+    spec.kind = ThresholdKind::Fixed;
+    spec.fixed_value = parse_int(t.substr(6), "the fixed threshold");
+    require(spec.fixed_value >= 0 && spec.fixed_value <= 255,
+            "fixed threshold " + std::to_string(spec.fixed_value) + " is outside 0..255");
+    return spec;
+  }
+  if (t.rfind("local:", 0) == 0) {
+    spec.kind = ThresholdKind::Local;
+    std::string rest = t.substr(6);
+    const size_t colon = rest.find(':');
+    if (colon != std::string::npos) {
+      try {
+        spec.local_gain = std::stod(rest.substr(colon + 1));
+      } catch (const std::exception&) {
+        throw Error("cannot read the gain of '" + text + "': expected local:KxL:GAIN such as local:15x15:1.0");
+      }
+      rest = rest.substr(0, colon);
+    }
+    const size_t x = rest.find('x');
+    require(x != std::string::npos, "threshold '" + text + "' needs a window: local:KxL such as local:15x15");
+    spec.window_cols = parse_int(rest.substr(0, x), "the window width K");
+    spec.window_rows = parse_int(rest.substr(x + 1), "the window height L");
+    require(spec.window_cols >= 1 && spec.window_rows >= 1, "local window must be at least 1x1 pixels");
+    require(spec.local_gain > 0, "local gain must be positive");
+    return spec;
+  }
+  throw Error("unknown threshold '" + text + "': use otsu, fixed:T (T in 0..255) or local:KxL (window in pixels)");
+}
+
+std::string to_string(const ThresholdSpec& spec) {
+  switch (spec.kind) {
+    case ThresholdKind::Otsu:
+      return "otsu";
+    case ThresholdKind::Fixed:
+      return "fixed:" + std::to_string(spec.fixed_value);
+    case ThresholdKind::Local: {
+      std::string s = "local:" + std::to_string(spec.window_cols) + "x" + std::to_string(spec.window_rows);
+      if (spec.local_gain != 1.0) s += ":" + cv::format("%g", spec.local_gain);
+      return s;
+    }
+  }
+  return "otsu";
+}
+
+std::string to_string(Morphology m) {
+  switch (m) {
+    case Morphology::None:
+      return "none";
+    case Morphology::Open:
+      return "open";
+    case Morphology::Close:
+      return "close";
+    case Morphology::OpenClose:
+      return "open-close";
+  }
+  return "none";
+}
+
+Morphology morphology_from_string(const std::string& text) {
+  const std::string t = lower(text);
+  if (t == "none" || t.empty()) return Morphology::None;
+  if (t == "open") return Morphology::Open;
+  if (t == "close") return Morphology::Close;
+  if (t == "open-close" || t == "openclose" || t == "open+close") return Morphology::OpenClose;
+  throw Error("unknown morphology '" + text + "': use none, open, close or open-close");
+}
+
+int otsu_threshold(const std::array<double, 256>& h) {
+  // Same loop as OpenCV's getThreshVal_Otsu_8u so both pipelines pick the same threshold.
+  double count = 0, mu = 0;
+  for (int i = 0; i < 256; ++i) {
+    count += h[i];
+    mu += i * h[i];
+  }
+  if (count <= 0) return 0;
+  const double scale = 1.0 / count;
+  mu *= scale;
+  double mu1 = 0, q1 = 0, max_sigma = 0;
+  int best = 0;
+  for (int i = 0; i < 256; ++i) {
+    const double p_i = h[i] * scale;
+    mu1 *= q1;
+    q1 += p_i;
+    const double q2 = 1.0 - q1;
+    if (std::min(q1, q2) < FLT_EPSILON || std::max(q1, q2) > 1.0 - FLT_EPSILON) continue;
+    mu1 = (mu1 + i * p_i) / q1;
+    const double mu2 = (mu - q1 * mu1) / q2;
+    const double sigma = q1 * q2 * (mu1 - mu2) * (mu1 - mu2);
+    if (sigma > max_sigma) {
+      max_sigma = sigma;
+      best = i;
+    }
+  }
+  return best;
+}
+
+cv::Mat statistical_filter(const cv::Mat& binary, int window_cols, int window_rows, double gain) {
+  require(binary.type() == CV_8UC1, "statistical filter needs an 8-bit mask");
+  require(window_cols >= 1 && window_rows >= 1, "statistical filter window must be at least 1x1");
+  const double global_share = static_cast<double>(cv::countNonZero(binary)) / static_cast<double>(binary.total());
+  cv::Mat share;
+  // Mean of 0/1 over the window = n / (k*l) of eq. 19; borders replicate the edge pixels.
+  cv::Mat ones;
+  binary.convertTo(ones, CV_32F, 1.0 / 255.0);
+  cv::boxFilter(ones, share, CV_32F, {window_cols, window_rows}, {-1, -1}, true, cv::BORDER_REPLICATE);
+  cv::Mat out;
+  cv::compare(share, gain * global_share, out, cv::CMP_GT);
+  return out;
+}
+
+SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& options) {
+  check_input(bgr);
+  SegmentResult result;
+  Stopwatch total, stage;
+  const Factor& f = options.factor;
+  if (f.kind == FactorKind::GreenDominant) {
+    std::vector<cv::Mat> ch;
+    cv::split(bgr, ch);
+    cv::Mat g_r, g_b;
+    cv::compare(ch[1], ch[2], g_r, cv::CMP_GT);
+    cv::compare(ch[1], ch[0], g_b, cv::CMP_GT);
+    cv::bitwise_and(g_r, g_b, result.mask);
+    result.timings.push_back({"rule G>R and G>B", stage.elapsed_ms()});
+    finish(result, options, stage, total);
+    return result;
+  }
+  cv::Mat as_float, index;
+  bgr.convertTo(as_float, CV_32F);
+  result.timings.push_back({"convert to float", stage.elapsed_ms()});
+  stage.restart();
+  const cv::Matx14f weights(static_cast<float>(f.b), static_cast<float>(f.g), static_cast<float>(f.r),
+                            static_cast<float>(f.offset));
+  cv::transform(as_float, index, weights);
+  cv::minMaxLoc(index, &result.index_min, &result.index_max);
+  result.timings.push_back({"transform", stage.elapsed_ms()});
+  stage.restart();
+  if (options.range == RangeMode::MinMax)
+    cv::normalize(index, result.index_image, 0, 255, cv::NORM_MINMAX, CV_8U);
+  else
+    index.convertTo(result.index_image, CV_8U);
+  result.timings.push_back({options.range == RangeMode::MinMax ? "normalize" : "clamp", stage.elapsed_ms()});
+  stage.restart();
+  const bool fixed = options.threshold.kind == ThresholdKind::Fixed;
+  result.threshold = static_cast<int>(cv::threshold(result.index_image, result.mask, fixed ? options.threshold.fixed_value : 0,
+                                                    255, fixed ? cv::THRESH_BINARY : cv::THRESH_BINARY | cv::THRESH_OTSU));
+  result.timings.push_back({fixed ? "threshold" : "otsu threshold", stage.elapsed_ms()});
+  {
+    cv::Mat hist;
+    const int channels[] = {0};
+    const int sizes[] = {256};
+    const float range[] = {0, 256};
+    const float* ranges[] = {range};
+    cv::calcHist(&result.index_image, 1, channels, cv::Mat(), hist, 1, sizes, ranges);
+    for (int i = 0; i < 256; ++i) result.histogram[i] = hist.at<float>(i);
+  }
+  stage.restart();
+  finish(result, options, stage, total);
+  return result;
+}
+
+SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
+  check_input(bgr);
+  const Factor& f = options.factor;
+  if (f.kind == FactorKind::Linear && !f.is_small_integer() && options.range == RangeMode::Clamp) {
+    // Clamping is not scale-invariant, so rounded weights would change the answer: stay exact.
+    return segment_reference(bgr, options);
+  }
+  SegmentResult result;
+  Stopwatch total, stage;
+  const int rows = bgr.rows, cols = bgr.cols;
+  result.mask.create(rows, cols, CV_8U);
+
+  if (f.kind == FactorKind::GreenDominant) {
+    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& r) {
+      for (int y = r.start; y < r.end; ++y) green_rule_row(bgr.ptr<uint8_t>(y), cols, result.mask.ptr<uint8_t>(y));
+    }, kStripes);
+    result.timings.push_back({"rule G>R and G>B", stage.elapsed_ms()});
+    finish(result, options, stage, total);
+    return result;
+  }
+
+  const IntWeights w = integer_weights(f, result.quantised_weights);
+  const int bins = w.hi - w.lo + 1;
+
+  // Pass 1: index per pixel into a row buffer, then one histogram over the raw index values.
+  // The raw histogram gives min and max (first and last non-empty bins) for free.
+  std::vector<std::vector<uint32_t>> partial(kStripes);
+  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
+    for (int s = r.start; s < r.end; ++s) {
+      std::vector<uint32_t> h0(bins, 0), h1(bins, 0);  // two copies break the store-to-load chain
+      std::vector<int16_t> row(cols + 16);
+      const int y0 = rows * s / kStripes, y1 = rows * (s + 1) / kStripes;
+      for (int y = y0; y < y1; ++y) {
+        index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
+        int x = 0;
+        for (; x + 2 <= cols; x += 2) {
+          ++h0[row[x] - w.lo];
+          ++h1[row[x + 1] - w.lo];
+        }
+        if (x < cols) ++h0[row[x] - w.lo];
+      }
+      for (int i = 0; i < bins; ++i) h0[i] += h1[i];
+      partial[s] = std::move(h0);
+    }
+  }, kStripes);
+  std::vector<uint32_t> raw(bins, 0);
+  for (const auto& p : partial)
+    for (int i = 0; i < bins; ++i) raw[i] += p[i];
+  int first = 0, last = bins - 1;
+  while (first < bins && raw[first] == 0) ++first;
+  while (last > first && raw[last] == 0) --last;
+  const int vmin = first + w.lo, vmax = last + w.lo;
+  result.index_min = vmin + (result.quantised_weights ? 0 : f.offset);
+  result.index_max = vmax + (result.quantised_weights ? 0 : f.offset);
+  result.timings.push_back({"index+histogram", stage.elapsed_ms()});
+  stage.restart();
+
+  // Map every raw value to its 8-bit index exactly as cv::normalize / convertTo would.
+  std::vector<uint8_t> to_u8(last - first + 1);
+  if (options.range == RangeMode::MinMax) {
+    const double range = static_cast<double>(vmax - vmin);
+    const double scale = range > DBL_EPSILON ? 255.0 / range : 0.0;
+    const double shift = -vmin * scale;
+    const float fs = static_cast<float>(scale), fo = static_cast<float>(shift);
+    for (int v = vmin; v <= vmax; ++v) to_u8[v - vmin] = cv::saturate_cast<uint8_t>(static_cast<float>(v) * fs + fo);
+  } else {
+    for (int v = vmin; v <= vmax; ++v) to_u8[v - vmin] = cv::saturate_cast<uint8_t>(v + w.offset);
+  }
+  for (int v = vmin; v <= vmax; ++v) result.histogram[to_u8[v - vmin]] += raw[v - w.lo];
+  result.threshold =
+      options.threshold.kind == ThresholdKind::Fixed ? options.threshold.fixed_value : otsu_threshold(result.histogram);
+  // The 8-bit index is monotonic in the raw index, so "u8 > T" is "raw > cut" for one cut.
+  int cut = vmin - 1;
+  for (int v = vmin; v <= vmax; ++v)
+    if (to_u8[v - vmin] <= result.threshold) cut = v;
+  result.timings.push_back({options.threshold.kind == ThresholdKind::Fixed ? "lut" : "otsu", stage.elapsed_ms()});
+  stage.restart();
+
+  // Pass 2: index again (cheaper than storing it) and compare.
+  const auto cut16 = static_cast<int16_t>(std::clamp(cut, -32768, 32767));
+  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& r) {
+    for (int y = r.start; y < r.end; ++y) threshold_row(bgr.ptr<uint8_t>(y), cols, w, cut16, result.mask.ptr<uint8_t>(y));
+  }, kStripes);
+  result.timings.push_back({"threshold", stage.elapsed_ms()});
+
+  if (options.want_index_image) {
+    stage.restart();
+    result.index_image.create(rows, cols, CV_8U);
+    std::vector<int16_t> row(cols + 16);
+    for (int y = 0; y < rows; ++y) {
+      index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
+      uint8_t* out = result.index_image.ptr<uint8_t>(y);
+      for (int x = 0; x < cols; ++x) out[x] = to_u8[row[x] - vmin];
+    }
+    result.timings.push_back({"index image", stage.elapsed_ms()});
+  }
+  stage.restart();
+  finish(result, options, stage, total);
+  return result;
+}
+
+}  // namespace furrow::seg

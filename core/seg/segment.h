@@ -1,0 +1,88 @@
+// Segmentation of one BGR frame into a class mask (255 = road or plant): colour index, range
+// handling, threshold and morphology. Two implementations with one contract:
+//  - segment_reference(): the straightforward OpenCV pipeline (float image, cv::transform,
+//    cv::normalize, cv::threshold), the yardstick;
+//  - segment_fast(): integer index, one histogram pass (min/max come from the histogram), Otsu
+//    on the histogram and a compare pass, fused so no float image and no normalise pass exist.
+//    It is what the live sliders call; it reports the histogram, threshold and stage timings.
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/seg/color_index.h"
+
+namespace furrow::seg {
+
+enum class RangeMode {
+  MinMax,  // (v - min) / (max - min) * 255 per frame: the paper's eq. 7
+  Clamp    // saturate v to 0..255: the paper's eq. 6
+};
+std::string to_string(RangeMode mode);       // "minmax" | "clamp"
+RangeMode range_mode_from_string(const std::string& text);
+
+enum class ThresholdKind {
+  Otsu,   // maximum between-class variance on the 8-bit index (eq. 8-11)
+  Fixed,  // index > fixed_value
+  Local   // statistical filter of the binocular paper (eq. 19-20) on top of an Otsu mask
+};
+
+struct ThresholdSpec {
+  ThresholdKind kind = ThresholdKind::Otsu;
+  int fixed_value = 128;   // Fixed: pixels with 8-bit index > fixed_value are the class
+  int window_cols = 15;    // Local: window width k in pixels (odd or even)
+  int window_rows = 15;    // Local: window height l in pixels
+  double local_gain = 1.0; // Local: keep a pixel when its window's white share > gain * global white share
+};
+// "otsu" | "fixed:T" (0..255) | "local:KxL" | "local:KxL:GAIN". Throws furrow::Error otherwise.
+ThresholdSpec parse_threshold(const std::string& text);
+std::string to_string(const ThresholdSpec& spec);
+
+enum class Morphology { None, Open, Close, OpenClose };
+std::string to_string(Morphology morphology);  // "none" | "open" | "close" | "open-close"
+Morphology morphology_from_string(const std::string& text);
+
+struct SegmentOptions {
+  Factor factor = parse_factor("4B-3R-2G");  // colour index; the class is its high side
+  RangeMode range = RangeMode::MinMax;       // how the index is brought to 0..255
+  ThresholdSpec threshold;                   // how the 8-bit index becomes a mask
+  Morphology morphology = Morphology::None;  // clean-up after thresholding
+  int morph_kernel_px = 5;                   // side of the square structuring element
+  bool want_index_image = false;             // fast path: also return the 8-bit index image (for display)
+};
+
+struct StageTiming {
+  std::string stage;  // e.g. "index+histogram", "otsu", "threshold", "morphology"
+  double ms = 0;
+};
+
+struct SegmentResult {
+  cv::Mat mask;                     // CV_8U, 255 = class, 0 = background, size of the input
+  cv::Mat index_image;              // CV_8U 8-bit index (reference always, fast only on request)
+  std::array<double, 256> histogram{};  // of the 8-bit index (empty for the G>R and G>B rule)
+  int threshold = -1;               // on the 8-bit index: class = index > threshold (-1: rule)
+  double index_min = 0, index_max = 0;  // raw index range in this frame (before range handling)
+  double class_fraction = 0;        // share of mask pixels that are the class
+  bool quantised_weights = false;   // fast path only: non-integer weights were rounded (see docs)
+  std::vector<StageTiming> timings; // per stage, in order
+  double total_ms = 0;
+};
+
+// The straightforward OpenCV pipeline. Input CV_8UC3 BGR.
+SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& options);
+
+// The fused fast path (same mask as segment_reference on >= 99.9 % of pixels for integer
+// weights; see docs/segmentation.md). Input CV_8UC3 BGR. Uses up to 2 threads.
+SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options);
+
+// Otsu's threshold on a 256-bin histogram, the same arithmetic as cv::threshold(THRESH_OTSU):
+// class = value > returned threshold.
+int otsu_threshold(const std::array<double, 256>& histogram);
+
+// The statistical filter (binocular paper eq. 19-20, intent): out = 255 where the share of 255
+// pixels in the k x l window around a pixel exceeds gain * (share of 255 pixels in the image).
+cv::Mat statistical_filter(const cv::Mat& binary, int window_cols, int window_rows, double gain);
+
+}  // namespace furrow::seg
