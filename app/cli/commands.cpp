@@ -6,6 +6,9 @@ namespace furrow::app {
 void add_gui_commands(CLI::App& root, CommandContext& context);         // open, demo
 void add_screenshot_command(CLI::App& root, CommandContext& context);   // screenshot
 void add_bench_command(CLI::App& root, CommandContext& context);        // bench
+void add_synth_farm_commands(CLI::App& root, CommandContext& context);  // synth aisle, synth rows
+void add_segment_command(CLI::App& root, CommandContext& context);      // segment eval, segment tune
+void add_navline_command(CLI::App& root, CommandContext& context);      // navline
 
 CLI::App& subcommand_group(CLI::App& root, const std::string& name, const std::string& description) {
   for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; })) {
@@ -20,6 +23,9 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_gui_commands(root, context);
   add_screenshot_command(root, context);
   add_bench_command(root, context);
+  add_synth_farm_commands(root, context);
+  add_segment_command(root, context);
+  add_navline_command(root, context);
 }
 
 }  // namespace furrow::app

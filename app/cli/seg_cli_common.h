@@ -1,0 +1,33 @@
+// Options shared by `furrow segment eval` and `furrow navline`: --factor, --threshold, --range,
+// --morphology, --preset; plus listing the images of a folder.
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "core/seg/segment.h"
+
+namespace furrow::app {
+
+struct SegArgs {
+  std::string factor;     // empty: from --preset or 4B-3R-2G
+  std::string threshold;  // empty: from --preset or otsu
+  std::string range;      // empty: from --preset or minmax
+  std::string morphology; // empty: from --preset or none
+  int morph_kernel_px = 0;
+  std::string preset;     // YAML written by `segment tune --save-preset`
+};
+
+void add_seg_options(CLI::App& cmd, SegArgs& args);
+// Flags override the preset, the preset overrides the defaults.
+seg::SegmentOptions make_segment_options(const SegArgs& args);
+
+// Image files (png jpg jpeg bmp tif tiff) of a folder, sorted by name; throws when none or no folder.
+std::vector<std::filesystem::path> list_images(const std::string& dir);
+
+// A SPEC without spaces that parse_factor reads back: the preset name or the formula.
+std::string factor_spec(const seg::Factor& factor);
+
+}  // namespace furrow::app

@@ -1,0 +1,72 @@
+// `furrow synth aisle|rows --out DIR [--seed N] [--views N] --offset-m LIST --heading-deg LIST`:
+// renders the farm scenes with their masks and truth.yaml (core/synth/farm_dataset.h).
+#include <iostream>
+#include <memory>
+
+#include "app/cli/command.h"
+#include "core/synth/farm_dataset.h"
+
+namespace furrow::app {
+namespace {
+
+struct FarmArgs {
+  std::string out;
+  uint64_t seed = 1;
+  int views = 0;
+  std::vector<double> offsets_m;
+  std::vector<double> headings_deg;
+  int width = 1280, height = 720;
+  double camera_height_m = -1, tilt_deg = -100;
+  double noise_sigma = 2.5;
+  int supersample = 2;
+};
+
+void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSceneKind kind) {
+  const bool aisle = kind == synth::FarmSceneKind::Aisle;
+  auto* cmd = group.add_subcommand(aisle ? "aisle" : "rows",
+                                   aisle ? "Caged poultry-house aisle images with road masks and truth.yaml"
+                                         : "Maize-row images with plant masks and truth.yaml");
+  auto a = std::make_shared<FarmArgs>();
+  cmd->add_option("--out", a->out, "Output folder (images/, masks/, truth.yaml)")->required();
+  cmd->add_option("--seed", a->seed, "Scene and noise seed: same seed, same bytes");
+  cmd->add_option("--views", a->views, "Number of images (default: one per offset/heading pair, or 4 random)");
+  cmd->add_option("--offset-m", a->offsets_m, "Lateral offsets of the camera, metres, comma list (+ = right)")
+      ->delimiter(',');
+  cmd->add_option("--heading-deg", a->headings_deg, "Heading errors, degrees, comma list (+ = turned right)")
+      ->delimiter(',');
+  cmd->add_option("--width", a->width, "Image width in pixels")->check(CLI::Range(16, 8192));
+  cmd->add_option("--height", a->height, "Image height in pixels")->check(CLI::Range(16, 8192));
+  cmd->add_option("--camera-height", a->camera_height_m,
+                  aisle ? "Camera height above the floor, m (default 0.45)" : "Camera height, m (default 1.0)");
+  cmd->add_option("--tilt-deg", a->tilt_deg, aisle ? "Downward tilt, degrees (default 8)" : "Downward tilt, degrees (default 25)");
+  cmd->add_option("--noise", a->noise_sigma, "Sensor noise sigma, 8-bit units")->check(CLI::Range(0.0, 50.0));
+  cmd->add_option("--supersample", a->supersample, "Rays per pixel side")->check(CLI::Range(1, 8));
+  cmd->callback([&context, a, kind, aisle] {
+    synth::FarmDatasetOptions o;
+    o.kind = kind;
+    o.seed = a->seed;
+    synth::FarmCamera& cam = aisle ? o.aisle.camera : o.rows.camera;
+    cam.width = a->width;
+    cam.height = a->height;
+    if (a->camera_height_m > 0) cam.height_m = a->camera_height_m;
+    if (a->tilt_deg > -90) cam.tilt_deg = a->tilt_deg;
+    o.aisle.noise_sigma = o.rows.noise_sigma = a->noise_sigma;
+    o.aisle.supersample = o.rows.supersample = a->supersample;
+    o.poses = synth::pair_poses(a->offsets_m, a->headings_deg, a->views, a->seed,
+                                aisle ? o.aisle.lamp_spacing_m : 4 * o.rows.plant_spacing_m);
+    const synth::FarmDatasetReport r = synth::write_farm_dataset(a->out, o);
+    std::cout << "wrote " << r.images_written << " images, masks and " << r.truth_path.string() << " in "
+              << static_cast<int>(r.ms) << " ms\n";
+    context.exit_code = 0;
+  });
+}
+
+}  // namespace
+
+void add_synth_farm_commands(CLI::App& root, CommandContext& context) {
+  CLI::App& group = subcommand_group(root, "synth", "Synthetic captures with exact ground truth");
+  add_farm_subcommand(group, context, synth::FarmSceneKind::Aisle);
+  add_farm_subcommand(group, context, synth::FarmSceneKind::Rows);
+}
+
+}  // namespace furrow::app

@@ -1,0 +1,105 @@
+// The ray-casting loop shared by the farm renderers: a posed pinhole camera, supersampling,
+// vignetting and sensor noise; the scene supplies a shade(ray) -> colour + class function.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+
+#include <opencv2/core.hpp>
+
+#include "core/synth/farm_noise.h"
+#include "core/synth/farm_scene.h"
+
+namespace furrow::synth::farm {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  Vec3 operator+(const Vec3& o) const { return {x + o.x, y + o.y, z + o.z}; }
+  Vec3 operator-(const Vec3& o) const { return {x - o.x, y - o.y, z - o.z}; }
+  Vec3 operator*(double s) const { return {x * s, y * s, z * s}; }
+  double dot(const Vec3& o) const { return x * o.x + y * o.y + z * o.z; }
+};
+
+// Camera posed over the floor: yaw = heading (right-handed turn to the right), pitch = tilt down.
+struct PosedCamera {
+  Vec3 centre, right, down, forward;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+
+  PosedCamera(const FarmCamera& cam, const FarmPose& pose) {
+    const double pi = 3.14159265358979323846;
+    const double yaw = pose.heading_deg * pi / 180.0, tilt = cam.tilt_deg * pi / 180.0;
+    const Vec3 fwd_h{std::sin(yaw), std::cos(yaw), 0};
+    centre = {pose.lateral_offset_m, pose.along_m, cam.height_m};
+    right = {std::cos(yaw), -std::sin(yaw), 0};
+    forward = fwd_h * std::cos(tilt) + Vec3{0, 0, -std::sin(tilt)};
+    down = fwd_h * (-std::sin(tilt)) + Vec3{0, 0, -std::cos(tilt)};
+    const cv::Matx33d K = cam.camera_matrix();
+    fx = K(0, 0);
+    fy = K(1, 1);
+    cx = K(0, 2);
+    cy = K(1, 2);
+  }
+  Vec3 ray(double u, double v) const { return right * ((u - cx) / fx) + down * ((v - cy) / fy) + forward; }
+  cv::Point2d project(const Vec3& p) const {
+    const Vec3 d = p - centre;
+    const double z = d.dot(forward);
+    return {fx * d.dot(right) / z + cx, fy * d.dot(down) / z + cy};
+  }
+  // The true centre line (x = 0 on the floor): image points 1 m and 5 m ahead of the camera.
+  cv::Vec4d centre_line() const {
+    const Vec3 fwd_h{forward.x, forward.y, 0};
+    const double n = std::hypot(fwd_h.x, fwd_h.y);
+    // Floor points on x = 0 whose distance ahead of the camera (along its heading) is 1 m and 5 m.
+    auto at = [&](double ahead) {
+      // Solve for y: (p - c) . fwd_h/n = ahead with p = (0, y, 0).
+      const double y = (ahead * n + centre.x * fwd_h.x) / fwd_h.y + centre.y;
+      return project({0, y, 0});
+    };
+    const cv::Point2d a = at(1.0), b = at(5.0);
+    return {a.x, a.y, b.x, b.y};
+  }
+};
+
+struct Shade {
+  Rgb colour;          // 0..1 per channel before exposure
+  bool is_class = false;  // road or plant
+};
+
+// Renders width x height: supersample^2 rays per pixel; mask from the ray through the centre.
+template <typename ShadeFn>
+FarmImage render(const FarmCamera& cam, const FarmPose& pose, int supersample, double noise_sigma, uint64_t noise_seed,
+                 ShadeFn&& shade) {
+  const PosedCamera pc(cam, pose);
+  FarmImage out;
+  out.image_bgr.create(cam.height, cam.width, CV_8UC3);
+  out.mask.create(cam.height, cam.width, CV_8U);
+  const int ss = std::max(1, supersample);
+  const double half_diag2 = 0.25 * (cam.width * cam.width + cam.height * cam.height);
+  cv::parallel_for_(cv::Range(0, cam.height), [&](const cv::Range& rows) {
+    for (int v = rows.start; v < rows.end; ++v) {
+      uint8_t* px = out.image_bgr.ptr<uint8_t>(v);
+      uint8_t* mk = out.mask.ptr<uint8_t>(v);
+      for (int u = 0; u < cam.width; ++u) {
+        Rgb sum;
+        for (int j = 0; j < ss; ++j)
+          for (int i = 0; i < ss; ++i) {
+            const double du = (i + 0.5) / ss - 0.5, dv = (j + 0.5) / ss - 0.5;
+            sum += shade(pc.centre, pc.ray(u + du, v + dv)).colour;
+          }
+        sum = sum * (1.0 / (ss * ss));
+        mk[u] = shade(pc.centre, pc.ray(u, v)).is_class ? 255 : 0;
+        const double r2 = ((u - pc.cx) * (u - pc.cx) + (v - pc.cy) * (v - pc.cy)) / half_diag2;
+        const double vignette = 1.0 - 0.22 * r2;
+        const double c[3] = {sum.b, sum.g, sum.r};
+        for (int k = 0; k < 3; ++k) {
+          const double n = noise_sigma * gauss(noise_seed, u, v, k);
+          px[3 * u + k] = cv::saturate_cast<uint8_t>(255.0 * c[k] * vignette + n);
+        }
+      }
+    }
+  });
+  out.nav_line_px = pc.centre_line();
+  return out;
+}
+
+}  // namespace furrow::synth::farm

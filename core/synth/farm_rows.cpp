@@ -1,0 +1,120 @@
+// Maize rows: brown soil with clods, stones and straw; plants every 0.25 m in rows 0.65 m
+// apart, each a rosette of leaves with a midrib, casting a soft shadow. The camera stands
+// between two rows; the class is the plants.
+#include <cmath>
+
+#include "core/synth/farm_render.h"
+#include "core/synth/farm_scene.h"
+#include "core/util/error.h"
+
+namespace furrow::synth {
+
+using farm::fbm;
+using farm::hash01;
+using farm::mix;
+using farm::Rgb;
+using farm::Vec3;
+
+namespace {
+
+struct RowsShader {
+  const RowsOptions& o;
+  uint64_t seed;
+
+  // Leaf coverage at floor point (x, y): 0 none, 1 blade, 2 midrib; shadow tests a shifted point.
+  int leaf_at(double x, double y, double& shade) const {
+    const double sp = o.row_spacing_m, ps = o.plant_spacing_m;
+    const auto row = static_cast<int64_t>(std::floor(x / sp));  // rows at (row + 0.5) * sp
+    for (int64_t r = row - 1; r <= row + 1; ++r) {
+      const double rx = (r + 0.5) * sp;
+      if (std::abs(x - rx) > 0.3) continue;
+      const auto j0 = static_cast<int64_t>(std::floor(y / ps));
+      for (int64_t j = j0 - 1; j <= j0 + 2; ++j) {
+        if (hash01(seed + 50, r, j) < o.missing_plant_share) continue;
+        const double px = rx + 0.04 * (hash01(seed + 51, r, j) - 0.5);
+        const double py = j * ps + 0.06 * (hash01(seed + 52, r, j) - 0.5);
+        const double dx = x - px, dy = y - py;
+        if (dx * dx + dy * dy > 0.28 * 0.28) continue;
+        const int leaves = 5 + static_cast<int>(3 * hash01(seed + 53, r, j));
+        for (int l = 0; l < leaves; ++l) {
+          const double a = 6.2831853 * hash01(seed + 54, r * 16 + l, j);
+          const double len = 0.10 + 0.14 * hash01(seed + 55, r * 16 + l, j);
+          const double wid = 0.018 + 0.016 * hash01(seed + 56, r * 16 + l, j);
+          const double u = dx * std::cos(a) + dy * std::sin(a), v = -dx * std::sin(a) + dy * std::cos(a);
+          if (u < 0 || u > len) continue;
+          const double half = wid * std::sin(3.14159265 * std::pow(u / len, 0.7));
+          if (std::abs(v) < half) {
+            shade = 0.75 + 0.35 * hash01(seed + 57, r * 16 + l, j) + 0.15 * (u / len);
+            return std::abs(v) < 0.12 * half ? 2 : 1;
+          }
+        }
+      }
+    }
+    return 0;
+  }
+
+  Rgb soil_colour(double x, double y) const {
+    const Rgb soil{0.45, 0.34, 0.24};
+    Rgb c = soil * (0.80 + 0.30 * fbm(seed + 60, x * 3, y * 3, 3) + 0.12 * (fbm(seed + 61, x * 40, y * 40, 2) - 0.5));
+    if (fbm(seed + 62, x * 8, y * 8, 2) > 0.68) c = c * 0.72;  // clods and their shade
+    // Stones and straw in 10 cm cells.
+    const double cell = 0.10;
+    const auto ci = static_cast<int64_t>(std::floor(x / cell)), cj = static_cast<int64_t>(std::floor(y / cell));
+    for (int64_t j = cj - 1; j <= cj + 1; ++j)
+      for (int64_t i = ci - 1; i <= ci + 1; ++i) {
+        const double h = hash01(seed + 63, i, j);
+        const double sx = (i + hash01(seed + 64, i, j)) * cell, sy = (j + hash01(seed + 65, i, j)) * cell;
+        const double dx = x - sx, dy = y - sy;
+        if (h < 0.06 * o.stone_density) {
+          const double r = 0.01 + 0.03 * hash01(seed + 66, i, j);
+          const double e = (dx * dx) / (r * r) + (dy * dy) / (0.6 * r * r);
+          if (e < 1) return Rgb{0.55, 0.54, 0.51} * (0.75 + 0.35 * (1 - e));
+        } else if (h > 0.96) {
+          const double a = 6.2831853 * hash01(seed + 67, i, j);
+          const double u = dx * std::cos(a) + dy * std::sin(a), v = -dx * std::sin(a) + dy * std::cos(a);
+          if (std::abs(u) < 0.05 && std::abs(v) < 0.002) return Rgb{0.66, 0.58, 0.40};
+        }
+      }
+    return c;
+  }
+
+  farm::Shade operator()(const Vec3& c, const Vec3& d) const {
+    farm::Shade s;
+    if (d.z >= -1e-9) {  // sky
+      s.colour = Rgb{0.70, 0.78, 0.90};
+      return s;
+    }
+    const double t = -c.z / d.z;
+    const double x = c.x + t * d.x, y = c.y + t * d.y;
+    const double light = 0.85 + 0.25 * fbm(seed + 70, x * 0.3, y * 0.3, 2);  // passing clouds
+    double leaf_shade = 1;
+    const int leaf = leaf_at(x, y, leaf_shade);
+    if (leaf) {
+      const Rgb blade{0.24, 0.50, 0.11}, rib{0.45, 0.66, 0.28};
+      s.colour = (leaf == 2 ? rib : blade) * (leaf_shade * light);
+      s.is_class = true;
+      return s;
+    }
+    double ignored = 1;
+    const bool shadowed = leaf_at(x - 0.035, y + 0.025, ignored) != 0;
+    s.colour = soil_colour(x, y) * (light * (shadowed ? 0.6 : 1.0));
+    return s;
+  }
+};
+
+}  // namespace
+
+FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed) {
+  require(options.camera.width >= 16 && options.camera.height >= 16, "rows image must be at least 16x16 pixels");
+  require(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05, "row spacing must exceed 0.2 m, plant spacing 0.05 m");
+  require(std::abs(pose.lateral_offset_m) < 0.5 * options.row_spacing_m,
+          "lateral offset must keep the camera between the two rows (|offset| < half the row spacing)");
+  require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
+  RowsShader shader{options, seed};
+  return farm::render(options.camera, pose, options.supersample, options.noise_sigma,
+                      farm::hash3(seed, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
+                                  std::llround(pose.heading_deg * 1e6)),
+                      shader);
+}
+
+}  // namespace furrow::synth
