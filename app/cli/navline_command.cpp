@@ -31,7 +31,7 @@ struct NavArgs {
   std::vector<std::string> methods{"triangle"};
   double camera_height_m = 0.45;
   double tilt_deg = 8.0;
-  int work_width_px = 960;
+  int work_width_px = 640;
 };
 
 // Frames from a folder of images (sorted by name) or from a video file.

@@ -20,18 +20,72 @@ std::string lower(std::string s) {
   return s;
 }
 
-// Row midpoints of the region outlined by `contour` (all boundary pixels): per row the
-// leftmost and rightmost outline pixel bound the region, holes inside do not matter.
-std::vector<cv::Point2d> row_midpoints(const std::vector<cv::Point>& contour, int rows) {
-  std::vector<int> lo(rows, INT32_MAX), hi(rows, INT32_MIN);
-  for (const cv::Point& p : contour) {
-    lo[p.y] = std::min(lo[p.y], p.x);
-    hi[p.y] = std::max(hi[p.y], p.x);
+// Run-length labelling: runs of class pixels per row, united with the runs of the row above
+// that touch them (8-connectivity). Single-threaded and proportional to the number of runs, so
+// it stays fast on a loaded machine. Returns the largest region's area and, per row it covers,
+// its leftmost and rightmost pixel.
+struct Run {
+  int y, x0, x1;  // inclusive
+};
+
+int find_root(std::vector<int>& parent, int i) {
+  while (parent[i] != i) {
+    parent[i] = parent[parent[i]];
+    i = parent[i];
   }
-  std::vector<cv::Point2d> mids;
-  for (int y = 0; y < rows; ++y)
-    if (hi[y] >= lo[y]) mids.emplace_back(0.5 * (lo[y] + hi[y]), y);
-  return mids;
+  return i;
+}
+
+int largest_region_rows(const cv::Mat& mask, std::vector<cv::Point>& lefts, std::vector<cv::Point>& rights) {
+  std::vector<Run> runs;
+  std::vector<int> row_start(mask.rows + 1, 0);
+  for (int y = 0; y < mask.rows; ++y) {
+    row_start[y] = static_cast<int>(runs.size());
+    const uint8_t* p = mask.ptr<uint8_t>(y);
+    int x = 0;
+    while (x < mask.cols) {
+      while (x < mask.cols && !p[x]) ++x;
+      if (x >= mask.cols) break;
+      const int x0 = x;
+      while (x < mask.cols && p[x]) ++x;
+      runs.push_back({y, x0, x - 1});
+    }
+  }
+  row_start[mask.rows] = static_cast<int>(runs.size());
+  if (runs.empty()) return 0;
+  std::vector<int> parent(runs.size());
+  for (size_t i = 0; i < runs.size(); ++i) parent[i] = static_cast<int>(i);
+  for (int y = 1; y < mask.rows; ++y) {
+    int j = row_start[y - 1];
+    for (int i = row_start[y]; i < row_start[y + 1]; ++i) {
+      // Runs above that overlap [x0 - 1, x1 + 1]; both lists are sorted by x.
+      while (j < row_start[y] && runs[j].x1 < runs[i].x0 - 1) ++j;
+      for (int k = j; k < row_start[y] && runs[k].x0 <= runs[i].x1 + 1; ++k) {
+        const int a = find_root(parent, i), b = find_root(parent, k);
+        if (a != b) parent[std::max(a, b)] = std::min(a, b);
+      }
+    }
+  }
+  std::vector<int> area(runs.size(), 0);
+  int best = -1;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const int r = find_root(parent, static_cast<int>(i));
+    area[r] += runs[i].x1 - runs[i].x0 + 1;
+    if (best < 0 || area[r] > area[best]) best = r;
+  }
+  for (int y = 0; y < mask.rows; ++y) {
+    int lo = INT32_MAX, hi = INT32_MIN;
+    for (int i = row_start[y]; i < row_start[y + 1]; ++i)
+      if (find_root(parent, i) == best) {
+        lo = std::min(lo, runs[i].x0);
+        hi = std::max(hi, runs[i].x1);
+      }
+    if (hi >= lo) {
+      lefts.emplace_back(lo, y);
+      rights.emplace_back(hi, y);
+    }
+  }
+  return area[best];
 }
 
 }  // namespace
@@ -70,29 +124,25 @@ NavLineResult fit_navigation_line(const cv::Mat& mask, const NavOptions& options
   out.timings.push_back({"reduce", stage.elapsed_ms()});
   stage.restart();
 
-  std::vector<std::vector<cv::Point>> contours;
-  cv::findContours(work, contours, cv::RETR_EXTERNAL, cv::CHAIN_APPROX_NONE);
-  double best_area = -1;
-  int best = -1;
-  for (int i = 0; i < static_cast<int>(contours.size()); ++i) {
-    const double a = cv::contourArea(contours[i]);
-    if (a > best_area) {
-      best_area = a;
-      best = i;
-    }
-  }
+  // Largest 8-connected region; its outline is the leftmost and rightmost pixel of every row
+  // (holes inside do not matter to any of the three methods).
+  std::vector<cv::Point> lefts, rights;
+  const int best_area = largest_region_rows(work, lefts, rights);
   out.timings.push_back({"largest region", stage.elapsed_ms()});
   stage.restart();
-  if (best < 0) {
+  if (best_area <= 0) {
     out.reason = "the mask has no class pixels";
     out.total_ms = total.elapsed_ms();
     return out;
   }
   out.region_fraction = best_area / static_cast<double>(work.total());
-  const std::vector<cv::Point>& contour = contours[best];
+  std::vector<cv::Point> contour = lefts;
+  contour.insert(contour.end(), rights.rbegin(), rights.rend());
   out.region.reserve(contour.size());
   for (const cv::Point& p : contour)
     out.region.emplace_back(static_cast<int>(std::lround(to_full(p.x))), static_cast<int>(std::lround(to_full(p.y))));
+  out.timings.push_back({"outline", stage.elapsed_ms()});
+  stage.restart();
   if (out.region_fraction < options.min_region_fraction) {
     out.reason = cv::format("largest region covers %.2f %% of the image, below the %.2f %% minimum",
                             100 * out.region_fraction, 100 * options.min_region_fraction);
@@ -132,7 +182,8 @@ NavLineResult fit_navigation_line(const cv::Mat& mask, const NavOptions& options
     out.found = true;
     out.timings.push_back({"triangle", stage.elapsed_ms()});
   } else {
-    std::vector<cv::Point2d> mids = row_midpoints(contour, work.rows);
+    std::vector<cv::Point2d> mids;
+    for (size_t i = 0; i < lefts.size(); ++i) mids.emplace_back(0.5 * (lefts[i].x + rights[i].x), lefts[i].y);
     if (mids.size() < 2) {
       out.reason = "the region spans fewer than 2 rows";
       out.total_ms = total.elapsed_ms();

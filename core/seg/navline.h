@@ -21,8 +21,9 @@ NavMethod nav_method_from_string(const std::string& text);
 
 struct NavOptions {
   NavMethod method = NavMethod::Triangle;
-  int work_width_px = 960;            // masks wider than this are reduced (nearest) first: contours cost
-                                      // scale with the pixel count; results are in full-size pixels
+  int work_width_px = 640;            // masks wider than this are reduced (nearest, integer factor) first:
+                                      // region labelling costs scale with the pixel count; results are
+                                      // always in full-size pixels (0: never reduce)
   double min_region_fraction = 0.01;  // the largest region must cover this share of the image
   double hough_rho_px = 1.0;          // Hough resolution in work pixels
   double hough_theta_deg = 0.25;      // Hough angle resolution

@@ -160,8 +160,9 @@ inline void green_rule_row(const uint8_t* bgr, int n, uint8_t* mask) {
   for (; x < n; ++x) mask[x] = (bgr[3 * x + 1] > bgr[3 * x + 2] && bgr[3 * x + 1] > bgr[3 * x]) ? 255 : 0;
 }
 
-// Two row bands, one per core: enough to hide the scatter's latency, cheap to merge.
-constexpr int kStripes = 2;
+// Row bands for the two cores. More bands than cores, so that when another process holds a
+// core the thread that is running picks up the remaining bands instead of waiting.
+constexpr int kStripes = 8;
 
 }  // namespace
 
@@ -366,22 +367,58 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   // Pass 1: index per pixel into a row buffer, then one histogram over the raw index values.
   // The raw histogram gives min and max (first and last non-empty bins) for free.
   std::vector<std::vector<uint32_t>> partial(kStripes);
+  std::vector<int> stripe_min(kStripes, INT32_MAX), stripe_max(kStripes, INT32_MIN);
+  const int hist_step = std::max(1, options.histogram_row_step);
   cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s) {
-      std::vector<uint32_t> h0(bins, 0), h1(bins, 0);  // two copies break the store-to-load chain
+      // Four interleaved 16-bit tables: neighbouring pixels often share a value (a uniform road),
+      // and one table would serialise their increments; 16-bit counts keep all four in L1.
+      // They are flushed into 32-bit totals before they can overflow.
+      std::vector<uint16_t> h(4 * static_cast<size_t>(bins), 0);
+      std::vector<uint32_t> totals(bins, 0);
+      uint16_t* h0 = h.data() - w.lo;
+      uint16_t* h1 = h0 + bins;
+      uint16_t* h2 = h1 + bins;
+      uint16_t* h3 = h2 + bins;
+      const auto flush = [&] {
+        for (int i = 0; i < bins; ++i) {
+          totals[i] += static_cast<uint32_t>(h[i]) + h[i + bins] + h[i + 2 * bins] + h[i + 3 * bins];
+          h[i] = h[i + bins] = h[i + 2 * bins] = h[i + 3 * bins] = 0;
+        }
+      };
+      // Rows per flush so that no 16-bit counter (one of four columns) exceeds 65535.
+      const int rows_per_flush = std::max(1, 65535 / ((cols + 3) / 4 + 1));
       std::vector<int16_t> row(cols + 16);
       const int y0 = rows * s / kStripes, y1 = rows * (s + 1) / kStripes;
+      int pending = 0;
       for (int y = y0; y < y1; ++y) {
         index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
-        int x = 0;
-        for (; x + 2 <= cols; x += 2) {
-          ++h0[row[x] - w.lo];
-          ++h1[row[x + 1] - w.lo];
+        const int16_t* v = row.data();
+        if (y % hist_step != 0) {  // outside the histogram sample: only the exact range
+          int16_t lo = v[0], hi = v[0];
+          for (int x = 1; x < cols; ++x) {
+            lo = std::min(lo, v[x]);
+            hi = std::max(hi, v[x]);
+          }
+          stripe_min[s] = std::min<int>(stripe_min[s], lo);
+          stripe_max[s] = std::max<int>(stripe_max[s], hi);
+          continue;
         }
-        if (x < cols) ++h0[row[x] - w.lo];
+        int x = 0;
+        for (; x + 4 <= cols; x += 4) {
+          ++h0[v[x]];
+          ++h1[v[x + 1]];
+          ++h2[v[x + 2]];
+          ++h3[v[x + 3]];
+        }
+        for (; x < cols; ++x) ++h0[v[x]];
+        if (++pending == rows_per_flush) {
+          flush();
+          pending = 0;
+        }
       }
-      for (int i = 0; i < bins; ++i) h0[i] += h1[i];
-      partial[s] = std::move(h0);
+      flush();
+      partial[s] = std::move(totals);
     }
   }, kStripes);
   std::vector<uint32_t> raw(bins, 0);
@@ -390,6 +427,10 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   int first = 0, last = bins - 1;
   while (first < bins && raw[first] == 0) ++first;
   while (last > first && raw[last] == 0) --last;
+  for (int k = 0; k < kStripes; ++k) {
+    if (stripe_min[k] != INT32_MAX) first = std::min(first, stripe_min[k] - w.lo);
+    if (stripe_max[k] != INT32_MIN) last = std::max(last, stripe_max[k] - w.lo);
+  }
   const int vmin = first + w.lo, vmax = last + w.lo;
   result.index_min = vmin + (result.quantised_weights ? 0 : f.offset);
   result.index_max = vmax + (result.quantised_weights ? 0 : f.offset);
