@@ -88,7 +88,8 @@ bool diagnose_wrong_size(const cv::Mat& gray, const Chessboard& board, ImageDete
 
 void explain_not_found(const cv::Mat& gray, const cv::Mat& small, bool plausible, const Chessboard& board,
                        const DetectOptions& options, ImageDetection& d) {
-  if (options.diagnose_wrong_size && diagnose_wrong_size(gray, board, d)) return;
+  // Only worth the candidates when the pre-check saw a chessboard-like pattern: keeps clutter fast.
+  if (options.diagnose_wrong_size && plausible && diagnose_wrong_size(gray, board, d)) return;
   if (plausible) {
     d.status = DetectionStatus::PartlyOutside;
     d.reason = "a chessboard-like pattern is visible but not all " + board.size_text() +

@@ -55,13 +55,27 @@ camera::Intrinsics intrinsics_of(const State& s, camera::Model model, cv::Size s
   return in;
 }
 
-// OpenCV's own calibration as the starting point; fisheye falls back to a pinhole start.
+// Fast start (OpenCV's closed-form homography init + PnP, no distortion); the Ceres refinement
+// does the rest. `full_opencv` instead runs cv::calibrateCamera / cv::fisheye::calibrate, the
+// fallback when the fast start converges badly (strong distortion).
 void initialise(const board::Chessboard& board, cv::Size size, const std::vector<View>& views,
-                const std::vector<int>& used, const MonoOptions& options, State& s) {
+                const std::vector<int>& used, const MonoOptions& options, bool full_opencv, State& s) {
   std::vector<std::vector<cv::Point3f>> object(used.size(), board.object_points());
   std::vector<std::vector<cv::Point2f>> image;
   for (int i : used) image.push_back(views[static_cast<size_t>(i)].image_points);
   std::vector<cv::Mat> rvecs, tvecs;
+  for (double& d : s.dist) d = 0;
+  if (!full_opencv) {
+    const cv::Mat K = cv::initCameraMatrix2D(object, image, size, 0.0);
+    s.intr[0] = K.at<double>(0, 0), s.intr[1] = K.at<double>(1, 1), s.intr[2] = K.at<double>(0, 2),
+    s.intr[3] = K.at<double>(1, 2);
+    for (size_t k = 0; k < used.size(); ++k) {
+      cv::Mat rvec, tvec;
+      cv::solvePnP(object[k], image[k], K, cv::noArray(), rvec, tvec);
+      s.poses[static_cast<size_t>(used[k])] = pose_from_cv(rvec, tvec);
+    }
+    return;
+  }
   bool done = false;
   if (options.model == camera::Model::Fisheye) {
     try {
@@ -72,10 +86,9 @@ void initialise(const board::Chessboard& board, cv::Size size, const std::vector
                              cv::TermCriteria(cv::TermCriteria::COUNT + cv::TermCriteria::EPS, 100, 1e-10));
       s.intr[0] = K(0, 0), s.intr[1] = K(1, 1), s.intr[2] = K(0, 2), s.intr[3] = K(1, 2);
       for (int i = 0; i < 4; ++i) s.dist[i] = D[i];
-      s.dist[4] = 0;
       done = std::isfinite(s.intr[0]) && s.intr[0] > 0;
     } catch (const cv::Exception&) {
-      done = false;  // ill-conditioned for OpenCV's fisheye init: the Ceres refinement starts from pinhole
+      done = false;  // ill-conditioned for OpenCV's fisheye init: start from pinhole
     }
   }
   if (!done) {
@@ -124,20 +137,25 @@ SolveOutcome refine(const board::Chessboard& board, const std::vector<View>& vie
   const double dof = std::max(1, residual_count - free_params);
   const double variance = 2.0 * out.summary.final_cost / dof;  // final_cost = 0.5 * sum r^2
 
-  ceres::Covariance::Options copt;
-  copt.algorithm_type = ceres::DENSE_SVD;
-  copt.min_reciprocal_condition_number = 1e-15;
-  copt.null_space_rank = -1;  // drop directions the data do not constrain instead of failing
-  ceres::Covariance covariance(copt);
   std::vector<std::pair<const double*, const double*>> blocks = {{s.intr, s.intr}, {s.dist, s.dist}};
   out.sigma.fill(std::numeric_limits<double>::quiet_NaN());
-  if (covariance.Compute(blocks, &problem)) {
+  // Sparse QR is fast; dense SVD copes with rank deficiency (e.g. all boards fronto-parallel).
+  for (const ceres::CovarianceAlgorithmType algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
+    ceres::Covariance::Options copt;
+    copt.algorithm_type = algorithm;
+    if (algorithm == ceres::DENSE_SVD) {
+      copt.min_reciprocal_condition_number = 1e-15;
+      copt.null_space_rank = -1;  // drop directions the data do not constrain instead of failing
+    }
+    ceres::Covariance covariance(copt);
+    if (!covariance.Compute(blocks, &problem)) continue;
     double ci[16], cd[25];
     covariance.GetCovarianceBlock(s.intr, s.intr, ci);
     covariance.GetCovarianceBlock(s.dist, s.dist, cd);
     for (int i = 0; i < 4; ++i) out.sigma[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, ci[i * 5] * variance));
     for (int i = 0; i < 5; ++i) out.sigma[static_cast<size_t>(4 + i)] = std::sqrt(std::max(0.0, cd[i * 6] * variance));
     out.covariance_ok = true;
+    break;
   }
   return out;
 }
@@ -223,16 +241,25 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
   State s;
   s.poses.resize(views.size());
   Stopwatch watch;
-  initialise(board, image_size, views, used, options, s);
+  initialise(board, image_size, views, used, options, /*full_opencv=*/false, s);
   result.init_ms = watch.elapsed_ms();
   progress.check();
 
   watch.restart();
-  SolveOutcome outcome;
+  SolveOutcome outcome = refine(board, views, used, options, s);
+  if (!outcome.summary.IsSolutionUsable() ||
+      2.0 * outcome.summary.final_cost > 4.0 * 4.0 * outcome.summary.num_residuals) {  // RMS > ~4 px: bad start
+    progress.report(0.05, "initialising (full OpenCV calibration)");
+    State fallback;
+    fallback.poses.resize(views.size());
+    initialise(board, image_size, views, used, options, /*full_opencv=*/true, fallback);
+    s = fallback;
+    outcome = refine(board, views, used, options, s);
+  }
   const int rounds = options.reject_outlier_views ? std::max(0, options.max_rejection_rounds) : 0;
   for (int round = 0;; ++round) {
     progress.report(0.1 + 0.8 * round / (rounds + 1.0), "refining (Ceres)");
-    outcome = refine(board, views, used, options, s);
+    if (round > 0) outcome = refine(board, views, used, options, s);  // round 0 was solved above
     progress.check();
     const camera::Intrinsics in = intrinsics_of(s, options.model, image_size);
     std::vector<double> rms;
