@@ -1,0 +1,360 @@
+// Stereo calibration: mono per camera, consensus right_from_left, joint Ceres refinement,
+// covariance, E/F, rectification and the disparity-to-depth relation.
+#include "core/calib/stereo.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <opencv2/calib3d.hpp>
+
+#include "core/calib/reprojection.h"
+#include "core/calib/solver_detail.h"
+#include "core/util/error.h"
+#include "core/util/timing.h"
+
+namespace furrow::calib {
+namespace {
+
+using detail::Pose;
+
+std::string fmt(double v, int digits = 3) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << v;
+  return s.str();
+}
+
+cv::Matx33d rot(const cv::Vec3d& rvec) {
+  cv::Matx33d R;
+  cv::Rodrigues(rvec, R);
+  return R;
+}
+
+double angle_deg(const cv::Matx33d& a, const cv::Matx33d& b) {
+  cv::Vec3d r;
+  cv::Rodrigues(a * b.t(), r);
+  return cv::norm(r) * 180.0 / M_PI;
+}
+
+struct Relative {
+  cv::Matx33d R;
+  cv::Vec3d t;
+};
+
+Relative relative(const Pose& left, const Pose& right) {
+  const cv::Matx33d Rl = detail::rotation_of(left), Rr = detail::rotation_of(right);
+  const cv::Vec3d tl(left[3], left[4], left[5]), tr(right[3], right[4], right[5]);
+  Relative rel;
+  rel.R = Rr * Rl.t();
+  rel.t = tr - rel.R * tl;
+  return rel;
+}
+
+Pose pose_of(const ViewResult& v) {
+  return {v.rvec_camera_from_board[0], v.rvec_camera_from_board[1], v.rvec_camera_from_board[2],
+          v.t_camera_from_board_m[0],  v.t_camera_from_board_m[1],  v.t_camera_from_board_m[2]};
+}
+
+void to_arrays(const camera::Intrinsics& in, double* intr, double* dist) {
+  intr[0] = in.fx, intr[1] = in.fy, intr[2] = in.cx, intr[3] = in.cy;
+  for (size_t i = 0; i < 5; ++i) dist[i] = in.dist[i];
+}
+
+void from_arrays(const double* intr, const double* dist, camera::Intrinsics& in) {
+  in.fx = intr[0], in.fy = intr[1], in.cx = intr[2], in.cy = intr[3];
+  for (size_t i = 0; i < 5; ++i) in.dist[i] = dist[i];
+}
+
+double rms_of(const std::vector<cv::Point2f>& r) {
+  double s = 0;
+  for (const cv::Point2f& p : r) s += p.dot(p);
+  return r.empty() ? 0 : std::sqrt(s / static_cast<double>(r.size()));
+}
+
+}  // namespace
+
+double depth_from_disparity(double disparity_px, double focal_px, double baseline_m) {
+  if (!(disparity_px > 0)) return std::numeric_limits<double>::infinity();
+  return focal_px * baseline_m / disparity_px;
+}
+
+double depth_from_disparity(const Rectification& r, double disparity_px) {
+  const double f = r.P1(0, 0);
+  const double b = f != 0 ? -r.P2(0, 3) / r.P2(0, 0) : 0;
+  return depth_from_disparity(disparity_px, f, std::abs(b));
+}
+
+StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size, cv::Size right_size,
+                              const std::vector<StereoView>& pairs, const StereoOptions& options, const Progress& progress) {
+  const Stopwatch total;
+  require(pairs.size() >= 3, "only " + std::to_string(pairs.size()) + " stereo pairs with the board in both images: need at least 3");
+  StereoResult result;
+  std::vector<View> left_views, right_views;
+  for (const StereoView& p : pairs) {
+    left_views.push_back({p.left_name, p.left_points});
+    right_views.push_back({p.right_name, p.right_points});
+  }
+  progress.report(0.0, "left camera");
+  result.left = calibrate_mono(board, left_size, left_views, options.mono, progress.sub(0.0, 0.3));
+  progress.report(0.3, "right camera");
+  result.right = calibrate_mono(board, right_size, right_views, options.mono, progress.sub(0.3, 0.6));
+  progress.check();
+
+  const std::vector<cv::Point3f> object = board.object_points();
+  const size_t n = pairs.size();
+  result.pairs.resize(n);
+  std::vector<std::vector<cv::Point2f>> right_points(n);
+  std::vector<int> candidates;
+  std::vector<Relative> rel(n);
+  for (size_t i = 0; i < n; ++i) {
+    StereoPairResult& pr = result.pairs[i];
+    pr.left_name = pairs[i].left_name;
+    pr.right_name = pairs[i].right_name;
+    right_points[i] = pairs[i].right_points;
+    const ViewResult& l = result.left.views[i];
+    const ViewResult& r = result.right.views[i];
+    if (!l.used || !r.used) {
+      pr.exclusion = !l.used ? "left view: " + l.exclusion : "right view: " + r.exclusion;
+      continue;
+    }
+    rel[i] = relative(pose_of(l), pose_of(r));
+    candidates.push_back(static_cast<int>(i));
+  }
+  require(candidates.size() >= 3, "only " + std::to_string(candidates.size()) + " pairs usable in both cameras: need at least 3");
+
+  // Consensus: the pair whose right_from_left agrees with the most others.
+  int best = candidates.front(), best_votes = -1;
+  for (int i : candidates) {
+    int votes = 0;
+    for (int j : candidates)
+      if (angle_deg(rel[static_cast<size_t>(i)].R, rel[static_cast<size_t>(j)].R) < options.max_pair_disagreement_deg) ++votes;
+    if (votes > best_votes) best_votes = votes, best = i;
+  }
+  const cv::Matx33d R0 = rel[static_cast<size_t>(best)].R;
+  std::vector<int> used;
+  std::vector<Pose> left_poses(n);
+  for (int i : candidates) {
+    const size_t k = static_cast<size_t>(i);
+    left_poses[k] = pose_of(result.left.views[k]);
+    if (angle_deg(rel[k].R, R0) >= options.max_pair_disagreement_deg) {
+      std::vector<cv::Point2f> reversed(right_points[k].rbegin(), right_points[k].rend());
+      const Relative flipped = relative(left_poses[k], detail::fit_pose(result.right.intrinsics, object, reversed));
+      if (angle_deg(flipped.R, R0) < options.max_pair_disagreement_deg) {
+        right_points[k] = reversed;
+        rel[k] = flipped;
+      } else {
+        result.pairs[k].exclusion = "its right_from_left disagrees with the others by " + fmt(angle_deg(rel[k].R, R0), 1) +
+                                    " deg: board moved between the two exposures?";
+        continue;
+      }
+    }
+    used.push_back(i);
+  }
+  require(used.size() >= 3, "only " + std::to_string(used.size()) + " consistent stereo pairs: need at least 3");
+  std::vector<double> tx, ty, tz;
+  for (int i : used) {
+    tx.push_back(rel[static_cast<size_t>(i)].t[0]);
+    ty.push_back(rel[static_cast<size_t>(i)].t[1]);
+    tz.push_back(rel[static_cast<size_t>(i)].t[2]);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  cv::Vec3d r0;
+  cv::Rodrigues(R0, r0);
+  Pose right_from_left{r0[0], r0[1], r0[2], median(tx), median(ty), median(tz)};
+
+  // Joint refinement.
+  progress.report(0.6, "joint refinement (Ceres)");
+  camera::Intrinsics li = result.left.intrinsics, ri = result.right.intrinsics;
+  double lintr[4], ldist[5], rintr[4], rdist[5];
+  to_arrays(li, lintr, ldist);
+  to_arrays(ri, rintr, rdist);
+  ceres::Problem problem;
+  const camera::Model model = options.mono.model;
+  int residuals = 0;
+  for (int i : used) {
+    const size_t k = static_cast<size_t>(i);
+    for (size_t c = 0; c < object.size(); ++c) {
+      ceres::LossFunction* l1 = options.mono.robust_loss_px > 0 ? new ceres::HuberLoss(options.mono.robust_loss_px) : nullptr;
+      ceres::LossFunction* l2 = options.mono.robust_loss_px > 0 ? new ceres::HuberLoss(options.mono.robust_loss_px) : nullptr;
+      problem.AddResidualBlock(CornerResidual::create(model, pairs[k].left_points[c], object[c]), l1, lintr, ldist,
+                               left_poses[k].data());
+      problem.AddResidualBlock(StereoCornerResidual::create(model, right_points[k][c], object[c]), l2, rintr, rdist,
+                               left_poses[k].data(), right_from_left.data());
+      residuals += 4;
+    }
+  }
+  detail::set_distortion_manifold(problem, ldist, model, options.mono.estimate_k3);
+  detail::set_distortion_manifold(problem, rdist, model, options.mono.estimate_k3);
+  if (!options.refine_jointly)
+    for (double* b : {lintr, ldist, rintr, rdist}) problem.SetParameterBlockConstant(b);
+  ceres::Solver::Summary summary;
+  ceres::Solve(detail::solver_options(options.mono.max_iterations), &problem, &summary);
+  progress.check();
+  from_arrays(lintr, ldist, li);
+  from_arrays(rintr, rdist, ri);
+  result.left_intrinsics = li;
+  result.right_intrinsics = ri;
+
+  // Uncertainty, scaled by the residual variance.
+  const int free_dist = 5 - static_cast<int>(detail::fixed_distortion_indices(model, options.mono.estimate_k3).size());
+  const int free_params = 6 + 6 * static_cast<int>(used.size()) + (options.refine_jointly ? 2 * (4 + free_dist) : 0);
+  const double variance = 2.0 * summary.final_cost / std::max(1, residuals - free_params);
+  result.left_sigma = li;
+  result.right_sigma = ri;
+  for (camera::Intrinsics* s : {&result.left_sigma, &result.right_sigma}) {
+    s->fx = s->fy = s->cx = s->cy = std::numeric_limits<double>::quiet_NaN();
+    s->dist.fill(std::numeric_limits<double>::quiet_NaN());
+  }
+  result.rotation_sigma_rad = result.T_sigma_m = cv::Vec3d(NAN, NAN, NAN);
+  result.baseline_sigma_m = NAN;
+  {
+    ceres::Covariance::Options copt;
+    ceres::Covariance covariance(copt);
+    std::vector<std::pair<const double*, const double*>> blocks = {{right_from_left.data(), right_from_left.data()}};
+    if (options.refine_jointly)
+      for (const double* b : {static_cast<const double*>(lintr), static_cast<const double*>(ldist),
+                              static_cast<const double*>(rintr), static_cast<const double*>(rdist)})
+        blocks.push_back({b, b});
+    if (covariance.Compute(blocks, &problem)) {
+      double c[36];
+      covariance.GetCovarianceBlock(right_from_left.data(), right_from_left.data(), c);
+      for (int i = 0; i < 3; ++i) {
+        result.rotation_sigma_rad[i] = std::sqrt(std::max(0.0, c[i * 7] * variance));
+        result.T_sigma_m[i] = std::sqrt(std::max(0.0, c[(i + 3) * 7] * variance));
+      }
+      const cv::Vec3d t(right_from_left[3], right_from_left[4], right_from_left[5]);
+      double tct = 0;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) tct += t[a] * c[(a + 3) * 6 + (b + 3)] * t[b];
+      result.baseline_sigma_m = std::sqrt(std::max(0.0, tct * variance)) / std::max(1e-12, cv::norm(t));
+      if (options.refine_jointly) {
+        auto fill = [&](const double* intr, const double* dist, camera::Intrinsics& s) {
+          double ci[16], cd[25];
+          covariance.GetCovarianceBlock(intr, intr, ci);
+          covariance.GetCovarianceBlock(dist, dist, cd);
+          s.fx = std::sqrt(std::max(0.0, ci[0] * variance));
+          s.fy = std::sqrt(std::max(0.0, ci[5] * variance));
+          s.cx = std::sqrt(std::max(0.0, ci[10] * variance));
+          s.cy = std::sqrt(std::max(0.0, ci[15] * variance));
+          for (size_t i = 0; i < 5; ++i) s.dist[i] = std::sqrt(std::max(0.0, cd[i * 6] * variance));
+        };
+        fill(lintr, ldist, result.left_sigma);
+        fill(rintr, rdist, result.right_sigma);
+      } else {
+        result.left_sigma = result.left.intrinsics_sigma;
+        result.right_sigma = result.right.intrinsics_sigma;
+      }
+    } else {
+      result.warnings.push_back("stereo uncertainty could not be computed: the pairs do not constrain right_from_left");
+    }
+  }
+
+  result.R = detail::rotation_of(right_from_left);
+  result.T = cv::Vec3d(right_from_left[3], right_from_left[4], right_from_left[5]);
+  result.baseline_m = cv::norm(result.T);
+  cv::Vec3d rv(right_from_left[0], right_from_left[1], right_from_left[2]);
+  result.rotation_deg = cv::norm(rv) * 180.0 / M_PI;
+  const cv::Matx33d Tx(0, -result.T[2], result.T[1], result.T[2], 0, -result.T[0], -result.T[1], result.T[0], 0);
+  result.E = Tx * result.R;
+  const cv::Matx33d K1 = camera_matrix_of(li), K2 = camera_matrix_of(ri);
+  result.F = K2.inv().t() * result.E * K1.inv();
+  if (std::abs(result.F(2, 2)) > 1e-12) result.F *= 1.0 / result.F(2, 2);
+
+  // Per-pair residuals.
+  double sum2 = 0;
+  int count = 0;
+  for (int i : used) {
+    const size_t k = static_cast<size_t>(i);
+    StereoPairResult& pr = result.pairs[k];
+    pr.used = true;
+    const cv::Vec3d rl(left_poses[k][0], left_poses[k][1], left_poses[k][2]), tl(left_poses[k][3], left_poses[k][4], left_poses[k][5]);
+    const std::vector<cv::Point2f> pl = project_board(li, object, rl, tl);
+    const cv::Matx33d Rr = result.R * rot(rl);
+    cv::Vec3d rr;
+    cv::Rodrigues(Rr, rr);
+    const std::vector<cv::Point2f> prj = project_board(ri, object, rr, result.R * tl + result.T);
+    for (size_t c = 0; c < object.size(); ++c) {
+      pr.left_residuals.push_back(pairs[k].left_points[c] - pl[c]);
+      pr.right_residuals.push_back(right_points[k][c] - prj[c]);
+    }
+    pr.left_rms = rms_of(pr.left_residuals);
+    pr.right_rms = rms_of(pr.right_residuals);
+    pr.pixel_rms = std::sqrt(0.5 * (pr.left_rms * pr.left_rms + pr.right_rms * pr.right_rms));
+    sum2 += (pr.left_rms * pr.left_rms + pr.right_rms * pr.right_rms) * static_cast<double>(object.size());
+    count += 2 * static_cast<int>(object.size());
+  }
+  result.pairs_used = static_cast<int>(used.size());
+  result.pixel_rms = std::sqrt(sum2 / std::max(1, count));
+
+  // Rectification into the left camera's image size.
+  progress.report(0.9, "rectification");
+  Rectification& rect = result.rectification;
+  rect.size = left_size;
+  cv::Mat R1, R2, P1, P2, Q;
+  if (model == camera::Model::Fisheye) {
+    const cv::Mat D1 = distortion_of(li), D2 = distortion_of(ri);
+    cv::fisheye::stereoRectify(K1, D1, K2, D2, left_size, result.R, result.T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
+                               left_size, 0.0, 1.0);
+    rect.valid_left = rect.valid_right = cv::Rect(cv::Point(0, 0), left_size);
+  } else {
+    cv::stereoRectify(K1, distortion_of(li), K2, distortion_of(ri), left_size, result.R, result.T, R1, R2, P1, P2, Q,
+                      cv::CALIB_ZERO_DISPARITY, options.rectify_alpha, left_size, &rect.valid_left, &rect.valid_right);
+  }
+  rect.R1 = cv::Matx33d(R1);
+  rect.R2 = cv::Matx33d(R2);
+  rect.P1 = cv::Matx34d(P1);
+  rect.P2 = cv::Matx34d(P2);
+  rect.Q = cv::Matx44d(Q);
+  double dy2 = 0;
+  int dyn = 0;
+  for (int i : used) {
+    const size_t k = static_cast<size_t>(i);
+    std::vector<cv::Point2f> a, b;
+    if (model == camera::Model::Fisheye) {
+      cv::fisheye::undistortPoints(pairs[k].left_points, a, K1, distortion_of(li), R1, P1);
+      cv::fisheye::undistortPoints(right_points[k], b, K2, distortion_of(ri), R2, P2);
+    } else {
+      cv::undistortPoints(pairs[k].left_points, a, K1, distortion_of(li), R1, P1);
+      cv::undistortPoints(right_points[k], b, K2, distortion_of(ri), R2, P2);
+    }
+    for (size_t c = 0; c < a.size(); ++c, ++dyn) dy2 += (a[c].y - b[c].y) * (a[c].y - b[c].y);
+  }
+  rect.vertical_error_px = std::sqrt(dy2 / std::max(1, dyn));
+
+  for (const std::string& w : result.left.warnings) result.warnings.push_back("left: " + w);
+  for (const std::string& w : result.right.warnings) result.warnings.push_back("right: " + w);
+  for (const StereoPairResult& p : result.pairs)
+    if (!p.exclusion.empty()) result.warnings.push_back("pair '" + p.left_name + "' not used: " + p.exclusion);
+  if (std::isfinite(result.baseline_sigma_m) && result.baseline_sigma_m > 0.01 * result.baseline_m)
+    result.warnings.push_back("baseline poorly determined: " + fmt(result.baseline_m * 1000, 2) + " +- " +
+                              fmt(result.baseline_sigma_m * 1000, 2) + " mm; add pairs at several distances");
+  if (rect.vertical_error_px > 1.0)
+    result.warnings.push_back("rectified corners differ by " + fmt(rect.vertical_error_px, 2) +
+                              " px vertically: the pair is not well calibrated");
+  result.success = summary.IsSolutionUsable() && std::isfinite(result.pixel_rms);
+  result.total_ms = total.elapsed_ms();
+  progress.report(1.0, "done");
+  return result;
+}
+
+RectificationMaps rectification_maps(const StereoResult& s) {
+  RectificationMaps m;
+  const Rectification& r = s.rectification;
+  const cv::Matx33d K1 = camera_matrix_of(s.left_intrinsics), K2 = camera_matrix_of(s.right_intrinsics);
+  if (s.left_intrinsics.model == camera::Model::Fisheye) {
+    cv::fisheye::initUndistortRectifyMap(K1, distortion_of(s.left_intrinsics), r.R1, r.P1, r.size, CV_32FC1, m.left_x, m.left_y);
+    cv::fisheye::initUndistortRectifyMap(K2, distortion_of(s.right_intrinsics), r.R2, r.P2, r.size, CV_32FC1, m.right_x, m.right_y);
+  } else {
+    cv::initUndistortRectifyMap(K1, distortion_of(s.left_intrinsics), r.R1, r.P1, r.size, CV_32FC1, m.left_x, m.left_y);
+    cv::initUndistortRectifyMap(K2, distortion_of(s.right_intrinsics), r.R2, r.P2, r.size, CV_32FC1, m.right_x, m.right_y);
+  }
+  return m;
+}
+
+}  // namespace furrow::calib
