@@ -4,6 +4,7 @@
 
 #include "core/io/workspace.h"
 #include "core/synth/capture_set.h"
+#include "core/synth/farm_dataset.h"
 
 namespace furrow::app {
 
@@ -52,7 +53,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   mono.plan.no_board_views = 1;
   mono.seed = 7;
   const fs::path mono_dir = dir / "sim-mono";
-  synth::write_mono_set(mono, mono_dir, progress.sub(0.0, 0.5));
+  synth::write_mono_set(mono, mono_dir, progress.sub(0.0, 0.4));
   io::Dataset m;
   m.name = "simulated 720p camera";
   m.kind = io::DatasetKind::ImageSet;
@@ -68,7 +69,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   stereo.plan.views = 10;
   stereo.seed = 8;
   const fs::path stereo_dir = dir / "sim-stereo";
-  synth::write_stereo_set(stereo, stereo_dir, progress.sub(0.5, 1.0));
+  synth::write_stereo_set(stereo, stereo_dir, progress.sub(0.4, 0.8));
   io::Dataset s;
   s.name = "simulated stereo rig";
   s.kind = io::DatasetKind::StereoPairs;
@@ -80,6 +81,25 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
             {kSimulatedTag, true},
             {"demo_version", kDemoVersion}};
   out.push_back(s);
+
+  // A poultry-house aisle walked with known offsets and headings, with ground-truth masks.
+  synth::FarmDatasetOptions aisle;
+  aisle.kind = synth::FarmSceneKind::Aisle;
+  aisle.seed = 9;
+  aisle.poses = synth::pair_poses({0.0, 0.05, 0.10, 0.15, -0.10, -0.05, 0.0, 0.08},
+                                  {0.0, 2.0, 0.0, 5.0, -5.0, 10.0, -8.0, 3.0}, 0, aisle.seed, 2.5);
+  const fs::path aisle_dir = dir / "sim-aisle";
+  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 1.0));
+  io::Dataset a;
+  a.name = "simulated poultry aisle";
+  a.kind = io::DatasetKind::ImageSet;
+  a.files = listed(aisle_dir / "images", "");
+  a.meta = {{"masks", fs::relative(aisle_dir / "masks", dir).string()},
+            {"truth", fs::relative(aisle_dir / "truth.yaml", dir).string()},
+            {"factor", "4B-3R-2G"},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(a);
   progress.report(1.0, "done");
   return out;
 }
