@@ -8,7 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 #include "widgets/image_view.h"
 #include "widgets/plots.h"
 

@@ -7,7 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/util/error.h"
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 
 namespace furrow::widgets {
 namespace {

@@ -6,7 +6,7 @@
 
 #include <numeric>
 
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 
 namespace furrow::widgets {
 namespace {

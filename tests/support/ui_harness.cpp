@@ -1,5 +1,5 @@
-// Headless ImGui harness implementation: see imgui_harness.h.
-#include "tests/support/imgui_harness.h"
+// Headless ImGui harness implementation: see ui_harness.h.
+#include "tests/support/ui_harness.h"
 
 #include <GL/gl.h>
 #include <backends/imgui_impl_opengl3.h>
