@@ -5,6 +5,7 @@
 #include <backends/imgui_impl_glfw.h>
 #include <backends/imgui_impl_opengl3.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -54,7 +55,17 @@ int run_workbench(const std::string& workspace_dir) {
   Window window;
   const auto settings_path = Settings::default_path();
   std::string settings_problem;
+  const bool first_start = !std::filesystem::exists(settings_path);
   Settings settings = Settings::load(settings_path, &settings_problem);
+  if (first_start) {
+    // First start: most of the screen, so the image gets room; later starts restore the user's size.
+    int x = 0, y = 0, w = 0, h = 0;
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+    if (w > 0 && h > 0) {
+      settings.window_width = std::max(960, w * 9 / 10);
+      settings.window_height = std::max(640, h * 9 / 10);
+    }
+  }
   glfwWindowHint(GLFW_CONTEXT_VERSION_MAJOR, 3);
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
