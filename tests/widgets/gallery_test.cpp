@@ -11,6 +11,7 @@
 #include "tests/support/imgui_harness.h"
 #include "widgets/image_view.h"
 #include "widgets/plots.h"
+#include "widgets/viewport3d.h"
 
 namespace furrow::widgets {
 namespace {
@@ -138,6 +139,55 @@ TEST(Gallery, Plots) {
   h.mouse_move(ImVec2(300, 400));
   h.frames(2, body);
   h.save_png("gallery_plots");
+  expect_not_blank(h.read_bgr());
+}
+
+cv::Matx44d pose(double yaw_deg, cv::Vec3d t) {
+  // Camera looking along world +x with image y pointing to world -z, then yawed about world z.
+  const double a = yaw_deg * CV_PI / 180, c = std::cos(a), s = std::sin(a);
+  const cv::Matx33d yaw(c, -s, 0, s, c, 0, 0, 0, 1);
+  const cv::Matx33d look(0, 0, 1, -1, 0, 0, 0, -1, 0);  // columns: camera x, y, z in world
+  const cv::Matx33d R = yaw * look;
+  return cv::Matx44d(R(0, 0), R(0, 1), R(0, 2), t[0], R(1, 0), R(1, 1), R(1, 2), t[1], R(2, 0), R(2, 1), R(2, 2), t[2],
+                     0, 0, 0, 1);
+}
+
+TEST(Gallery, Viewport3D) {
+  test::ImGuiHarness h(gallery_options(900, 600));
+  Viewport3D view;
+  view.add_ground_grid(10, 1);
+  cv::RNG rng(5);
+  std::vector<cv::Point3f> pts;
+  std::vector<cv::Vec3b> cols;
+  for (int i = 0; i < 6000; ++i) {  // a crop row: a ridge of points along x with plants on top
+    const float x = float(rng.uniform(0.0, 8.0)), y = float(rng.gaussian(0.15) + (i % 3 - 1) * 0.75);
+    const float z = float(std::max(0.0, 0.25 - std::abs(rng.gaussian(0.1))));
+    pts.push_back({x, y, z});
+    cols.push_back(z > 0.12f ? cv::Vec3b(60, uchar(160 + rng.uniform(0, 80)), 60) : cv::Vec3b(70, 90, 120));
+  }
+  view.add_points(pts, cols, 2.0f);
+  view.add_axes(cv::Matx44d::eye(), 0.5);
+  for (int k = 0; k < 3; ++k) {
+    const cv::Matx44d T = pose(8.0 * (k - 1), {-0.5, 0.25 * (k - 1), 1.2});
+    view.add_frustum(T, 70, 4.0 / 3.0, 0.45);
+    view.add_axes(T, 0.2);
+  }
+  view.add_board(pose(0, {2.0, -0.4, 0.3}) * cv::Matx44d(0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1), 0.8, 0.55);
+  ViewportCamera cam;
+  cam.position = {-4, -5, 4};
+  cam.focal_point = {2, 0, 0};
+  cam.view_up = {0, 0, 1};
+  cam.vertical_fov_deg = 35;
+  view.set_camera(cam);
+  const auto body = [&] {
+    ImGui::SetNextWindowPos(ImVec2(10, 10));
+    ImGui::SetNextWindowSize(ImVec2(880, 580));
+    ImGui::Begin("Rig and point cloud", nullptr, ImGuiWindowFlags_NoSavedSettings);
+    view.draw("3d", ImVec2(0, 0));
+    ImGui::End();
+  };
+  h.frames(3, body);
+  h.save_png("gallery_viewport3d");
   expect_not_blank(h.read_bgr());
 }
 
