@@ -192,11 +192,13 @@ bool path_input(const char* label, std::string& path, FileBrowser& browser, cons
   ImGui::PushID(label);
   const float avail = ImGui::GetContentRegionAvail().x;
   const float label_w = std::clamp(avail * 0.42f, 90.0f, 260.0f);
-  const float x0 = ImGui::GetCursorPosX();
+  const float x0 = ImGui::GetCursorScreenPos().x;
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted(label, ImGui::FindRenderedTextEnd(label));
   item_tooltip(tooltip);
-  ImGui::SameLine(x0 + label_w);
+  ImGui::SameLine();
+  // Screen coordinates: SameLine(x) would be relative to an enclosing group and misalign rows.
+  ImGui::SetCursorScreenPos(ImVec2(x0 + label_w, ImGui::GetCursorScreenPos().y));
   const float button_w = ImGui::GetFrameHeight() * 1.6f;
   ImGui::SetNextItemWidth(std::max(40.0f, ImGui::GetContentRegionAvail().x - button_w - ImGui::GetStyle().ItemSpacing.x));
   bool changed = ImGui::InputText("##path", &path);

@@ -15,12 +15,14 @@ void begin_row(const char* label, const char* tooltip) {
   ImGui::PushID(label);
   const float avail = ImGui::GetContentRegionAvail().x;
   const float label_w = std::clamp(avail * 0.42f, 90.0f, 260.0f);
-  const float x0 = ImGui::GetCursorPosX();
+  const float x0 = ImGui::GetCursorScreenPos().x;
   ImGui::AlignTextToFramePadding();
   const char* end = ImGui::FindRenderedTextEnd(label);
   ImGui::TextUnformatted(label, end);
   item_tooltip(tooltip);
-  ImGui::SameLine(x0 + label_w);
+  ImGui::SameLine();
+  // Screen coordinates: SameLine(x) would be relative to an enclosing group and misalign rows.
+  ImGui::SetCursorScreenPos(ImVec2(x0 + label_w, ImGui::GetCursorScreenPos().y));
   ImGui::SetNextItemWidth(-1.0f);
 }
 

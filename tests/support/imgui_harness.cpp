@@ -94,6 +94,14 @@ void ImGuiHarness::mouse_wheel(float notches) { io().MouseWheel += notches; }
 void ImGuiHarness::type_char(unsigned int c) { io().AddInputCharacter(c); }
 void ImGuiHarness::key(ImGuiKey k, bool down) { io().KeysDown[io().KeyMap[k]] = down; }
 
+void ImGuiHarness::wait(double seconds, const std::function<void()>& body) {
+  ImGuiIO& io = this->io();
+  const float dt = io.DeltaTime;
+  io.DeltaTime = float(seconds);
+  frame(body);
+  this->io().DeltaTime = dt;
+}
+
 void ImGuiHarness::drag(ImVec2 from, ImVec2 to, const std::function<void()>& body, int steps, int button) {
   mouse_move(from);
   frame(body);

@@ -56,6 +56,8 @@ class ImGuiHarness {
   void type_char(unsigned int c);
   void key(ImGuiKey key, bool down);  // one of ImGuiKey_* (mapped through io.KeyMap)
 
+  // Lets `seconds` of simulated time pass in one frame (double-click windows, animations).
+  void wait(double seconds, const std::function<void()>& body);
   // Convenience: press at from, move in `steps` frames to to, release, running `body` each frame.
   void drag(ImVec2 from, ImVec2 to, const std::function<void()>& body, int steps = 4, int button = 0);
   // Convenience: move to p, press, release (three frames).

@@ -55,7 +55,7 @@ TEST(FileBrowser, DoubleClickNavigatesAndChooses) {
   double_click_row(0);
   EXPECT_EQ(b.directory(), fs::weakly_canonical(root / "captures"));
   ASSERT_EQ(b.entries().size(), 1u);
-  h.frames(30, body);  // half a second: ImGui 1.86 ignores a double-click right after the previous one
+  h.wait(0.5, body);  // ImGui 1.86 ignores a double-click right after the previous one
   double_click_row(0);
   EXPECT_TRUE(chosen);
   EXPECT_EQ(b.chosen(), fs::weakly_canonical(root / "captures") / "left01.png");

@@ -2,6 +2,7 @@
 // for looking at and for docs/widgets.md. Checks only that each picture is not blank.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
@@ -9,7 +10,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tests/support/imgui_harness.h"
+#include "widgets/file_browser.h"
 #include "widgets/image_view.h"
+#include "widgets/job_progress.h"
+#include "widgets/param_edit.h"
 #include "widgets/plots.h"
 #include "widgets/viewport3d.h"
 
@@ -188,6 +192,64 @@ TEST(Gallery, Viewport3D) {
   };
   h.frames(3, body);
   h.save_png("gallery_viewport3d");
+  expect_not_blank(h.read_bgr());
+}
+
+TEST(Gallery, ControlsProgressAndBrowser) {
+  test::ImGuiHarness h(gallery_options(1000, 460));
+  struct {
+    double threshold = 0.42;
+    int kernel_px = 5;
+    float min_area_px = 120.0f;
+    bool invert = false;
+    int method = 1;
+    std::string name = "row-detector";
+    double square_size_m = 0.025;
+  } o;
+  const std::array<const char*, 3> methods = {"Otsu", "Fixed", "Adaptive"};
+  FileBrowser browser("/usr/share/doc/opencv-doc/examples/data", {{".jpg", ".png"}});
+  std::string path = "/usr/share/doc/opencv-doc/examples/data/left01.jpg";
+  const auto body = [&] {
+    ImGui::SetNextWindowPos(ImVec2(10, 10));
+    ImGui::SetNextWindowSize(ImVec2(420, 440));
+    ImGui::Begin("Segmentation", nullptr, ImGuiWindowFlags_NoSavedSettings);
+    param_section("Colour index");
+    combo("Threshold method", o.method, methods, "How the cut on the index is chosen");
+    slider("Threshold", o.threshold, 0.0, 1.0, "Cut on the normalised index: pixels above are vegetation");
+    checkbox("Invert", o.invert, "Swap vegetation and soil");
+    param_section("Clean-up");
+    slider("Kernel [px]", o.kernel_px, 1, 15, "Morphological opening kernel size in pixels");
+    slider("Min. area [px]", o.min_area_px, 1.0f, 10000.0f, "Blobs smaller than this are dropped", "%.0f", true);
+    param_section("Board");
+    input("Square size [m]", o.square_size_m, "Edge length of one chessboard square in metres", 0.001, "%.4f", 0.001, 1.0);
+    text_input("Preset name", o.name, "Name under which the preset is saved");
+    path_input("Images", path, browser, "Folder or first image of the capture set");
+    ImGui::Spacing();
+    ImGui::Separator();
+    ImGui::Spacing();
+    JobProgressView job;
+    job.title = "Mono calibration (13 views)";
+    job.fraction = 0.62;
+    job.stage = "refining corners 8/13";
+    job.elapsed_s = 3.4;
+    job_progress("job1", job);
+    ImGui::Spacing();
+    JobProgressView job2;
+    job2.title = "Loading point clouds";
+    job2.fraction = -1;
+    job2.stage = "reading frame_0042.pcd";
+    job_progress("job2", job2);
+    ImGui::End();
+    ImGui::SetNextWindowPos(ImVec2(440, 10));
+    ImGui::SetNextWindowSize(ImVec2(550, 440));
+    ImGui::Begin("Open images", nullptr, ImGuiWindowFlags_NoSavedSettings);
+    browser.draw("browser", ImVec2(0, 0));
+    ImGui::End();
+  };
+  h.frames(3, body);
+  h.mouse_move(ImVec2(150, 92));
+  h.frames(3, body);
+  h.save_png("gallery_controls");
   expect_not_blank(h.read_bgr());
 }
 

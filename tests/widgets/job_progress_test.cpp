@@ -29,7 +29,7 @@ TEST(JobProgress, BarFillsToFractionAndCancelClickReturnsTrue) {
   const float line = ImGui::GetTextLineHeightWithSpacing();
   const float bar_y = group_min.y + line + ImGui::GetFrameHeight() * 0.5f;
   const cv::Mat img = h.read_bgr();
-  const cv::Vec3b fill = test::to_bgr(ImGui::GetColorU32(ImGuiCol_PlotHistogram));
+  const cv::Vec3b fill = test::to_bgr(ImGui::GetColorU32(ImGuiCol_CheckMark));
   // The bar starts at the group's left edge; 25% filled means x = 10% of the group is filled, 60% is not.
   EXPECT_TRUE(test::colour_near(test::pixel_at(img, ImVec2(group_min.x + 0.10f * 384, bar_y)), fill, 8));
   EXPECT_FALSE(test::colour_near(test::pixel_at(img, ImVec2(group_min.x + 0.60f * 384, bar_y)), fill, 8));
