@@ -1,0 +1,129 @@
+#include "app/shell/demo_workspace.h"
+
+#include <algorithm>
+
+#include "core/io/workspace.h"
+#include "core/synth/capture_set.h"
+
+namespace furrow::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Bump when the demo's contents change so old copies are regenerated.
+constexpr int kDemoVersion = 1;
+constexpr const char* kOpencvData = "/usr/share/doc/opencv-doc/examples/data";
+
+bool demo_is_current(const fs::path& dir) {
+  try {
+    const io::Workspace w = io::Workspace::load(dir);
+    return !w.datasets.empty() && w.datasets.front().meta.value("demo_version", 0) == kDemoVersion;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+constexpr const char* kSimulatedTag = "simulated";
+
+}  // namespace
+
+bool demo_needs_simulated_data(const io::Workspace& w) {
+  return std::none_of(w.datasets.begin(), w.datasets.end(),
+                      [](const io::Dataset& d) { return d.meta.value(kSimulatedTag, false); });
+}
+
+std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Progress& progress) {
+  std::vector<io::Dataset> out;
+  auto listed = [&](const fs::path& folder, const std::string& prefix) {
+    std::vector<std::string> files;
+    for (const auto& e : fs::directory_iterator(folder))
+      if (e.path().extension() == ".png" && e.path().filename().string().rfind(prefix, 0) == 0)
+        files.push_back(fs::relative(e.path(), dir).string());
+    std::sort(files.begin(), files.end());
+    return files;
+  };
+
+  // A mono set with the captures a technician gets wrong: blur, board cut off, board missed.
+  synth::MonoSetOptions mono;
+  mono.plan.views = 14;
+  mono.plan.motion_blur_views = 1;
+  mono.plan.partly_outside_views = 1;
+  mono.plan.no_board_views = 1;
+  mono.seed = 7;
+  const fs::path mono_dir = dir / "sim-mono";
+  synth::write_mono_set(mono, mono_dir, progress.sub(0.0, 0.5));
+  io::Dataset m;
+  m.name = "simulated 720p camera";
+  m.kind = io::DatasetKind::ImageSet;
+  m.files = listed(mono_dir, "view_");
+  m.meta = {{"board", std::to_string(mono.board.cols) + "x" + std::to_string(mono.board.rows)},
+            {"square_size_m", mono.board.square_size_m},
+            {"truth", fs::relative(mono_dir / "truth.yaml", dir).string()},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(m);
+
+  synth::StereoSetOptions stereo;
+  stereo.plan.views = 10;
+  stereo.seed = 8;
+  const fs::path stereo_dir = dir / "sim-stereo";
+  synth::write_stereo_set(stereo, stereo_dir, progress.sub(0.5, 1.0));
+  io::Dataset s;
+  s.name = "simulated stereo rig";
+  s.kind = io::DatasetKind::StereoPairs;
+  s.files = listed(stereo_dir, "left_");
+  s.right_files = listed(stereo_dir, "right_");
+  s.meta = {{"board", std::to_string(stereo.board.cols) + "x" + std::to_string(stereo.board.rows)},
+            {"square_size_m", stereo.board.square_size_m},
+            {"truth", fs::relative(stereo_dir / "truth.yaml", dir).string()},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(s);
+  progress.report(1.0, "done");
+  return out;
+}
+
+void ensure_demo_workspace(const fs::path& dir, Log& log) {
+  if (demo_is_current(dir)) return;
+  fs::create_directories(dir);
+  io::Workspace w = io::Workspace::create(dir);
+  w.title = "Furrow demo";
+  // The real chessboard pairs of Debian's opencv-doc: 9x6 inner corners, 25 mm squares.
+  std::vector<fs::path> lefts, rights;
+  for (int i = 1; i <= 14; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "left%02d.jpg", i);
+    const fs::path l = fs::path(kOpencvData) / name;
+    std::snprintf(name, sizeof name, "right%02d.jpg", i);
+    const fs::path r = fs::path(kOpencvData) / name;
+    if (fs::exists(l) && fs::exists(r)) lefts.push_back(l), rights.push_back(r);
+  }
+  if (!lefts.empty()) {
+    io::Dataset mono;
+    mono.name = "opencv left camera";
+    mono.kind = io::DatasetKind::ImageSet;
+    for (const fs::path& p : lefts) mono.files.push_back(w.relative(p));
+    mono.meta = {{"board", "9x6"}, {"square_size_m", 0.025}, {"demo_version", kDemoVersion}};
+    w.add_dataset(mono);
+    io::Dataset stereo;
+    stereo.name = "opencv stereo pairs";
+    stereo.kind = io::DatasetKind::StereoPairs;
+    for (size_t i = 0; i < lefts.size(); ++i) {
+      stereo.files.push_back(w.relative(lefts[i]));
+      stereo.right_files.push_back(w.relative(rights[i]));
+    }
+    stereo.meta = {{"board", "9x6"}, {"square_size_m", 0.025}, {"demo_version", kDemoVersion}};
+    w.add_dataset(stereo);
+  } else {
+    log.warn("opencv-doc is not installed: the demo has no real chessboard images (apt-get install opencv-doc)");
+    io::Dataset empty;
+    empty.name = "no demo images";
+    empty.meta = {{"demo_version", kDemoVersion}};
+    w.add_dataset(empty);
+  }
+  w.save();
+  log.info("wrote the demo workspace to " + dir.string());
+}
+
+}  // namespace furrow::app
