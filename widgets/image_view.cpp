@@ -36,6 +36,18 @@ cv::Mat to_display(const cv::Mat& image, double lo, double hi) {
   return out;
 }
 
+const char* type_name(int type) {
+  switch (type) {
+    case CV_8UC1: return "8-bit gray";
+    case CV_8UC3: return "8-bit BGR";
+    case CV_8UC4: return "8-bit BGRA";
+    case CV_16UC1: return "16-bit gray";
+    case CV_32FC1: return "float";
+    case CV_64FC1: return "double";
+    default: return "";
+  }
+}
+
 std::string format_value(const cv::Mat& m, int row, int col) {
   char buf[96];
   switch (m.type()) {
@@ -142,6 +154,7 @@ struct ImageView::Impl {
   ImVec2 canvas_min{0, 0}, canvas_size{0, 0};
   bool has_canvas = false;
   bool fit_pending = true;
+  bool auto_fit = true;  // still showing a fit (no zoom/pan since): refit when the canvas resizes
   bool pressed_in_canvas = false;
   bool dragged = false;
   ImVec2 press_pos{0, 0};
@@ -158,6 +171,7 @@ struct ImageView::Impl {
     scale = std::clamp(scale, options.min_scale, options.max_scale);
     origin = ImVec2(float((canvas_size.x - image.cols * scale) * 0.5), float((canvas_size.y - image.rows * scale) * 0.5));
     fit_pending = false;
+    auto_fit = true;
   }
   void zoom_at(ImVec2 anchor, double factor) {
     const double new_scale = std::clamp(scale * factor, options.min_scale, options.max_scale);
@@ -166,6 +180,7 @@ struct ImageView::Impl {
     origin = ImVec2(float(rel.x - (rel.x - origin.x) * f), float(rel.y - (rel.y - origin.y) * f));
     scale = new_scale;
     fit_pending = false;
+    auto_fit = false;
   }
 };
 
@@ -257,6 +272,7 @@ void ImageView::set_scale(double scale) {
   if (!impl_->has_canvas) {
     impl_->scale = std::clamp(scale, impl_->options.min_scale, impl_->options.max_scale);
     impl_->fit_pending = false;
+    impl_->auto_fit = false;
     return;
   }
   const ImVec2 centre(impl_->canvas_min.x + impl_->canvas_size.x * 0.5f,
@@ -269,6 +285,7 @@ void ImageView::zoom_at(ImVec2 screen_anchor, double factor) { impl_->zoom_at(sc
 void ImageView::pan(ImVec2 d) {
   impl_->origin = add(impl_->origin, d);
   impl_->fit_pending = false;
+  impl_->auto_fit = false;
 }
 
 double ImageView::scale() const { return impl_->scale; }
@@ -350,7 +367,7 @@ ImageViewEvents ImageView::draw(const char* id, ImVec2 size) {
   s.canvas_min = canvas_min;
   s.canvas_size = canvas_size;
   s.has_canvas = true;
-  if (s.fit_pending || (canvas_resized && s.fit_pending)) s.apply_fit();
+  if (s.fit_pending || (canvas_resized && s.auto_fit)) s.apply_fit();
 
   ImGui::InvisibleButton("canvas", canvas_size,
                          ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonMiddle);
@@ -371,6 +388,7 @@ ImageViewEvents ImageView::draw(const char* id, ImVec2 size) {
     if (s.dragged && (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)) {
       s.origin = add(s.origin, io.MouseDelta);
       s.fit_pending = false;
+      s.auto_fit = false;
       ev.view_changed = true;
     }
   }
@@ -479,8 +497,7 @@ ImageViewEvents ImageView::draw(const char* id, ImVec2 size) {
     if (!inspector.empty())
       ImGui::TextUnformatted(inspector.c_str());
     else if (!s.image.empty())
-      ImGui::TextDisabled("%d x %d  %s", s.image.cols, s.image.rows,
-                          s.image.channels() == 1 ? (s.image.depth() == CV_8U ? "gray" : "float") : "colour");
+      ImGui::TextDisabled("%d x %d  %s", s.image.cols, s.image.rows, type_name(s.image.type()));
     else
       ImGui::TextDisabled("no image");
   }

@@ -84,7 +84,7 @@ cv::Mat ImGuiHarness::read_bgr() const { return gl_->read_pixels_bgr(); }
 
 std::string ImGuiHarness::save_png(const std::string& name) const {
   const std::string path = output_dir() + "/" + name + ".png";
-  cv::imwrite(path, read_bgr());
+  cv::imwrite(path, read_bgr(), {cv::IMWRITE_PNG_COMPRESSION, 9});
   return path;
 }
 

@@ -164,6 +164,27 @@ TEST(ImageView, FitShowsWholeImageCentred) {
   EXPECT_DOUBLE_EQ(s.view.scale(), 5.0);
 }
 
+TEST(ImageView, RefitsOnResizeUntilUserZooms) {
+  ImGuiHarness h({300, 200});
+  ImageView view(bare_options());
+  view.set_image(random_pattern(60, 20, CV_8UC1, 3));
+  ImVec2 size(300, 200);
+  const auto body = [&] {
+    test::begin_fullscreen_window("w");
+    view.draw("view", size);
+    ImGui::End();
+  };
+  h.frames(2, body);
+  EXPECT_DOUBLE_EQ(view.scale(), 5.0);  // min(300/60, 200/20)
+  size = ImVec2(120, 200);
+  h.frame(body);
+  EXPECT_DOUBLE_EQ(view.scale(), 2.0);  // min(120/60, 200/20)
+  view.zoom_at(ImVec2(60, 100), 2.0);
+  size = ImVec2(300, 200);
+  h.frame(body);
+  EXPECT_DOUBLE_EQ(view.scale(), 4.0);  // the user's zoom is kept
+}
+
 TEST(ImageView, WheelZoomsByFactorAboutCursor) {
   ImGuiHarness h({320, 240});
   Scene s;
