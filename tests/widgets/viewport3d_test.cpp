@@ -104,5 +104,32 @@ TEST(Viewport3D, OrbitDragChangesPictureAndCamera) {
   EXPECT_NEAR(cv::norm(c1.position - c1.focal_point), cv::norm(c0.position - c0.focal_point) / (1.15 * 1.15), 1e-6);
 }
 
+TEST(Viewport3D, TwoViewsInOneFrameKeepTheirOwnScenes) {
+  test::HarnessOptions ho;
+  ho.width = 320;
+  ho.height = 160;
+  test::ImGuiHarness h(ho);
+  Viewport3D left(flat_background()), right(flat_background());
+  ViewportCamera cam;
+  cam.position = {0, 0, 5};
+  left.set_camera(cam);
+  right.set_camera(cam);
+  left.add_points(std::vector<cv::Point3f>{{0, 0, 0}}, {}, 9.0f, {1, 0, 0});
+  right.add_points(std::vector<cv::Point3f>{{0, 0, 0}}, {}, 9.0f, {0, 1, 0});
+  const auto body = [&] {
+    test::begin_fullscreen_window("w");
+    left.draw("l", ImVec2(160, 160));
+    ImGui::SameLine(0, 0);
+    right.draw("r", ImVec2(160, 160));
+    ImGui::End();
+  };
+  h.frames(3, body);
+  const cv::Mat img = h.read_bgr();
+  // Each view is 160x160 with the point at its centre (on the optical axis).
+  EXPECT_TRUE(test::colour_near(img.at<cv::Vec3b>(80, 80), {0, 0, 255}, 10)) << img.at<cv::Vec3b>(80, 80);
+  EXPECT_TRUE(test::colour_near(img.at<cv::Vec3b>(80, 240), {0, 255, 0}, 10)) << img.at<cv::Vec3b>(80, 240);
+  EXPECT_TRUE(test::colour_near(img.at<cv::Vec3b>(20, 20), {0, 0, 0}, 10));
+}
+
 }  // namespace
 }  // namespace furrow::widgets
