@@ -436,8 +436,7 @@ bool Viewport3D::draw(const char* id, ImVec2 size) {
   ImGui::PushID(id);
   ImGuiIO& io = ImGui::GetIO();
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float hint_h = s.options.show_hint ? ImGui::GetTextLineHeightWithSpacing() : 0.0f;
-  ImVec2 sz(size.x > 0 ? size.x : avail.x, (size.y > 0 ? size.y : avail.y) - hint_h);
+  ImVec2 sz(size.x > 0 ? size.x : avail.x, size.y > 0 ? size.y : avail.y);
   sz.x = std::max(sz.x, 16.0f);
   sz.y = std::max(sz.y, 16.0f);
   const int w = int(sz.x * io.DisplayFramebufferScale.x), h = int(sz.y * io.DisplayFramebufferScale.y);
@@ -464,8 +463,17 @@ bool Viewport3D::draw(const char* id, ImVec2 size) {
   s.image_max = ImVec2(pos.x + sz.x, pos.y + sz.y);
   ImGui::GetWindowDrawList()->AddImage(reinterpret_cast<ImTextureID>(static_cast<intptr_t>(s.colour)), s.image_min,
                                        s.image_max, ImVec2(0, 1), ImVec2(1, 0));
-  if (s.options.show_hint)
-    ImGui::TextDisabled("drag: orbit   shift/middle drag: pan   wheel: zoom   double-click: frame all");
+  if (s.options.show_hint && hovered && !ImGui::IsItemActive()) {
+    // Overlaid while hovered, so the hint costs no layout space in small panels.
+    const char* hint = "drag: orbit   shift/middle drag: pan   wheel: zoom   double-click: frame all";
+    const ImVec2 ts = ImGui::CalcTextSize(hint);
+    const ImVec2 p(s.image_min.x + 6, s.image_max.y - ts.y - 6);
+    ImDrawList* dl = ImGui::GetWindowDrawList();
+    dl->PushClipRect(s.image_min, s.image_max, true);
+    dl->AddRectFilled(ImVec2(p.x - 4, p.y - 2), ImVec2(p.x + ts.x + 4, p.y + ts.y + 2), IM_COL32(0, 0, 0, 150), 3);
+    dl->AddText(p, IM_COL32(220, 220, 220, 255), hint);
+    dl->PopClipRect();
+  }
   ImGui::PopID();
   return hovered;
 }

@@ -19,7 +19,7 @@ struct ViewportOptions {
   cv::Vec3f background_top_rgb{0.20f, 0.22f, 0.26f};  // gradient top colour (same as background = flat)
   double orbit_deg_per_px = 0.4;   // mouse sensitivity for orbit
   double wheel_zoom_factor = 1.15; // dolly factor per wheel notch
-  bool show_hint = true;           // one line of mouse help under the view
+  bool show_hint = true;           // one line of mouse help over the view's bottom edge while hovered
 };
 
 struct ViewportCamera {
