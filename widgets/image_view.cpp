@@ -300,6 +300,21 @@ cv::Point2d ImageView::screen_to_image(ImVec2 s) const {
   return {(s.x - o.x) / impl_->scale - 0.5, (s.y - o.y) / impl_->scale - 0.5};
 }
 
+ImageViewState ImageView::view_state() const {
+  const ImVec2 c(impl_->canvas_min.x + impl_->canvas_size.x * 0.5f, impl_->canvas_min.y + impl_->canvas_size.y * 0.5f);
+  return {impl_->scale, screen_to_image(c)};
+}
+
+void ImageView::set_view_state(const ImageViewState& st) {
+  Impl& s = *impl_;
+  s.scale = std::clamp(st.scale, s.options.min_scale, s.options.max_scale);
+  // origin is the screen offset of the image corner (-0.5, -0.5) from the canvas corner.
+  s.origin = ImVec2(float(s.canvas_size.x * 0.5 - (st.centre_image.x + 0.5) * s.scale),
+                    float(s.canvas_size.y * 0.5 - (st.centre_image.y + 0.5) * s.scale));
+  s.fit_pending = false;
+  s.auto_fit = false;
+}
+
 ImVec2 ImageView::canvas_min() const { return impl_->canvas_min; }
 ImVec2 ImageView::canvas_max() const { return add(impl_->canvas_min, impl_->canvas_size); }
 

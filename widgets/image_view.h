@@ -87,6 +87,12 @@ struct ImageViewOptions {
   bool fit_on_new_size = true;     // refit when set_image() changes the image size
 };
 
+// Zoom and centre of a view, to lock two views together (stereo pairs, before/after).
+struct ImageViewState {
+  double scale = 1.0;        // screen pixels per image pixel
+  cv::Point2d centre_image;  // image point shown at the canvas centre
+};
+
 // What happened in the last draw() call.
 struct ImageViewEvents {
   bool hovered = false;          // cursor over the canvas
@@ -138,6 +144,9 @@ class ImageView {
   double scale() const;
   ImVec2 image_to_screen(cv::Point2d image_pt) const;
   cv::Point2d screen_to_image(ImVec2 screen_pt) const;
+  // Copy the view of one ImageView to another: b.set_view_state(a.view_state()) after a.draw().
+  ImageViewState view_state() const;
+  void set_view_state(const ImageViewState& state);
   // Screen rectangle of the canvas (image area) in the last draw().
   ImVec2 canvas_min() const;
   ImVec2 canvas_max() const;

@@ -185,6 +185,34 @@ TEST(ImageView, RefitsOnResizeUntilUserZooms) {
   EXPECT_DOUBLE_EQ(view.scale(), 4.0);  // the user's zoom is kept
 }
 
+TEST(ImageView, ViewStateLocksTwoViews) {
+  ImGuiHarness h({400, 200});
+  ImageView a(bare_options()), b(bare_options());
+  const cv::Mat img = random_pattern(64, 48, CV_8UC3, 9);
+  a.set_image(img);
+  b.set_image(img);
+  const auto body = [&] {
+    test::begin_fullscreen_window("w");
+    a.draw("a", ImVec2(200, 200));
+    ImGui::SameLine(0, 0);
+    b.set_view_state(a.view_state());
+    b.draw("b", ImVec2(200, 200));
+    ImGui::End();
+  };
+  h.frames(2, body);
+  h.mouse_move(ImVec2(70, 80));
+  h.mouse_wheel(3);
+  h.frame(body);
+  h.frame(body);
+  EXPECT_DOUBLE_EQ(b.scale(), a.scale());
+  // The same image point sits at the same place relative to each canvas (within the pixel snap).
+  const ImVec2 pa = a.image_to_screen({20, 30}), pb = b.image_to_screen({20, 30});
+  EXPECT_NEAR(pb.x - b.canvas_min().x, pa.x - a.canvas_min().x, 1.0);
+  EXPECT_NEAR(pb.y - b.canvas_min().y, pa.y - a.canvas_min().y, 1.0);
+  const cv::Mat frame = h.read_bgr();
+  EXPECT_TRUE(test::colour_near(test::pixel_at(frame, pa), test::pixel_at(frame, pb), 0));
+}
+
 TEST(ImageView, WheelZoomsByFactorAboutCursor) {
   ImGuiHarness h({320, 240});
   Scene s;
