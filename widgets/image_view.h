@@ -32,7 +32,7 @@ struct OverlayPolyline {
 };
 
 struct OverlayPolygon {
-  std::vector<cv::Point2f> points;  // image pixels, convex or not (fill uses ImGui's convex fill per triangle fan)
+  std::vector<cv::Point2f> points;  // image pixels; the fill is right for convex polygons only, the outline for any
   ImU32 fill_colour = IM_COL32(0, 200, 255, 60);
   ImU32 outline_colour = IM_COL32(0, 200, 255, 255);
   float thickness_px = 1.5f;
