@@ -2,6 +2,7 @@
 // for looking at and for docs/widgets.md. Checks only that each picture is not blank.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <opencv2/calib3d.hpp>
@@ -9,8 +10,12 @@
 #include <opencv2/imgproc.hpp>
 
 #include "tests/support/ui_harness.h"
+#include "widgets/file_browser.h"
 #include "widgets/image_view.h"
+#include "widgets/job_progress.h"
+#include "widgets/param_edit.h"
 #include "widgets/plots.h"
+#include "widgets/viewport3d.h"
 
 namespace furrow::widgets {
 namespace {
@@ -138,6 +143,113 @@ TEST(Gallery, Plots) {
   h.mouse_move(ImVec2(300, 400));
   h.frames(2, body);
   h.save_png("gallery_plots");
+  expect_not_blank(h.read_bgr());
+}
+
+cv::Matx44d pose(double yaw_deg, cv::Vec3d t) {
+  // Camera looking along world +x with image y pointing to world -z, then yawed about world z.
+  const double a = yaw_deg * CV_PI / 180, c = std::cos(a), s = std::sin(a);
+  const cv::Matx33d yaw(c, -s, 0, s, c, 0, 0, 0, 1);
+  const cv::Matx33d look(0, 0, 1, -1, 0, 0, 0, -1, 0);  // columns: camera x, y, z in world
+  const cv::Matx33d R = yaw * look;
+  return cv::Matx44d(R(0, 0), R(0, 1), R(0, 2), t[0], R(1, 0), R(1, 1), R(1, 2), t[1], R(2, 0), R(2, 1), R(2, 2), t[2],
+                     0, 0, 0, 1);
+}
+
+TEST(Gallery, Viewport3D) {
+  test::ImGuiHarness h(gallery_options(900, 600));
+  Viewport3D view;
+  view.add_ground_grid(10, 1);
+  cv::RNG rng(5);
+  std::vector<cv::Point3f> pts;
+  std::vector<cv::Vec3b> cols;
+  for (int i = 0; i < 6000; ++i) {  // a crop row: a ridge of points along x with plants on top
+    const float x = float(rng.uniform(0.0, 8.0)), y = float(rng.gaussian(0.15) + (i % 3 - 1) * 0.75);
+    const float z = float(std::max(0.0, 0.25 - std::abs(rng.gaussian(0.1))));
+    pts.push_back({x, y, z});
+    cols.push_back(z > 0.12f ? cv::Vec3b(60, uchar(160 + rng.uniform(0, 80)), 60) : cv::Vec3b(70, 90, 120));
+  }
+  view.add_points(pts, cols, 2.0f);
+  view.add_axes(cv::Matx44d::eye(), 0.5);
+  for (int k = 0; k < 3; ++k) {
+    const cv::Matx44d T = pose(8.0 * (k - 1), {-0.5, 0.25 * (k - 1), 1.2});
+    view.add_frustum(T, 70, 4.0 / 3.0, 0.45);
+    view.add_axes(T, 0.2);
+  }
+  view.add_board(pose(0, {2.0, -0.4, 0.3}) * cv::Matx44d(0, 0, 1, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 1), 0.8, 0.55);
+  ViewportCamera cam;
+  cam.position = {-4, -5, 4};
+  cam.focal_point = {2, 0, 0};
+  cam.view_up = {0, 0, 1};
+  cam.vertical_fov_deg = 35;
+  view.set_camera(cam);
+  const auto body = [&] {
+    ImGui::SetNextWindowPos(ImVec2(10, 10));
+    ImGui::SetNextWindowSize(ImVec2(880, 580));
+    ImGui::Begin("Rig and point cloud", nullptr, ImGuiWindowFlags_NoSavedSettings);
+    view.draw("3d", ImVec2(0, 0));
+    ImGui::End();
+  };
+  h.frames(3, body);
+  h.save_png("gallery_viewport3d");
+  expect_not_blank(h.read_bgr());
+}
+
+TEST(Gallery, ControlsProgressAndBrowser) {
+  test::ImGuiHarness h(gallery_options(1000, 460));
+  struct {
+    double threshold = 0.42;
+    int kernel_px = 5;
+    float min_area_px = 120.0f;
+    bool invert = false;
+    int method = 1;
+    std::string name = "row-detector";
+    double square_size_m = 0.025;
+  } o;
+  const std::array<const char*, 3> methods = {"Otsu", "Fixed", "Adaptive"};
+  FileBrowser browser("/usr/share/doc/opencv-doc/examples/data", {{".jpg", ".png"}});
+  std::string path = "/usr/share/doc/opencv-doc/examples/data/left01.jpg";
+  const auto body = [&] {
+    ImGui::SetNextWindowPos(ImVec2(10, 10));
+    ImGui::SetNextWindowSize(ImVec2(420, 440));
+    ImGui::Begin("Segmentation", nullptr, ImGuiWindowFlags_NoSavedSettings);
+    param_section("Colour index");
+    combo("Threshold method", o.method, methods, "How the cut on the index is chosen");
+    slider("Threshold", o.threshold, 0.0, 1.0, "Cut on the normalised index: pixels above are vegetation");
+    checkbox("Invert", o.invert, "Swap vegetation and soil");
+    param_section("Clean-up");
+    slider("Kernel [px]", o.kernel_px, 1, 15, "Morphological opening kernel size in pixels");
+    slider("Min. area [px]", o.min_area_px, 1.0f, 10000.0f, "Blobs smaller than this are dropped", "%.0f", true);
+    param_section("Board");
+    input("Square size [m]", o.square_size_m, "Edge length of one chessboard square in metres", 0.001, "%.4f", 0.001, 1.0);
+    text_input("Preset name", o.name, "Name under which the preset is saved");
+    path_input("Images", path, browser, "Folder or first image of the capture set");
+    ImGui::Spacing();
+    ImGui::Separator();
+    ImGui::Spacing();
+    JobProgressView job;
+    job.title = "Mono calibration (13 views)";
+    job.fraction = 0.62;
+    job.stage = "refining corners 8/13";
+    job.elapsed_s = 3.4;
+    job_progress("job1", job);
+    ImGui::Spacing();
+    JobProgressView job2;
+    job2.title = "Loading point clouds";
+    job2.fraction = -1;
+    job2.stage = "reading frame_0042.pcd";
+    job_progress("job2", job2);
+    ImGui::End();
+    ImGui::SetNextWindowPos(ImVec2(440, 10));
+    ImGui::SetNextWindowSize(ImVec2(550, 440));
+    ImGui::Begin("Open images", nullptr, ImGuiWindowFlags_NoSavedSettings);
+    browser.draw("browser", ImVec2(0, 0));
+    ImGui::End();
+  };
+  h.frames(3, body);
+  h.mouse_move(ImVec2(150, 92));
+  h.frames(3, body);
+  h.save_png("gallery_controls");
   expect_not_blank(h.read_bgr());
 }
 
