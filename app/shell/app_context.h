@@ -22,7 +22,7 @@ struct AppContext {
   std::optional<size_t> selected_result;
   int workspace_generation = 0;  // bumped on open/new: panels drop what they cached
   std::string focus_request;     // a panel name to bring to the front on the next frame
-  bool headless = false;         // rendering for a screenshot: no modal dialogs, no autosave
+  bool headless = false;         // rendering for a screenshot or a test: no autosave
   // Opens a dataset in the first panel that can show it and focuses that panel (set by the Shell).
   std::function<bool(size_t dataset_index)> open_dataset;
 };

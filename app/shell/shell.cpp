@@ -10,6 +10,7 @@
 #include "app/shell/demo_workspace.h"
 #include "app/shell/icons.h"
 #include "core/util/error.h"
+#include "widgets/file_browser.h"
 
 namespace furrow::app {
 
@@ -42,6 +43,7 @@ struct Shell::Dialog {
   std::string path;
   std::string error;
   bool just_opened = true;
+  widgets::FileBrowser browser;
 };
 
 Shell::Shell(Settings settings, fs::path settings_path, Platform platform, bool headless)
@@ -391,7 +393,7 @@ void Shell::draw_status_bar(float y, float height) {
 }
 
 void Shell::draw_dialogs() {
-  if (context_->headless || dialog_->kind == Dialog::Kind::None) return;
+  if (dialog_->kind == Dialog::Kind::None) return;
   const char* titles[] = {"", "New workspace", "Open workspace", "Save workspace as", "Add files or folder",
                           "Keyboard shortcuts", "About Furrow"};
   const char* title = titles[static_cast<int>(dialog_->kind)];
@@ -400,6 +402,11 @@ void Shell::draw_dialogs() {
     if (dialog_->kind == Dialog::Kind::OpenWorkspace || dialog_->kind == Dialog::Kind::AddFiles) dialog_->path.clear();
     if (dialog_->kind == Dialog::Kind::NewWorkspace) dialog_->path = (fs::current_path() / "new-workspace").string();
     dialog_->error.clear();
+    dialog_->browser.options().pick_directory = dialog_->kind != Dialog::Kind::AddFiles;
+    dialog_->browser.options().extensions.clear();
+    if (dialog_->kind == Dialog::Kind::AddFiles)
+      dialog_->browser.options().extensions = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pcd", ".mp4", ".avi", ".mkv"};
+    dialog_->browser.set_directory(fs::current_path());
     dialog_->just_opened = false;
   }
   ImGui::SetNextWindowSize(ImVec2(560 * scale_, 0), ImGuiCond_Appearing);
@@ -434,10 +441,18 @@ void Shell::draw_dialogs() {
       break;
     default: {
       const bool folder_only = dialog_->kind != Dialog::Kind::AddFiles;
-      ImGui::TextUnformatted(folder_only ? "Workspace folder:" : "File or folder to add (several: separate with ';'):");
+      ImGui::TextUnformatted(folder_only ? "Workspace folder (type it or browse below):"
+                                         : "File or folder to add (several: separate with ';'):");
       ImGui::SetNextItemWidth(-1);
       if (ImGui::IsWindowAppearing()) ImGui::SetKeyboardFocusHere();
-      const bool enter = ImGui::InputText("##path", &dialog_->path, ImGuiInputTextFlags_EnterReturnsTrue);
+      bool enter = ImGui::InputText("##path", &dialog_->path, ImGuiInputTextFlags_EnterReturnsTrue);
+      // Browse instead of typing: a chosen entry fills the path; a chosen file is accepted at once.
+      bool browser_cancelled = false;
+      if (dialog_->browser.draw("##browse", ImVec2(-1, 260 * scale_), &browser_cancelled)) {
+        dialog_->path = dialog_->browser.chosen().string();
+        enter = true;
+      }
+      if (browser_cancelled) close();
       if (dialog_->kind == Dialog::Kind::OpenWorkspace && !context_->settings.recent_workspaces.empty()) {
         ImGui::TextDisabled("Recent:");
         for (const std::string& r : context_->settings.recent_workspaces)

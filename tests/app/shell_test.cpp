@@ -128,3 +128,33 @@ TEST_F(ShellTest, OpeningACorruptWorkspaceKeepsTheCurrentOneAndLogsWhy) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(ShellTest, CtrlOOpensTheWorkspaceDialogAndTypingAPathOpensIt) {
+  // A second workspace to open by typing its path, as a user would.
+  furrow::io::Workspace other = furrow::io::Workspace::create(dir_ / "other");
+  other.title = "other rig";
+  other.save();
+  HeadlessWorkbench bench(1000, 700, settings_);
+  furrow::app::Shell& shell = bench.shell();
+  shell.open_demo(/*simulate=*/false);
+  bench.render(2);
+  ImGuiIO& io = bench.io();
+  io.KeyCtrl = true;
+  io.KeysDown['O'] = true;
+  bench.render(1);
+  io.KeysDown['O'] = false;
+  io.KeyCtrl = false;
+  const cv::Mat with_dialog = bench.render(3);
+  save_png("dialog_open.png", with_dialog);
+  for (char c : (dir_ / "other").string()) io.AddInputCharacter(static_cast<unsigned>(c));
+  bench.render(2);
+  io.KeysDown[257] = true;  // Enter
+  bench.render(1);
+  io.KeysDown[257] = false;
+  bench.render(2);
+  EXPECT_EQ(shell.context().workspace.title, "other rig") << shell.context().log.last().text;
+}
+
+}  // namespace
