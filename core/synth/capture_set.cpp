@@ -39,6 +39,15 @@ camera::Intrinsics default_right_camera() {
   return in;
 }
 
+camera::Intrinsics as_fisheye(const camera::Intrinsics& pinhole) {
+  camera::Intrinsics in = pinhole;
+  in.model = camera::Model::Fisheye;
+  in.fx *= 0.6;
+  in.fy *= 0.6;
+  in.dist = {-0.012, 0.025, -0.011, 0.002, 0.0};
+  return in;
+}
+
 camera::Pose default_right_from_left() {
   // Toe-in and roll of well under a degree, as a machined stereo bar has; 12 cm baseline.
   return camera::Pose::from_rotation_vector({0.004, -0.012, 0.003}, {-0.12, 0.0008, -0.0015});

@@ -25,6 +25,8 @@ namespace furrow::synth {
 camera::Intrinsics default_camera();
 // The second camera of a 12 cm stereo pair (ZED-class), slightly different from default_camera().
 camera::Intrinsics default_right_camera();
+// The same camera with an equidistant fisheye lens (k1..k4) and a wider view (fx x 0.6).
+camera::Intrinsics as_fisheye(const camera::Intrinsics& pinhole);
 // right_from_left of that pair: X_right = R * X_left + T, T = (-0.12, ...) m.
 camera::Pose default_right_from_left();
 

@@ -32,6 +32,7 @@ void ViewPlanOptions::validate() const {
   require(max_roll_deg >= 0 && max_roll_deg <= 40,
           "max roll must lie in [0, 40] degrees (beyond that the detector's corner order flips)");
   require(min_fill > 0 && min_fill <= max_fill && max_fill <= 1, "fill range must satisfy 0 < min <= max <= 1");
+  require(min_square_px >= 0, "minimum square size must not be negative");
   require(exposure_jitter >= 0 && exposure_jitter < 1, "exposure jitter must lie in [0, 1)");
   require(min_motion_blur_px > 0 && min_motion_blur_px <= max_motion_blur_px, "motion blur range is empty");
 }
@@ -76,7 +77,7 @@ bool faces(const camera::Pose& cam_from_board, const Chessboard& board, double m
 class Sampler {
  public:
   Sampler(const ViewPlanOptions& o, const Chessboard& b, const std::vector<RigCamera>& cams, std::uint64_t seed)
-      : o_(o), board_(b), cams_(cams), rng_(seed), outline_(outline(b)) {}
+      : o_(o), board_(b), cams_(cams), rng_(seed), outline_(outline(b)), corners_(b.corners()) {}
 
   double uniform(double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng_); }
 
@@ -100,9 +101,10 @@ class Sampler {
   Eigen::Vector2d cell_target(int cell) {
     const auto& in = cams_.front().intrinsics;
     const int cx = cell % o_.grid_cols, cy = cell / o_.grid_cols;
-    // Cells span the central 80 % of the image; the visibility check keeps the paper inside.
-    const double u = in.width * (0.1 + 0.8 * (cx + uniform(0.2, 0.8)) / o_.grid_cols);
-    const double v = in.height * (0.1 + 0.8 * (cy + uniform(0.2, 0.8)) / o_.grid_rows);
+    // Cells span the whole image; the visibility check pulls the paper inside, so boards in
+    // edge cells end up touching the image border, where the distortion is strongest.
+    const double u = in.width * (cx + uniform(0.2, 0.8)) / o_.grid_cols;
+    const double v = in.height * (cy + uniform(0.2, 0.8)) / o_.grid_rows;
     return {u, v};
   }
 
@@ -111,17 +113,32 @@ class Sampler {
       const camera::Pose c = cam.camera_from_reference * ref_from_board;
       if (!faces(c, board_, o_.max_view_angle_deg)) return false;
       if (inside_fraction(cam, c, outline_, o_.edge_margin_px) < 1.0) return false;
+      if (smallest_square_px(cam, c) < o_.min_square_px) return false;
     }
     return true;
   }
 
+  // Shortest edge between neighbouring inner corners in the image, pixels.
+  double smallest_square_px(const RigCamera& cam, const camera::Pose& cam_from_board) const {
+    std::vector<Eigen::Vector2d> px;
+    for (const Eigen::Vector3d& c : corners_) px.push_back(camera::project(cam.intrinsics, cam_from_board * c));
+    double best = 1e300;
+    for (int j = 0; j < board_.rows; ++j)
+      for (int i = 0; i < board_.cols; ++i) {
+        const size_t k = static_cast<size_t>(j * board_.cols + i);
+        if (i + 1 < board_.cols) best = std::min(best, (px[k + 1] - px[k]).norm());
+        if (j + 1 < board_.rows) best = std::min(best, (px[k + static_cast<size_t>(board_.cols)] - px[k]).norm());
+      }
+    return best;
+  }
+
   camera::Pose good_pose(int cell) {
     for (int attempt = 0; attempt < 400; ++attempt) {
-      // Every 50 misses, shrink tilt and move towards the far end of the fill range.
+      // Every 50 misses, shrink the tilt range.
       const double shrink = std::max(0.2, 1.0 - 0.2 * (attempt / 50));
       const Eigen::Vector2d target = attempt < 200 ? cell_target(cell) : cell_target(cell) * 0.5 +
                                                                               0.5 * centre_pixel();
-      const camera::Pose p = pose_at(target, shrink, shrink);
+      const camera::Pose p = pose_at(target, shrink, 1.0);
       if (fully_visible(p)) return p;
     }
     throw Error("cannot place the " + std::to_string(board_.cols) + "x" + std::to_string(board_.rows) +
@@ -159,6 +176,7 @@ class Sampler {
   const std::vector<RigCamera>& cams_;
   std::mt19937_64 rng_;
   std::vector<Eigen::Vector3d> outline_;
+  std::vector<Eigen::Vector3d> corners_;
 };
 
 }  // namespace

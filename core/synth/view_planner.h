@@ -30,6 +30,8 @@ struct ViewPlanOptions {
   double min_fill = 0.30;          // paper width as a fraction of the image width, nearest ...
   double max_fill = 0.65;          // ... and farthest
   double edge_margin_px = 10;      // the paper stays this far inside every image
+  double min_square_px = 24;       // every square edge at least this long in every image, so a
+                                   // corner refinement window of 11 (23 px, OpenCV's usual) sees one corner
   double exposure_jitter = 0.15;   // per-capture exposure factor in [1 - j, 1 + j] (auto-exposure drift)
   double min_motion_blur_px = 12;  // streak length range of motion-blurred captures
   double max_motion_blur_px = 35;
