@@ -60,20 +60,9 @@ synth::Chessboard parse_board(const std::string& text, double square_m) {
   return board;
 }
 
-// The default camera scaled to another resolution (same field of view across the width).
 camera::Intrinsics camera_for(const camera::Intrinsics& base, int width, int height, bool fisheye) {
-  require(width >= 64 && height >= 48 && width <= 8192 && height <= 8192,
-          "image size " + std::to_string(width) + "x" + std::to_string(height) + " is outside 64x48 .. 8192x8192");
-  camera::Intrinsics in = base;
-  const double s = static_cast<double>(width) / base.width;
-  in.width = width;
-  in.height = height;
-  in.fx *= s;
-  in.fy *= s;
-  in.cx = (base.cx + 0.5) * s - 0.5;
-  in.cy = (base.cy + 0.5 - base.height / 2.0) * s + height / 2.0 - 0.5;
-  if (fisheye) in = synth::as_fisheye(in);
-  return in;
+  camera::Intrinsics in = width == base.width && height == base.height ? base : synth::resized(base, width, height);
+  return fisheye ? synth::as_fisheye(in) : in;
 }
 
 void apply_common(const CameraFlags& f, synth::Chessboard& board, synth::ImagingOptions& imaging,

@@ -39,6 +39,20 @@ camera::Intrinsics default_right_camera() {
   return in;
 }
 
+camera::Intrinsics resized(const camera::Intrinsics& base, int width, int height) {
+  require(width >= 64 && height >= 48 && width <= 8192 && height <= 8192,
+          "image size " + std::to_string(width) + "x" + std::to_string(height) + " is outside 64x48 .. 8192x8192");
+  camera::Intrinsics in = base;
+  const double s = static_cast<double>(width) / base.width;
+  in.width = width;
+  in.height = height;
+  in.fx *= s;
+  in.fy *= s;
+  in.cx = (base.cx + 0.5) * s - 0.5;
+  in.cy = (base.cy + 0.5 - base.height / 2.0) * s + height / 2.0 - 0.5;
+  return in;
+}
+
 camera::Intrinsics as_fisheye(const camera::Intrinsics& pinhole) {
   camera::Intrinsics in = pinhole;
   in.model = camera::Model::Fisheye;

@@ -25,6 +25,9 @@ namespace furrow::synth {
 camera::Intrinsics default_camera();
 // The second camera of a 12 cm stereo pair (ZED-class), slightly different from default_camera().
 camera::Intrinsics default_right_camera();
+// The same camera at another resolution, same horizontal field of view (focal lengths and
+// principal point scale with the width; the principal point keeps its offset from the centre).
+camera::Intrinsics resized(const camera::Intrinsics& camera, int width, int height);
 // The same camera with an equidistant fisheye lens (k1..k4) and a wider view (fx x 0.6).
 camera::Intrinsics as_fisheye(const camera::Intrinsics& pinhole);
 // right_from_left of that pair: X_right = R * X_left + T, T = (-0.12, ...) m.

@@ -142,7 +142,8 @@ class Sampler {
       if (fully_visible(p)) return p;
     }
     throw Error("cannot place the " + std::to_string(board_.cols) + "x" + std::to_string(board_.rows) +
-                " board fully inside every camera: lower the fill range or use a smaller board");
+                " board fully inside every camera with squares of at least " + std::to_string(o_.min_square_px) +
+                " px: lower min_square_px or the fill range, or use a board with fewer, larger squares");
   }
 
   camera::Pose partly_outside_pose() {
