@@ -97,10 +97,40 @@ std::optional<LocalHit> hit_cylinder(const Cylinder& c, const Vec3& o, const Vec
   return best;
 }
 
+// Bounding sphere of a finite primitive (radius < 0: unbounded).
+void bounding_sphere(const Shape& shape, Vec3* centre, double* radius) {
+  *radius = -1;
+  if (const auto* r = std::get_if<Rectangle>(&shape)) {
+    *centre = r->world_from_local.translation;
+    *radius = std::hypot(r->half_x, r->half_y);
+  } else if (const auto* bp = std::get_if<BoardPrimitive>(&shape)) {
+    const Eigen::Vector2d mid = (bp->board.paper_min() + bp->board.paper_max()) / 2;
+    *centre = bp->world_from_board * Vec3(mid.x(), mid.y(), 0);
+    *radius = (bp->board.paper_max() - bp->board.paper_min()).norm() / 2;
+  } else if (const auto* b = std::get_if<Box>(&shape)) {
+    *centre = b->world_from_local.translation;
+    *radius = b->half_extents.norm();
+  } else if (const auto* c = std::get_if<Cylinder>(&shape)) {
+    *centre = c->base + c->axis * (c->length / 2);
+    *radius = std::hypot(c->radius, c->length / 2);
+  }
+}
+
+// False when the ray cannot touch the sphere within (t0, t1).
+inline bool may_hit(const Vec3& centre, double radius, const Vec3& o, const Vec3& d, double t0, double t1) {
+  const Vec3 oc = centre - o;
+  const double tc = oc.dot(d);
+  const double dist2 = oc.squaredNorm() - tc * tc;
+  if (dist2 > radius * radius) return false;
+  return tc + radius > t0 && tc - radius < t1;
+}
+
 }  // namespace
 
 int Scene::add(Shape shape, Surface surface) {
-  primitives.push_back({std::move(shape), std::move(surface)});
+  Primitive p{std::move(shape), std::move(surface)};
+  bounding_sphere(p.shape, &p.bound_centre, &p.bound_radius);
+  primitives.push_back(std::move(p));
   return static_cast<int>(primitives.size()) - 1;
 }
 
@@ -109,6 +139,7 @@ std::optional<Hit> Scene::cast(const Vec3& o, const Vec3& d, double t_min, doubl
   double limit = t_max;
   for (size_t i = 0; i < primitives.size(); ++i) {
     const Primitive& prim = primitives[i];
+    if (prim.bound_radius >= 0 && !may_hit(prim.bound_centre, prim.bound_radius, o, d, t_min, limit)) continue;
     std::optional<LocalHit> h;
     int region = 0;
     double reflect = prim.surface.reflectivity;

@@ -57,6 +57,9 @@ using Shape = std::variant<Plane, Rectangle, BoardPrimitive, Box, Cylinder>;
 struct Primitive {
   Shape shape;
   Surface surface;
+  // Bounding sphere for a quick reject, set by Scene::add (radius < 0: unbounded plane).
+  Eigen::Vector3d bound_centre = Eigen::Vector3d::Zero();
+  double bound_radius = -1;
 };
 
 struct Hit {
@@ -72,7 +75,7 @@ struct Hit {
 struct Scene {
   std::vector<Primitive> primitives;
 
-  int add(Shape shape, Surface surface);  // returns the index
+  int add(Shape shape, Surface surface);  // returns the index; add primitives only through it
   // Nearest hit along origin + t * direction (direction unit) with t in (t_min, t_max).
   std::optional<Hit> cast(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
                           double t_max) const;
