@@ -122,7 +122,7 @@ void add_lidar(CLI::App& group, CommandContext& context) {
   auto seed = std::make_shared<std::uint64_t>(1);
   auto views = std::make_shared<int>(10);
   auto noise = std::make_shared<double>(0.02);
-  auto board = std::make_shared<std::string>("7x5");
+  auto board = std::make_shared<std::string>("8x5");
   auto square = std::make_shared<double>(0.1);
   cmd->add_option("--out", *out, "Output folder (created if missing)")->required();
   cmd->add_option("--seed", *seed, "Random seed: the same seed gives the same bytes")->capture_default_str();

@@ -13,6 +13,10 @@ void Chessboard::validate() const {
                                       std::to_string(rows));
   require(cols != rows, "a square chessboard (" + std::to_string(cols) + "x" + std::to_string(rows) +
                             ") has no defined corner order: use different inner-corner counts, e.g. 9x6");
+  require(cols % 2 == 0 || rows % 2 == 0,
+          std::to_string(cols) + "x" + std::to_string(rows) +
+              " inner corners are both odd: the board looks the same turned 180 degrees, so detectors may number "
+              "its corners from either end; use one even count, e.g. 9x6 or 8x5");
   require(square_size_m > 0, "chessboard square size must be positive (metres)");
   require(margin_m >= 0, "chessboard margin must not be negative");
   require(black_reflectance >= 0 && white_reflectance <= 1 && black_reflectance < white_reflectance,

@@ -53,7 +53,7 @@ camera::Pose default_camera_from_lidar() {
 
 Chessboard default_lidar_board() {
   Chessboard b;
-  b.cols = 7;
+  b.cols = 8;
   b.rows = 5;
   b.square_size_m = 0.1;
   b.margin_m = 0.05;
@@ -128,6 +128,7 @@ void generate_lidar_views(const LidarSetOptions& o, const Progress& progress,
   facing.col(2) = Eigen::Vector3d::UnitX();
   const double half_hfov = std::atan2(o.camera.width / 2.0, o.camera.fx);
   const std::vector<Eigen::Vector3d> outline = o.board.paper_corners();
+  const std::vector<Eigen::Vector3d> corners = o.board.corners();
   for (int i = 0; i < o.views; ++i) {
     progress.check();
     progress.report(static_cast<double>(i) / o.views, "simulating view " + std::to_string(i));
@@ -147,6 +148,7 @@ void generate_lidar_views(const LidarSetOptions& o, const Progress& progress,
                                 Eigen::AngleAxisd(pitch * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix() *
                                 Eigen::AngleAxisd(roll * kDeg, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       const Eigen::Vector3d centre(d * std::cos(az), d * std::sin(az), zc);
+      if (std::abs(centre.y()) > 1.1) continue;  // stay in the corridor between the maize rows
       world_from_board = camera::Pose(r, centre - r * o.board.centre());
       // Whole paper inside the image with margin, above the ground, facing the camera.
       const camera::Pose cam_from_board = world_from_camera.inverse() * world_from_board;
@@ -161,11 +163,23 @@ void generate_lidar_views(const LidarSetOptions& o, const Progress& progress,
         const Eigen::Vector2d px = camera::project(o.camera, pc);
         ok = ok && px.x() > 20 && px.y() > 20 && px.x() < o.camera.width - 21 && px.y() < o.camera.height - 21;
       }
+      if (!ok) continue;
+      view.scene = field(o, rng);
+      view.board_primitive = add_board_on_stand(view.scene, o.board, world_from_board, o.board_stand);
+      // A calibration capture needs every corner in plain view of the camera: no stem or stone
+      // in front of it.
+      for (const Eigen::Vector3d& c : corners) {
+        const Eigen::Vector3d target = world_from_board * c;
+        const Eigen::Vector3d ray = target - world_from_camera.translation;
+        const auto hit = view.scene.cast(world_from_camera.translation, ray.normalized(), 1e-6, ray.norm() + 0.01);
+        if (!hit || hit->primitive != view.board_primitive) {
+          ok = false;
+          break;
+        }
+      }
       placed = ok;
     }
-    require(placed, "cannot place the board inside the camera image: widen the distance range or use a smaller board");
-    view.scene = field(o, rng);
-    view.board_primitive = add_board_on_stand(view.scene, o.board, world_from_board, o.board_stand);
+    require(placed, "cannot place the board in plain view of the camera: widen the distance range or use a smaller board");
     view.lidar_from_board = world_from_lidar.inverse() * world_from_board;
     view.scan = scan_scene(o.lidar, view.scene, world_from_lidar, mix(o.seed * 7919 + static_cast<std::uint64_t>(i)));
     ImagingOptions im = o.imaging;

@@ -23,7 +23,8 @@ namespace furrow::synth {
 // Camera 12 cm below and 5 cm ahead of the LiDAR, looking along its x axis, with a small
 // mounting misalignment (about 1.3 degrees).
 camera::Pose default_camera_from_lidar();
-// A 7x5 board of 10 cm squares (0.9 m x 0.7 m with margins): large enough for several rings.
+// An 8x5 board of 10 cm squares (1.0 m x 0.7 m with margins): large enough for several rings,
+// and one even count so the detector's corner order is unambiguous.
 Chessboard default_lidar_board();
 
 struct LidarSetOptions {

@@ -117,7 +117,7 @@ TEST(Lidar, PointsLieOnTheirPrimitiveWithinNoise) {
 }
 
 TEST(Lidar, BoardHoldsTheRingsItsDistanceImplies) {
-  const Chessboard board = default_lidar_board();  // paper 0.9 m x 0.7 m
+  const Chessboard board = default_lidar_board();  // paper 1.0 m x 0.7 m
   const double paper_w = board.paper_max().x() - board.paper_min().x();
   const double paper_h = board.paper_max().y() - board.paper_min().y();
   const double lidar_h = 1.0;
