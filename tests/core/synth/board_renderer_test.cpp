@@ -95,10 +95,10 @@ TEST(BoardRenderer, AntiAliasedEdgeHasAreaWeightedGrey) {
 TEST(BoardRenderer, ZeroNoiseViewsDetectWithinTenthPixelAndCalibrateFx) {
   MonoSetOptions o;
   o.imaging.noise_sigma = 0;  // everything else as a real camera: lens blur, vignetting, gamma
+  o.plan.views = 16;
+  o.seed = 11;
   std::vector<SimulatedView> views;
   generate_mono_views(o, Progress(), [&](SimulatedView&& v) { views.push_back(std::move(v)); });
-  o.plan.views = 12;
-  o.seed = 11;
   std::vector<std::vector<cv::Point3f>> object;
   std::vector<std::vector<cv::Point2f>> image_points;
   std::vector<cv::Point3f> board_points;
@@ -119,7 +119,7 @@ TEST(BoardRenderer, ZeroNoiseViewsDetectWithinTenthPixelAndCalibrateFx) {
     object.push_back(board_points);
     image_points.push_back(d.corners);
   }
-  EXPECT_GE(found, 11);
+  EXPECT_GE(found, 15);
   const double total_rms = std::sqrt(sq_sum / n);
   EXPECT_LT(total_rms, 0.1);
   cv::Mat K, D;
