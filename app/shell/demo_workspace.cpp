@@ -5,6 +5,7 @@
 #include "core/io/workspace.h"
 #include "core/synth/capture_set.h"
 #include "core/synth/farm_dataset.h"
+#include "core/synth/lidar_set.h"
 
 namespace furrow::app {
 
@@ -89,7 +90,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   aisle.poses = synth::pair_poses({0.0, 0.05, 0.10, 0.15, -0.10, -0.05, 0.0, 0.08},
                                   {0.0, 2.0, 0.0, 5.0, -5.0, 10.0, -8.0, 3.0}, 0, aisle.seed, 2.5);
   const fs::path aisle_dir = dir / "sim-aisle";
-  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 1.0));
+  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 0.9));
   io::Dataset a;
   a.name = "simulated poultry aisle";
   a.kind = io::DatasetKind::ImageSet;
@@ -100,6 +101,21 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
             {kSimulatedTag, true},
             {"demo_version", kDemoVersion}};
   out.push_back(a);
+
+  // A VLP-16 and a camera looking at a board on a stand between maize stems.
+  synth::LidarSetOptions lidar;
+  lidar.views = 2;
+  lidar.seed = 10;
+  const fs::path lidar_dir = dir / "sim-lidar";
+  synth::write_lidar_set(lidar, lidar_dir, progress.sub(0.9, 1.0));
+  io::Dataset c;
+  c.name = "simulated VLP-16 scans";
+  c.kind = io::DatasetKind::CloudFrames;
+  for (const auto& e : fs::directory_iterator(lidar_dir))
+    if (e.path().extension() == ".pcd") c.files.push_back(fs::relative(e.path(), dir).string());
+  std::sort(c.files.begin(), c.files.end());
+  c.meta = {{"truth", fs::relative(lidar_dir / "truth.yaml", dir).string()}, {kSimulatedTag, true}, {"demo_version", kDemoVersion}};
+  out.push_back(c);
   progress.report(1.0, "done");
   return out;
 }
