@@ -61,6 +61,17 @@ void CloudPanel::request(AppContext& context) {
   });
 }
 
+void CloudPanel::set_default_camera() {
+  // Behind and above the sensor, looking down its x axis (forward, z up): how a technician
+  // pictures the scan, rather than VTK's default view along -z.
+  widgets::ViewportCamera cam;
+  cam.position = {-7.0, -3.5, 5.0};
+  cam.focal_point = {5.0, 0.0, 0.0};
+  cam.view_up = {0.0, 0.0, 1.0};
+  cam.vertical_fov_deg = 45.0;
+  view_->set_camera(cam);
+}
+
 void CloudPanel::rebuild_scene() {
   view_->clear();
   view_->add_ground_grid(20.0, 1.0);
@@ -71,8 +82,15 @@ void CloudPanel::rebuild_scene() {
   std::vector<cv::Vec3b> colours;
   xyz.reserve(pts.size());
   colours.reserve(pts.size());
-  float z_lo = pts.front().z, z_hi = z_lo;
-  for (const auto& p : pts) z_lo = std::min(z_lo, p.z), z_hi = std::max(z_hi, p.z);
+  // Height colours span the 2nd..98th percentile so one far wall or stray point does not
+  // squeeze the ground, stones and stems into one colour.
+  std::vector<float> zs;
+  zs.reserve(pts.size());
+  for (const auto& p : pts)
+    if (std::isfinite(p.z)) zs.push_back(p.z);
+  if (zs.empty()) return;
+  std::sort(zs.begin(), zs.end());
+  const float z_lo = zs[zs.size() * 2 / 100], z_hi = zs[zs.size() * 98 / 100];
   for (const auto& p : pts) {
     if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
     xyz.emplace_back(p.x, p.y, p.z);
@@ -106,7 +124,7 @@ void CloudPanel::draw(AppContext& context) {
     const bool first = !shown_;
     shown_ = std::move(l);
     rebuild_scene();
-    if (first) view_->reset_camera();
+    if (first) set_default_camera();
   }
   const io::Dataset& d = context.workspace.datasets[*dataset_];
   ImGui::BeginChild("##cloud_side", ImVec2(260 * ImGui::GetFontSize() / 15.0f, 0), true);
@@ -122,7 +140,7 @@ void CloudPanel::draw(AppContext& context) {
   bool changed = widgets::combo("Colour by", colouring_, kColourings, "What the point colour shows (viridis scale)");
   changed |= widgets::slider("Point size", point_size_px_, 1.0f, 8.0f, "Screen pixels per point", "%.0f px");
   if (changed) rebuild_scene();
-  if (ImGui::Button("Reset view")) view_->reset_camera();
+  if (ImGui::Button("Reset view")) set_default_camera();
   widgets::item_tooltip("Frame the whole cloud again");
   ImGui::Separator();
   if (shown_) {

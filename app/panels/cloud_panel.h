@@ -38,6 +38,7 @@ class CloudPanel : public Panel {
   };
   void request(AppContext& context);
   void rebuild_scene();
+  void set_default_camera();
 
   int generation_ = -1;
   std::optional<size_t> dataset_;
