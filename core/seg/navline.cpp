@@ -204,25 +204,23 @@ NavLineResult fit_navigation_line(const cv::Mat& mask, const NavOptions& options
       out.line = {to_full(a + b * 0), to_full(0), b};
       out.found = true;
     } else {
+      // Points as (y, x): a near-vertical navigation line becomes near-horizontal, so the
+      // angle range can stay within 45 degrees of it and the accumulator stays small.
       std::vector<cv::Point2f> pts;
       pts.reserve(mids.size());
-      for (const cv::Point2d& p : mids) pts.emplace_back(static_cast<float>(p.x), static_cast<float>(p.y));
+      for (const cv::Point2d& p : mids) pts.emplace_back(static_cast<float>(p.y), static_cast<float>(p.x));
       const double diag = std::hypot(work.cols, work.rows);
       cv::Mat lines;
       const double step = options.hough_theta_deg * kPi / 180.0;
-      cv::HoughLinesPointSet(pts, lines, 1, 2, -diag, diag, options.hough_rho_px, 0.0, kPi - step, step);
+      cv::HoughLinesPointSet(pts, lines, 1, 2, -diag, diag, options.hough_rho_px, kPi / 4, 3 * kPi / 4, step);
       if (lines.empty()) {
         out.reason = "Hough transform found no line through the midpoints";
       } else {
-        const cv::Vec3d l = lines.at<cv::Vec3d>(0);  // votes, rho, theta: x cos + y sin = rho
+        const cv::Vec3d l = lines.at<cv::Vec3d>(0);  // votes, rho, theta: y cos + x sin = rho
         const double c = std::cos(l[2]), sn = std::sin(l[2]);
-        if (std::abs(c) < 0.05) {
-          out.reason = "Hough line is nearly horizontal";
-        } else {
-          // In work pixels: x = rho/c - y*sn/c; map the point (x at y=0) to full pixels.
-          out.line = {to_full(l[1] / c), to_full(0), -sn / c};
-          out.found = true;
-        }
+        // In work pixels: x = rho/sn - y*c/sn; map the point (x at y=0) to full pixels.
+        out.line = {to_full(l[1] / sn), to_full(0), -c / sn};
+        out.found = true;
       }
     }
     for (cv::Point2d& p : mids) p = {to_full(p.x), to_full(p.y)};

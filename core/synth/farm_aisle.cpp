@@ -50,7 +50,7 @@ struct AisleShader {
     tone += 0.06 * (hash01(seed + 3, static_cast<int64_t>(std::floor(x * 400)), static_cast<int64_t>(std::floor(y * 400))) - 0.5);
     Rgb c = concrete * tone;
     const double stain = fbm(seed + 4, x * 0.9 + 7.1, y * 0.9, 3);
-    if (stain > 0.62) c = mix(c, c * Rgb{1.05, 0.92, 0.78}, std::min(1.0, (stain - 0.62) * 6));
+    if (stain > 0.62) c = mix(c, c * Rgb{0.92, 0.88, 0.86}, std::min(1.0, (stain - 0.62) * 6));  // damp, dirty patches
     // Debris in 4 cm cells, denser near the cage fronts where feed spills.
     const double edge = half_w - std::abs(x);
     const double p = o.debris_density * (0.10 + 0.40 * std::exp(-edge / 0.07));
