@@ -88,7 +88,11 @@ Suite segmentation_suite() {
                          for (size_t k = 1; k < contours.size(); ++k)
                            if (cv::contourArea(contours[k]) > cv::contourArea(contours[best])) best = k;
                          std::vector<cv::Point2f> tri;
-                         if (!contours.empty()) cv::minEnclosingTriangle(contours[best], tri);
+                         if (!contours.empty()) {
+                           std::vector<cv::Point> hull;
+                           cv::convexHull(contours[best], hull);
+                           cv::minEnclosingTriangle(hull, tri);
+                         }
                          benchmark::DoNotOptimize(tri.data());
                        }
                      }});
