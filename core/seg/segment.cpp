@@ -47,7 +47,9 @@ void check_input(const cv::Mat& bgr) {
 }
 
 // Finishes a result whose mask is set: thresholds with local filter / morphology, fraction, total.
-void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& stage, const Stopwatch& total) {
+// class_pixels >= 0: the class count is already known (from the histogram) and the mask is final.
+void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& stage, const Stopwatch& total,
+            int64_t class_pixels = -1) {
   if (options.threshold.kind == ThresholdKind::Local) {
     stage.restart();
     result.mask = statistical_filter(result.mask, options.threshold.window_cols, options.threshold.window_rows,
@@ -59,7 +61,9 @@ void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& sta
     apply_morphology(result.mask, options);
     result.timings.push_back({"morphology", stage.elapsed_ms()});
   }
-  result.class_fraction = static_cast<double>(cv::countNonZero(result.mask)) / static_cast<double>(result.mask.total());
+  const bool mask_changed = options.threshold.kind == ThresholdKind::Local || options.morphology != Morphology::None;
+  const int64_t count = (class_pixels >= 0 && !mask_changed) ? class_pixels : cv::countNonZero(result.mask);
+  result.class_fraction = static_cast<double>(count) / static_cast<double>(result.mask.total());
   result.total_ms = total.elapsed_ms();
 }
 
@@ -477,7 +481,12 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
     result.timings.push_back({"index image", stage.elapsed_ms()});
   }
   stage.restart();
-  finish(result, options, stage, total);
+  int64_t class_pixels = -1;
+  if (hist_step == 1) {
+    class_pixels = 0;
+    for (int v = std::max(cut + 1, vmin); v <= vmax; ++v) class_pixels += raw[v - w.lo];
+  }
+  finish(result, options, stage, total, class_pixels);
   return result;
 }
 

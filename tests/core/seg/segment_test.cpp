@@ -113,6 +113,8 @@ TEST(Segment, FastEqualsReferenceOnAisle) {
   const SegmentResult ref = segment_reference(img, o), fast = segment_fast(img, o);
   EXPECT_EQ(ref.threshold, fast.threshold);
   EXPECT_GE(identical_share(ref.mask, fast.mask), 0.999);
+  // The fast path counts the class from its histogram; it must match the mask.
+  EXPECT_DOUBLE_EQ(fast.class_fraction, cv::countNonZero(fast.mask) / static_cast<double>(fast.mask.total()));
   // A sampled histogram keeps the exact range, so the mask stays (almost) the same.
   o.histogram_row_step = 2;
   EXPECT_GE(identical_share(ref.mask, segment_fast(img, o).mask), 0.99);
