@@ -5,6 +5,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -354,10 +355,17 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   SegmentResult result;
   Stopwatch total, stage;
   const int rows = bgr.rows, cols = bgr.cols;
+  // nstripes for cv::parallel_for_; running the body in this thread when not parallel.
+  const auto for_rows = [&options](const cv::Range& range, const std::function<void(const cv::Range&)>& body, int stripes) {
+    if (options.parallel)
+      cv::parallel_for_(range, body, stripes);
+    else
+      body(range);
+  };
   result.mask.create(rows, cols, CV_8U);
 
   if (f.kind == FactorKind::GreenDominant) {
-    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& r) {
+    for_rows(cv::Range(0, rows), [&](const cv::Range& r) {
       for (int y = r.start; y < r.end; ++y) green_rule_row(bgr.ptr<uint8_t>(y), cols, result.mask.ptr<uint8_t>(y));
     }, kStripes);
     result.timings.push_back({"rule G>R and G>B", stage.elapsed_ms()});
@@ -373,7 +381,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   std::vector<std::vector<uint32_t>> partial(kStripes);
   std::vector<int> stripe_min(kStripes, INT32_MAX), stripe_max(kStripes, INT32_MIN);
   const int hist_step = std::max(1, options.histogram_row_step);
-  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
+  for_rows(cv::Range(0, kStripes), [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s) {
       // Four interleaved 16-bit tables: neighbouring pixels often share a value (a uniform road),
       // and one table would serialise their increments; 16-bit counts keep all four in L1.
@@ -464,7 +472,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
 
   // Pass 2: index again (cheaper than storing it) and compare.
   const auto cut16 = static_cast<int16_t>(std::clamp(cut, -32768, 32767));
-  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& r) {
+  for_rows(cv::Range(0, rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) threshold_row(bgr.ptr<uint8_t>(y), cols, w, cut16, result.mask.ptr<uint8_t>(y));
   }, kStripes);
   result.timings.push_back({"threshold", stage.elapsed_ms()});

@@ -51,6 +51,7 @@ struct SegmentOptions {
   Morphology morphology = Morphology::None;  // clean-up after thresholding
   int morph_kernel_px = 5;                   // side of the square structuring element
   bool want_index_image = false;             // fast path: also return the 8-bit index image (for display)
+  bool parallel = true;                      // fast path: split rows over the cores (cv::parallel_for_)
   int histogram_row_step = 1;                // fast path: histogram from every n-th row (min/max stay exact);
                                              // 1 = exact, the same threshold as the reference pipeline
 };

@@ -67,6 +67,12 @@ Suite segmentation_suite() {
                        size_t i = 0;
                        for (auto _ : st) benchmark::DoNotOptimize(seg::segment_fast(state->frames[i++ % 2], o).mask.data);
                      }});
+    cases.push_back({"fast_path_one_thread", false, [state](benchmark::State& st) {
+                       seg::SegmentOptions o;
+                       o.parallel = false;
+                       size_t i = 0;
+                       for (auto _ : st) benchmark::DoNotOptimize(seg::segment_fast(state->frames[i++ % 2], o).mask.data);
+                     }});
     cases.push_back({"aisle_pipeline_fast", false, [state](benchmark::State& st) {
                        seg::SegmentOptions o;
                        seg::NavOptions nav;
