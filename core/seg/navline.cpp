@@ -154,7 +154,13 @@ NavLineResult fit_navigation_line(const cv::Mat& mask, const NavOptions& options
     std::vector<cv::Point> hull;
     cv::convexHull(contour, hull);
     std::vector<cv::Point2f> tri;
-    cv::minEnclosingTriangle(hull, tri);
+    if (hull.size() >= 3) {
+      try {
+        cv::minEnclosingTriangle(hull, tri);
+      } catch (const cv::Exception&) {
+        tri.clear();  // degenerate (collinear) outline: reported below
+      }
+    }
     if (tri.size() != 3) {
       out.reason = "no enclosing triangle for the region";
       out.total_ms = total.elapsed_ms();

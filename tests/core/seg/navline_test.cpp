@@ -77,6 +77,14 @@ TEST(NavLine, EmptyMaskIsReportedNotThrown) {
   EXPECT_FALSE(r.found);
   EXPECT_FALSE(r.reason.empty());
   EXPECT_THROW(nav_method_from_string("spline"), Error);
+  // A one-pixel-wide line has a degenerate hull: no triangle, a reason, no exception.
+  cv::Mat line = cv::Mat::zeros(100, 100, CV_8U);
+  line.col(50).setTo(255);
+  NavOptions o;
+  o.min_region_fraction = 0;
+  const NavLineResult t = fit_navigation_line(line, o);
+  EXPECT_FALSE(t.found);
+  EXPECT_FALSE(t.reason.empty());
 }
 
 TEST(NavLine, PixelToGroundHandComputed) {
