@@ -1,5 +1,5 @@
-// Headless ImGui harness implementation: see imgui_harness.h.
-#include "tests/support/imgui_harness.h"
+// Headless ImGui harness implementation: see ui_harness.h.
+#include "tests/support/ui_harness.h"
 
 #include <GL/gl.h>
 #include <backends/imgui_impl_opengl3.h>
@@ -84,7 +84,7 @@ cv::Mat ImGuiHarness::read_bgr() const { return gl_->read_pixels_bgr(); }
 
 std::string ImGuiHarness::save_png(const std::string& name) const {
   const std::string path = output_dir() + "/" + name + ".png";
-  cv::imwrite(path, read_bgr());
+  cv::imwrite(path, read_bgr(), {cv::IMWRITE_PNG_COMPRESSION, 9});
   return path;
 }
 
@@ -93,6 +93,14 @@ void ImGuiHarness::mouse_button(int button, bool down) { io().MouseDown[button] 
 void ImGuiHarness::mouse_wheel(float notches) { io().MouseWheel += notches; }
 void ImGuiHarness::type_char(unsigned int c) { io().AddInputCharacter(c); }
 void ImGuiHarness::key(ImGuiKey k, bool down) { io().KeysDown[io().KeyMap[k]] = down; }
+
+void ImGuiHarness::wait(double seconds, const std::function<void()>& body) {
+  ImGuiIO& io = this->io();
+  const float dt = io.DeltaTime;
+  io.DeltaTime = float(seconds);
+  frame(body);
+  this->io().DeltaTime = dt;
+}
 
 void ImGuiHarness::drag(ImVec2 from, ImVec2 to, const std::function<void()>& body, int steps, int button) {
   mouse_move(from);
