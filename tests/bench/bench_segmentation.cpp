@@ -67,6 +67,12 @@ Suite segmentation_suite() {
                        size_t i = 0;
                        for (auto _ : st) benchmark::DoNotOptimize(seg::segment_fast(state->frames[i++ % 2], o).mask.data);
                      }});
+    cases.push_back({"fast_path_one_thread", false, [state](benchmark::State& st) {
+                       seg::SegmentOptions o;
+                       o.parallel = false;
+                       size_t i = 0;
+                       for (auto _ : st) benchmark::DoNotOptimize(seg::segment_fast(state->frames[i++ % 2], o).mask.data);
+                     }});
     cases.push_back({"aisle_pipeline_fast", false, [state](benchmark::State& st) {
                        seg::SegmentOptions o;
                        seg::NavOptions nav;
@@ -88,7 +94,11 @@ Suite segmentation_suite() {
                          for (size_t k = 1; k < contours.size(); ++k)
                            if (cv::contourArea(contours[k]) > cv::contourArea(contours[best])) best = k;
                          std::vector<cv::Point2f> tri;
-                         if (!contours.empty()) cv::minEnclosingTriangle(contours[best], tri);
+                         if (!contours.empty()) {
+                           std::vector<cv::Point> hull;
+                           cv::convexHull(contours[best], hull);
+                           cv::minEnclosingTriangle(hull, tri);
+                         }
                          benchmark::DoNotOptimize(tri.data());
                        }
                      }});
