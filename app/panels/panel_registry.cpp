@@ -3,6 +3,7 @@
 #include "app/panels/images_panel.h"
 #include "app/panels/jobs_panel.h"
 #include "app/panels/log_panel.h"
+#include "app/panels/segmentation_panel.h"
 #include "app/panels/workspace_panel.h"
 
 namespace furrow::app {
@@ -10,6 +11,7 @@ namespace furrow::app {
 std::vector<std::unique_ptr<Panel>> make_panels() {
   std::vector<std::unique_ptr<Panel>> panels;
   panels.push_back(std::make_unique<WorkspacePanel>());
+  panels.push_back(std::make_unique<SegmentationPanel>());  // before Images: claims only segmentation sets
   panels.push_back(std::make_unique<ImagesPanel>());
   panels.push_back(std::make_unique<JobsPanel>());
   panels.push_back(std::make_unique<LogPanel>());

@@ -1,0 +1,1037 @@
+#include "app/panels/segmentation_panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/seg/preset_io.h"
+#include "core/util/error.h"
+#include "core/util/timing.h"
+
+namespace furrow::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// Line colours, one per method, used by the overlay, the readouts and the stability plots.
+ImU32 method_colour(seg::NavMethod m) {
+  switch (m) {
+    case seg::NavMethod::Triangle: return IM_COL32(255, 170, 40, 255);
+    case seg::NavMethod::LeastSquares: return IM_COL32(70, 200, 255, 255);
+    case seg::NavMethod::Hough: return IM_COL32(235, 90, 220, 255);
+  }
+  return IM_COL32_WHITE;
+}
+constexpr ImU32 kTriangleColour = IM_COL32(255, 235, 80, 255);
+constexpr ImU32 kBoundaryColour = IM_COL32(255, 255, 255, 200);
+constexpr ImU32 kTruthColour = IM_COL32(160, 160, 160, 255);
+
+const char* method_label(seg::NavMethod m) {
+  switch (m) {
+    case seg::NavMethod::Triangle: return "Triangle";
+    case seg::NavMethod::LeastSquares: return "Least squares";
+    case seg::NavMethod::Hough: return "Hough";
+  }
+  return "?";
+}
+
+std::vector<seg::NavMethod> methods_of(LineChoice c) {
+  switch (c) {
+    case LineChoice::Triangle: return {seg::NavMethod::Triangle};
+    case LineChoice::LeastSquares: return {seg::NavMethod::LeastSquares};
+    case LineChoice::Hough: return {seg::NavMethod::Hough};
+    case LineChoice::All: break;
+  }
+  return {seg::NavMethod::Triangle, seg::NavMethod::LeastSquares, seg::NavMethod::Hough};
+}
+
+double now_s() { return ImGui::GetTime(); }
+
+float ui(float px) { return px * ImGui::GetFontSize() / 15.0f; }
+
+void help(const char* text) {
+  if (ImGui::IsItemHovered()) {
+    ImGui::BeginTooltip();
+    ImGui::PushTextWrapPos(ImGui::GetFontSize() * 26.0f);
+    ImGui::TextUnformatted(text);
+    ImGui::PopTextWrapPos();
+    ImGui::EndTooltip();
+  }
+}
+
+// A label column on the left, the widget filling the rest: the parameter grid of the side bar.
+void row_label(const char* label) {
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted(label);
+  ImGui::SameLine(ui(112));
+  ImGui::SetNextItemWidth(-1);
+}
+
+void section(const char* title) {
+  ImGui::Spacing();
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+  ImGui::TextUnformatted(title);
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+}
+
+std::string fmt(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::string sanitize_file_name(const std::string& name) {
+  std::string out;
+  for (char c : name) out += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_') ? c : '_';
+  return out.empty() ? std::string("preset") : out;
+}
+
+int preset_index_of(const seg::Factor& f) {
+  const std::vector<seg::Factor> ps = seg::presets();
+  for (size_t i = 0; i < ps.size(); ++i)
+    if (ps[i].kind == f.kind && (f.kind == seg::FactorKind::GreenDominant ||
+                                 (ps[i].r == f.r && ps[i].g == f.g && ps[i].b == f.b && ps[i].offset == f.offset)))
+      return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+SegmentationPanel::SegmentationPanel()
+    : reader_(std::make_unique<FrameReader>()), view_(std::make_unique<widgets::ImageView>()) {}
+
+SegmentationPanel::~SegmentationPanel() = default;
+
+bool SegmentationPanel::can_open(const io::Dataset& d) const {
+  // Only segmentation sets (with masks) and videos: plain image sets stay with the Images panel.
+  // The shell asks without the workspace, so its root is remembered from the last frame.
+  return is_segmentation_dataset(io::Workspace::create(workspace_root_), d);
+}
+
+void SegmentationPanel::set_options(const SegPanelOptions& options) {
+  options_ = options;
+  dirty_ = true;
+}
+
+SegAnalysisOptions SegmentationPanel::analysis_options() const {
+  SegAnalysisOptions a;
+  a.segment = options_.segment;
+  a.methods = methods_of(options_.lines);
+  a.camera_height_m = options_.camera_height_m;
+  a.tilt_deg = options_.tilt_deg;
+  a.max_width_px = std::min(options_.max_width_px, live_max_width_px_);
+  return a;
+}
+
+void SegmentationPanel::set_factor_preset(int index) {
+  const std::vector<seg::Factor> ps = seg::presets();
+  if (index < 0 || index >= static_cast<int>(ps.size())) return;
+  options_.preset = index;
+  options_.segment.factor = ps[static_cast<size_t>(index)];
+  dirty_ = true;
+}
+
+void SegmentationPanel::open_dataset(AppContext& context, size_t dataset_index) {
+  workspace_root_ = context.workspace.root();
+  generation_ = context.workspace_generation;
+  searched_ = true;
+  if (dataset_index >= context.workspace.datasets.size()) return;
+  dataset_ = dataset_index;
+  const SegSourceSpec spec = make_source_spec(context.workspace, context.workspace.datasets[dataset_index]);
+  if (!spec.factor.empty()) {
+    try {
+      options_.segment.factor = seg::parse_factor(spec.factor);
+      options_.preset = preset_index_of(options_.segment.factor);
+    } catch (const Error& e) {
+      context.log.warn("dataset " + context.workspace.datasets[dataset_index].name + ": " + e.what());
+    }
+  }
+  open_source(context, spec);
+}
+
+void SegmentationPanel::open_source(AppContext& context, const SegSourceSpec& spec) {
+  spec_ = spec;
+  reader_->open(spec);
+  current_ = 0;
+  requested_ = -1;
+  frame_.reset();
+  analysis_.reset();
+  camera_.reset();
+  sequence_.reset();
+  tune_.reset();
+  frame_error_.clear();
+  live_max_width_px_ = options_.max_width_px;
+  playing_ = spec.kind == SegSourceSpec::Kind::Camera;
+  view_->clear_image();
+  view_->clear_mask();
+  view_->clear_layers();
+  request_frame(0);
+  if (context.headless) receive_frames(context);  // screenshots show the first frame at once
+}
+
+void SegmentationPanel::request_frame(int index) {
+  reader_->request(index);
+  requested_ = index;
+}
+
+void SegmentationPanel::step(AppContext&, int delta) {
+  const int n = reader_->frame_count();
+  if (spec_.kind == SegSourceSpec::Kind::Camera || n <= 0) return;
+  playing_ = false;
+  current_ = ((current_ + delta) % n + n) % n;
+  request_frame(current_);
+}
+
+void SegmentationPanel::receive_frames(AppContext& context) {
+  std::optional<FrameReader::Frame> f =
+      context.headless && reader_->busy() ? reader_->wait(10000) : reader_->poll();
+  if (!f) return;
+  if (f->bgr.empty()) {
+    frame_error_ = f->error;
+    if (!f->error.empty() && spec_.kind != SegSourceSpec::Kind::Camera) context.log.error(f->error);
+    playing_ = false;
+    return;
+  }
+  frame_error_ = f->error;  // e.g. a mask of the wrong size: frame shown, no metrics
+  if (!f->error.empty()) context.log.warn(f->error);
+  if (spec_.kind != SegSourceSpec::Kind::Camera) current_ = f->index;
+  if (!camera_ || camera_->size != f->bgr.size()) camera_ = camera_model_for(spec_.truth, f->bgr.size());
+  frame_ = std::move(f);
+  dirty_ = true;
+}
+
+void SegmentationPanel::recompute(AppContext& context) {
+  if (!frame_ || !dirty_) return;
+  dirty_ = false;
+  try {
+    FrameAnalysis a = analyse_frame(frame_->bgr, frame_->truth, analysis_options(), *camera_);
+    // Keep the live path within a frame: a slow frame (a 4K camera) halves the preview width.
+    if (a.total_ms > 16.0 && a.image.cols > 480) live_max_width_px_ = std::max(480, a.image.cols / 2);
+    const bool new_image = !analysis_ || analysis_->image.data != a.image.data || view_->image().size() != a.image.size();
+    analysis_ = std::move(a);
+    if (new_image) view_->set_image(analysis_->image);
+    update_overlays();
+  } catch (const std::exception& e) {
+    analysis_.reset();
+    frame_error_ = e.what();
+    context.log.error(std::string("segmentation: ") + e.what());
+  }
+}
+
+void SegmentationPanel::update_overlays() {
+  if (!analysis_) return;
+  const FrameAnalysis& a = *analysis_;
+  const ImU32 colour = IM_COL32(int(options_.mask_colour[0] * 255), int(options_.mask_colour[1] * 255),
+                                int(options_.mask_colour[2] * 255), 255);
+  view_->set_mask(a.segment.mask, colour, options_.mask_alpha, "mask");
+  view_->set_mask_visible(options_.show_mask);
+  applied_show_mask_ = options_.show_mask;
+
+  widgets::OverlayLayer& region = view_->layer("region");
+  region.clear();
+  region.visible = options_.show_region;
+  widgets::OverlayLayer& lines = view_->layer("lines");
+  lines.clear();
+  lines.visible = options_.show_lines;
+  const float bottom = static_cast<float>(a.image.rows) - 0.5f;
+  for (const MethodLine& ml : a.lines) {
+    const seg::NavLineResult& r = ml.line;
+    if (!r.found) continue;
+    if (!r.region.empty() && ml.method == a.lines.front().method) {
+      std::vector<cv::Point2f> pts(r.region.begin(), r.region.end());
+      region.add_polyline(pts, IM_COL32(255, 255, 255, 160), 1.0f, true);
+    }
+    const ImU32 c = method_colour(ml.method);
+    if (ml.method == seg::NavMethod::Triangle) {
+      lines.add_polyline(r.triangle, kTriangleColour, 1.5f, true);
+      const float ay = static_cast<float>(r.apex.y);
+      lines.add_segment({float(r.left_boundary.x_at(ay)), ay}, {float(r.left_boundary.x_at(bottom)), bottom}, kBoundaryColour, 1.5f);
+      lines.add_segment({float(r.right_boundary.x_at(ay)), ay}, {float(r.right_boundary.x_at(bottom)), bottom}, kBoundaryColour, 1.5f);
+      lines.add_segment({float(r.line.x_at(ay)), ay}, {float(r.line.x_at(bottom)), bottom}, c, 3.0f);
+      lines.add_point({float(r.apex.x), float(r.apex.y)}, 4.0f, kTriangleColour);
+    } else {
+      float y0 = bottom * 0.45f;
+      if (!r.midpoints.empty()) {
+        y0 = static_cast<float>(r.midpoints.front().y);
+        for (const cv::Point2d& p : r.midpoints) y0 = std::min(y0, static_cast<float>(p.y));
+      }
+      lines.add_segment({float(r.line.x_at(y0)), y0}, {float(r.line.x_at(bottom)), bottom}, c, 2.5f);
+    }
+  }
+}
+
+void SegmentationPanel::tick_playback() {
+  if (!playing_ || reader_->busy()) return;
+  const bool camera = spec_.kind == SegSourceSpec::Kind::Camera;
+  const double fps = camera ? 240.0 : (reader_->video_fps() > 0 ? reader_->video_fps() : options_.playback_fps);
+  if (now_s() - last_advance_s_ < 1.0 / std::max(0.5, fps)) return;
+  last_advance_s_ = now_s();
+  if (camera) {
+    request_frame(0);
+    return;
+  }
+  const int n = reader_->frame_count();
+  if (n <= 0) return;
+  int next = current_ + 1;
+  if (next >= n) {
+    if (!options_.loop) {
+      playing_ = false;
+      return;
+    }
+    next = 0;
+  }
+  request_frame(next);
+}
+
+void SegmentationPanel::draw(AppContext& context) {
+  workspace_root_ = context.workspace.root();
+  if (generation_ != context.workspace_generation) {
+    generation_ = context.workspace_generation;
+    searched_ = false;
+    dataset_.reset();
+    reader_->close();
+    spec_ = {};
+    frame_.reset();
+    analysis_.reset();
+    view_->clear_image();
+    view_->clear_mask();
+    view_->clear_layers();
+  }
+  if (!searched_ && spec_.kind == SegSourceSpec::Kind::None) {
+    searched_ = true;
+    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
+      if (is_segmentation_dataset(context.workspace, context.workspace.datasets[i])) {
+        open_dataset(context, i);
+        break;
+      }
+  }
+  if (dataset_ && *dataset_ >= context.workspace.datasets.size()) {
+    dataset_.reset();
+    reader_->close();
+    spec_ = {};
+  }
+  receive_frames(context);
+  tick_playback();
+  recompute(context);
+
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float controls_w = std::clamp(avail.x * 0.27f, ui(300), ui(400));
+  const float viewer_w = avail.x - controls_w - ImGui::GetStyle().ItemSpacing.x;
+  ImGui::BeginChild("##seg_viewer", ImVec2(viewer_w, avail.y), false, ImGuiWindowFlags_NoScrollbar);
+  draw_viewer(context, viewer_w, avail.y);
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("##seg_controls", ImVec2(controls_w, avail.y), true);
+  draw_controls(context);
+  ImGui::EndChild();
+}
+
+void SegmentationPanel::draw_viewer(AppContext& context, float width, float height) {
+  draw_source_bar(context);
+  if (spec_.kind == SegSourceSpec::Kind::None) {
+    ImGui::Spacing();
+    ImGui::TextWrapped("No segmentation dataset in this workspace.");
+    ImGui::Spacing();
+    ImGui::PushTextWrapPos(width - ui(20));
+    ImGui::TextDisabled(
+        "Add an image folder that has a masks/ folder beside it (images/NNN.png <-> masks/NNN.png, matched by file "
+        "stem) or a video with File > Add files, then select it in the Workspace column. To try the panel, generate a "
+        "simulated poultry-house aisle:");
+    ImGui::PopTextWrapPos();
+    ImGui::TextUnformatted("    furrow synth aisle --out aisle --views 24");
+    ImGui::TextDisabled("and drop its images/ folder on the window. A V4L2 camera can be opened from the bar above.");
+    return;
+  }
+  const float strip_h = std::clamp(height * 0.30f, ui(190), ui(280));
+  const float bar_h = ImGui::GetFrameHeightWithSpacing();
+  const float image_h = std::max(ui(120), ImGui::GetContentRegionAvail().y - strip_h - bar_h - ImGui::GetStyle().ItemSpacing.y);
+  if (options_.show_mask != applied_show_mask_) {
+    view_->set_mask_visible(options_.show_mask);
+    applied_show_mask_ = options_.show_mask;
+  }
+  if (widgets::OverlayLayer* l = view_->find_layer("lines")) l->visible = options_.show_lines;
+  if (widgets::OverlayLayer* l = view_->find_layer("region")) l->visible = options_.show_region;
+  if (analysis_) {
+    view_->draw("##seg_image", ImVec2(width, image_h));
+    // The toolbar's layer strip toggles them too: keep the options in step.
+    options_.show_mask = applied_show_mask_ = view_->mask_visible();
+    if (widgets::OverlayLayer* l = view_->find_layer("lines")) options_.show_lines = l->visible;
+    if (widgets::OverlayLayer* l = view_->find_layer("region")) options_.show_region = l->visible;
+  } else {
+    ImGui::BeginChild("##seg_wait", ImVec2(width, image_h), true);
+    if (!frame_error_.empty())
+      ImGui::TextColored(ImVec4(1.0f, 0.55f, 0.35f, 1), "%s  %s", ICON_WARNING, frame_error_.c_str());
+    else if (!reader_->status().empty())
+      ImGui::TextColored(ImVec4(1.0f, 0.55f, 0.35f, 1), "%s  %s", ICON_WARNING, reader_->status().c_str());
+    else
+      ImGui::TextDisabled("Reading the first frame...");
+    ImGui::EndChild();
+  }
+  draw_playback_bar(context);
+  ImGui::BeginChild("##seg_strip", ImVec2(width, 0), false);
+  if (ImGui::BeginTabBar("##seg_strip_tabs")) {
+    if (ImGui::BeginTabItem(ICON_CROSSHAIRS "  Frame")) {
+      draw_measurements(context);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem(ICON_BAR_CHART "  Stability")) {
+      draw_stability(context);
+      ImGui::EndTabItem();
+    }
+    if (ImGui::BeginTabItem(ICON_FLASK "  Auto-tune")) {
+      draw_autotune(context);
+      ImGui::EndTabItem();
+    }
+    ImGui::EndTabBar();
+  }
+  ImGui::EndChild();
+}
+
+void SegmentationPanel::draw_source_bar(AppContext& context) {
+  // Source: a segmentation dataset of the workspace or a camera.
+  std::string current = "(none)";
+  if (spec_.kind == SegSourceSpec::Kind::Camera)
+    current = std::string(ICON_CAMERA "  camera /dev/video") + std::to_string(spec_.camera_index);
+  else if (dataset_ && *dataset_ < context.workspace.datasets.size())
+    current = std::string(spec_.kind == SegSourceSpec::Kind::Video ? ICON_VIDEO "  " : ICON_PICTURE "  ") +
+              context.workspace.datasets[*dataset_].name;
+  ImGui::AlignTextToFramePadding();
+  ImGui::TextUnformatted("Source");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ui(260));
+  if (ImGui::BeginCombo("##seg_source", current.c_str())) {
+    for (size_t i = 0; i < context.workspace.datasets.size(); ++i) {
+      const io::Dataset& d = context.workspace.datasets[i];
+      if (!is_segmentation_dataset(context.workspace, d)) continue;
+      const std::string label = std::string(d.kind == io::DatasetKind::Video ? ICON_VIDEO "  " : ICON_PICTURE "  ") +
+                                d.name + "##ds" + std::to_string(i);
+      if (ImGui::Selectable(label.c_str(), dataset_ == i && spec_.kind != SegSourceSpec::Kind::Camera)) open_dataset(context, i);
+    }
+    ImGui::EndCombo();
+  }
+  help("Image sets with ground-truth masks (a masks/ folder beside the images, or meta \"masks\"), mask sets and videos of the workspace.");
+  ImGui::SameLine();
+  ImGui::TextDisabled("|");
+  ImGui::SameLine();
+  ImGui::TextUnformatted(ICON_CAMERA);
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(ui(80));
+  ImGui::InputInt("##camidx", &camera_index_);
+  camera_index_ = std::clamp(camera_index_, 0, 63);
+  help("V4L2 camera index: /dev/video<index>.");
+  ImGui::SameLine();
+  if (ImGui::Button("Open camera")) {
+    SegSourceSpec s;
+    s.kind = SegSourceSpec::Kind::Camera;
+    s.camera_index = camera_index_;
+    dataset_.reset();
+    open_source(context, s);
+  }
+  help("Opens the camera with OpenCV's VideoCapture (V4L2) and segments its frames live.");
+  if (spec_.kind != SegSourceSpec::Kind::None) {
+    ImGui::SameLine();
+    std::string info;
+    if (spec_.kind == SegSourceSpec::Kind::Images)
+      info = std::to_string(spec_.images.size()) + " images, " + std::to_string(spec_.masks_found) + " with masks";
+    else if (spec_.kind == SegSourceSpec::Kind::Video)
+      info = spec_.video.filename().string();
+    if (camera_) info += (info.empty() ? "" : "  |  ") + std::string("camera model: ") + camera_->source;
+    ImGui::TextDisabled("%s", info.c_str());
+  }
+}
+
+void SegmentationPanel::draw_playback_bar(AppContext& context) {
+  const bool camera = spec_.kind == SegSourceSpec::Kind::Camera;
+  const int n = reader_->frame_count();
+  if (ImGui::Button(ICON_STEP_BACKWARD)) step(context, -1);
+  help("Previous frame (PageUp)");
+  ImGui::SameLine();
+  if (ImGui::Button(playing_ ? ICON_PAUSE : ICON_PLAY, ImVec2(ui(34), 0))) {
+    playing_ = !playing_;
+    last_advance_s_ = 0;
+  }
+  help(playing_ ? "Pause" : "Play");
+  ImGui::SameLine();
+  if (ImGui::Button(ICON_STEP_FORWARD)) step(context, +1);
+  help("Next frame (PageDown)");
+  ImGui::SameLine();
+  ImGui::Checkbox("Loop", &options_.loop);
+  help("Start again at the first frame after the last one.");
+  ImGui::SameLine();
+  const std::string status = reader_->status();
+  if (camera || n <= 0) {
+    ImGui::AlignTextToFramePadding();
+    if (!status.empty())
+      ImGui::TextColored(ImVec4(1.0f, 0.55f, 0.35f, 1), "%s  %s", ICON_WARNING, status.c_str());
+    else
+      ImGui::TextDisabled("%s", frame_ ? frame_->name.c_str() : "waiting for a frame");
+    return;
+  }
+  const float right = ui(230);
+  ImGui::SetNextItemWidth(std::max(ui(80), ImGui::GetContentRegionAvail().x - right));
+  int shown = current_ + 1;
+  if (ImGui::SliderInt("##frame", &shown, 1, n, "frame %d")) {
+    playing_ = false;
+    current_ = std::clamp(shown - 1, 0, n - 1);
+    request_frame(current_);
+  }
+  help("Frame of the sequence (drag to scrub; decoded off the UI thread).");
+  ImGui::SameLine();
+  ImGui::AlignTextToFramePadding();
+  ImGui::Text("%d / %d", current_ + 1, n);
+  ImGui::SameLine();
+  ImGui::TextDisabled("%s", frame_ ? frame_->name.c_str() : "");
+  if (spec_.kind == SegSourceSpec::Kind::Images) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(-1);
+    ImGui::SliderFloat("##fps", &options_.playback_fps, 1, 60, "%.0f fps");
+    help("Playback rate for image folders (videos play at their own rate).");
+  }
+}
+
+void SegmentationPanel::draw_measurements(AppContext&) {
+  if (!analysis_) {
+    ImGui::TextDisabled("No frame analysed yet.");
+    return;
+  }
+  const FrameAnalysis& a = *analysis_;
+  const ImGuiTableFlags flags = ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
+  if (!ImGui::BeginTable("##meas", 3, flags)) return;
+  ImGui::TableSetupColumn("nav", ImGuiTableColumnFlags_WidthStretch, 1.25f);
+  ImGui::TableSetupColumn("metrics", ImGuiTableColumnFlags_WidthStretch, 0.85f);
+  ImGui::TableSetupColumn("timings", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+  ImGui::TableNextRow();
+
+  // Navigation line on the floor.
+  ImGui::TableNextColumn();
+  ImGui::TextDisabled("NAVIGATION LINE  (camera %.2f m, tilt %.1f deg)", options_.camera_height_m, options_.tilt_deg);
+  if (ImGui::BeginTable("##nav", 3, ImGuiTableFlags_SizingStretchProp)) {
+    ImGui::TableSetupColumn("method", ImGuiTableColumnFlags_WidthStretch, 1.2f);
+    ImGui::TableSetupColumn("lateral", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    ImGui::TableSetupColumn("heading", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    ImGui::TextDisabled("method");
+    ImGui::TableNextColumn();
+    ImGui::TextDisabled("lateral");
+    ImGui::TableNextColumn();
+    ImGui::TextDisabled("heading");
+    for (const MethodLine& ml : a.lines) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      const float h = ImGui::GetTextLineHeight();
+      ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.3f), ImVec2(p.x + h * 0.9f, p.y + h * 0.7f),
+                                                method_colour(ml.method), 2);
+      ImGui::Dummy(ImVec2(h, h));
+      ImGui::SameLine();
+      ImGui::TextUnformatted(method_label(ml.method));
+      if (ml.ground.valid) {
+        ImGui::TableNextColumn();
+        ImGui::PushFont(ImGui::GetIO().Fonts->Fonts.size() > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr);
+        ImGui::Text("%+.3f m", ml.ground.lateral_m);
+        ImGui::TableNextColumn();
+        ImGui::Text("%+.2f deg", ml.ground.heading_deg);
+        ImGui::PopFont();
+      } else {
+        ImGui::TableNextColumn();
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.35f, 1), "%s", ml.line.found ? "line misses the floor" : "no line");
+        if (!ml.ground.reason.empty()) help(ml.ground.reason.c_str());
+        ImGui::TableNextColumn();
+      }
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: turned right");
+  if (camera_ && camera_->assumed) ImGui::TextDisabled("%s  intrinsics assumed (78 deg diagonal FOV)", ICON_INFO);
+
+  // Metrics against the ground truth.
+  ImGui::TableNextColumn();
+  ImGui::TextDisabled("METRICS  (vs. ground truth)");
+  if (a.has_truth) {
+    ImFont* mono = ImGui::GetIO().Fonts->Fonts.size() > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr;
+    const std::pair<const char*, double> rows[] = {{"PA", a.metrics.pa}, {"CPA", a.metrics.cpa}, {"MPA", a.metrics.mpa},
+                                                   {"IoU", a.metrics.iou}, {"MIoU", a.metrics.miou}};
+    const char* tips[] = {"pixel accuracy: (TP + TN) / all pixels", "class pixel accuracy of the road/crop class: TP / (TP + FP)",
+                          "mean pixel accuracy over the two classes", "intersection over union of the class: TP / (TP + FP + FN)",
+                          "mean IoU over the two classes"};
+    for (size_t i = 0; i < 5; ++i) {
+      ImGui::TextUnformatted(rows[i].first);
+      help(tips[i]);
+      ImGui::SameLine(ui(52));
+      ImGui::PushFont(mono);
+      ImGui::Text("%.4f", rows[i].second);
+      ImGui::PopFont();
+      ImGui::SameLine();
+      const float w = std::max(ui(20), ImGui::GetContentRegionAvail().x - ui(6));
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      const float h = ImGui::GetTextLineHeight();
+      ImDrawList* dl = ImGui::GetWindowDrawList();
+      dl->AddRectFilled(ImVec2(p.x, p.y + h * 0.25f), ImVec2(p.x + w, p.y + h * 0.75f), IM_COL32(128, 128, 128, 50), 2);
+      dl->AddRectFilled(ImVec2(p.x, p.y + h * 0.25f), ImVec2(p.x + w * float(std::clamp(rows[i].second, 0.0, 1.0)), p.y + h * 0.75f),
+                        IM_COL32(90, 170, 110, 220), 2);
+      ImGui::Dummy(ImVec2(w, h));
+    }
+    ImGui::TextDisabled("class share %.1f %% predicted", 100.0 * a.segment.class_fraction);
+  } else {
+    ImGui::TextWrapped("No ground-truth mask for this frame.");
+    ImGui::TextDisabled("Masks are matched by file stem (masks/NNN.png).");
+    ImGui::TextDisabled("class share %.1f %% predicted", 100.0 * a.segment.class_fraction);
+  }
+
+  // Per-stage timings.
+  ImGui::TableNextColumn();
+  ImGui::TextDisabled("TIMINGS  (%dx%d%s)", a.image.cols, a.image.rows, a.scale < 1.0 ? ", reduced" : "");
+  std::vector<std::pair<std::string, double>> stages;
+  for (const seg::StageTiming& t : a.segment.timings) stages.push_back({t.stage, t.ms});
+  if (!a.lines.empty()) {
+    std::map<std::string, double> nav;  // summed over the methods shown
+    std::vector<std::string> order;
+    for (const MethodLine& ml : a.lines)
+      for (const seg::StageTiming& t : ml.line.timings) {
+        if (!nav.count(t.stage)) order.push_back(t.stage);
+        nav[t.stage] += t.ms;
+      }
+    for (const std::string& s : order) stages.push_back({s, nav[s]});
+  }
+  double peak = 0.05;
+  for (const auto& s : stages) peak = std::max(peak, s.second);
+  ImFont* mono = ImGui::GetIO().Fonts->Fonts.size() > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr;
+  for (const auto& s : stages) {
+    ImGui::TextUnformatted(s.first.c_str());
+    ImGui::SameLine(ui(118));
+    ImGui::PushFont(mono);
+    ImGui::Text("%6.2f ms", s.second);
+    ImGui::PopFont();
+    ImGui::SameLine();
+    const float w = std::max(ui(10), ImGui::GetContentRegionAvail().x - ui(6));
+    const ImVec2 p = ImGui::GetCursorScreenPos();
+    const float h = ImGui::GetTextLineHeight();
+    ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.3f),
+                                              ImVec2(p.x + std::max(1.0f, w * float(s.second / peak)), p.y + h * 0.7f),
+                                              IM_COL32(90, 140, 200, 230), 2);
+    ImGui::Dummy(ImVec2(w, h));
+  }
+  ImGui::Separator();
+  ImGui::Text("total");
+  ImGui::SameLine(ui(118));
+  ImGui::PushFont(mono);
+  ImGui::Text("%6.2f ms", a.total_ms);
+  ImGui::PopFont();
+  ImGui::SameLine();
+  ImGui::TextDisabled("segment %.2f + lines %.2f", a.segment.total_ms, a.nav_ms);
+  ImGui::EndTable();
+}
+
+void SegmentationPanel::start_sequence_job(AppContext& context) {
+  const SegSourceSpec spec = spec_;
+  const SegAnalysisOptions options = analysis_options();
+  const int generation = context.workspace_generation;
+  std::weak_ptr<int> alive = alive_;
+  sequence_job_ = context.jobs.submit("Navigation-line stability", [this, spec, options, generation, alive, &context](const Progress& p) {
+    auto result = std::make_shared<SequenceResult>(analyse_sequence(spec, options, 0, p));
+    return JobRunner::UiContinuation([this, result, generation, alive, &context] {
+      if (alive.expired() || generation != context.workspace_generation) return;
+      sequence_ = std::move(*result);
+      context.log.info("stability over " + std::to_string(sequence_->frames) + " frames, " +
+                       fmt("%.2f", sequence_->ms_per_frame) + " ms a frame");
+    });
+  });
+}
+
+void SegmentationPanel::draw_stability(AppContext& context) {
+  const bool camera = spec_.kind == SegSourceSpec::Kind::Camera;
+  std::optional<JobInfo> job;
+  for (const JobInfo& j : context.jobs.snapshot())
+    if (j.id == sequence_job_ && (j.state == JobState::Queued || j.state == JobState::Running)) job = j;
+  ImGui::BeginDisabled(camera || job.has_value());
+  if (ImGui::Button(ICON_BAR_CHART "  Compute over the sequence")) start_sequence_job(context);
+  ImGui::EndDisabled();
+  help("Segments every frame with the current settings and fits all selected navigation lines, as a background job.");
+  ImGui::SameLine();
+  if (job) {
+    ImGui::ProgressBar(static_cast<float>(job->progress), ImVec2(ui(220), 0), job->stage.c_str());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Cancel")) context.jobs.cancel(job->id);
+  } else if (sequence_) {
+    ImGui::TextDisabled("%d frames, %.2f ms a frame%s", sequence_->frames, sequence_->ms_per_frame,
+                        sequence_->true_lateral_m.empty() ? "" : "; grey: simulator truth");
+  } else {
+    ImGui::TextDisabled(camera ? "A live camera has no fixed sequence." : "Not computed yet for these settings.");
+  }
+  if (!sequence_) return;
+  std::vector<widgets::PlotSeries> lat, head;
+  for (const SequenceSeries& s : sequence_->series) {
+    lat.push_back({method_label(s.method), sequence_->frame, s.lateral_m, method_colour(s.method)});
+    head.push_back({method_label(s.method), sequence_->frame, s.heading_deg, method_colour(s.method)});
+  }
+  if (!sequence_->true_lateral_m.empty()) {
+    lat.push_back({"truth", sequence_->frame, sequence_->true_lateral_m, kTruthColour, 1.2f});
+    head.push_back({"truth", sequence_->frame, sequence_->true_heading_deg, kTruthColour, 1.2f});
+  }
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float w = (avail.x - ImGui::GetStyle().ItemSpacing.x) * 0.5f;
+  widgets::LinePlotOptions o;
+  o.include_zero = true;
+  o.x_label = "frame";
+  o.marker_x = current_;
+  o.title = "lateral deviation (m)";
+  o.y_format = "%.2f";
+  double hx = NAN;
+  const bool h1 = widgets::line_plot("##lat", lat, ImVec2(w, avail.y), o, &hx);
+  ImGui::SameLine();
+  o.title = "heading (deg)";
+  o.y_format = "%.1f";
+  double hx2 = NAN;
+  const bool h2 = widgets::line_plot("##head", head, ImVec2(w, avail.y), o, &hx2);
+  // Click on a plot: jump to that frame.
+  if ((h1 || h2) && ImGui::IsMouseClicked(ImGuiMouseButton_Left)) {
+    const double x = h1 ? hx : hx2;
+    const int n = reader_->frame_count();
+    if (std::isfinite(x) && n > 0) {
+      current_ = std::clamp(static_cast<int>(std::lround(x)), 0, n - 1);
+      playing_ = false;
+      request_frame(current_);
+    }
+  }
+}
+
+void SegmentationPanel::start_tune_job(AppContext& context) {
+  const SegSourceSpec spec = spec_;
+  seg::TuneOptions options;
+  options.base = options_.segment;
+  const int generation = context.workspace_generation;
+  std::weak_ptr<int> alive = alive_;
+  tune_job_ = context.jobs.submit("Auto-tune colour factor", [this, spec, options, generation, alive, &context](const Progress& p) {
+    std::vector<cv::Mat> images, masks;
+    for (size_t i = 0; i < spec.images.size(); ++i) {
+      p.check();
+      if (spec.masks[i].empty()) continue;
+      cv::Mat img = cv::imread(spec.images[i].string(), cv::IMREAD_COLOR);
+      cv::Mat raw = cv::imread(spec.masks[i].string(), cv::IMREAD_GRAYSCALE);
+      require(!img.empty(), "cannot read image " + spec.images[i].string());
+      require(!raw.empty() && raw.size() == img.size(), "mask " + spec.masks[i].string() + " is missing or of another size than its image");
+      images.push_back(img);
+      masks.push_back(seg::class_mask(raw, spec.mask_positive));
+      p.report(0.2 * static_cast<double>(i + 1) / spec.images.size(), "reading " + spec.images[i].filename().string());
+    }
+    require(!images.empty(), "auto-tune needs images with ground-truth masks (masks/NNN.png beside images/NNN.png)");
+    auto result = std::make_shared<seg::TuneResult>(seg::tune_factor(images, masks, options, p.sub(0.2, 1.0)));
+    return JobRunner::UiContinuation([this, result, generation, alive, &context] {
+      if (alive.expired() || generation != context.workspace_generation) return;
+      tune_ = std::move(*result);
+      context.log.info("auto-tune: " + tune_->tuned.spec + " IoU " + fmt("%.4f", tune_->tuned.metrics.iou) + "; best " +
+                       tune_->best.spec);
+    });
+  });
+}
+
+void SegmentationPanel::draw_autotune(AppContext& context) {
+  const bool have_masks = spec_.kind == SegSourceSpec::Kind::Images && spec_.masks_found > 0;
+  std::optional<JobInfo> job;
+  for (const JobInfo& j : context.jobs.snapshot())
+    if (j.id == tune_job_ && (j.state == JobState::Queued || j.state == JobState::Running)) job = j;
+  ImGui::BeginDisabled(!have_masks || job.has_value());
+  if (ImGui::Button(ICON_FLASK "  Auto-tune factor")) start_tune_job(context);
+  ImGui::EndDisabled();
+  help("Fisher's linear discriminant over RGB from every image with a mask, rounded to small integer weights and "
+       "refined by the IoU of the real pipeline; every preset is scored the same way.");
+  ImGui::SameLine();
+  if (job) {
+    ImGui::ProgressBar(static_cast<float>(job->progress), ImVec2(ui(220), 0), job->stage.c_str());
+    ImGui::SameLine();
+    if (ImGui::SmallButton("Cancel##tune")) context.jobs.cancel(job->id);
+  } else if (!have_masks) {
+    ImGui::TextDisabled("needs images with ground-truth masks");
+  } else if (tune_) {
+    ImGui::TextDisabled("%d images, %.0f ms; Fisher direction (R, G, B) = (%.3f, %.3f, %.3f)", tune_->images, tune_->ms,
+                        tune_->fisher_r, tune_->fisher_g, tune_->fisher_b);
+  } else {
+    ImGui::TextDisabled("scores the %zu presets and the tuned factor over %zu images", seg::presets().size(), spec_.masks_found);
+  }
+  if (!tune_) return;
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_ScrollY |
+                                ImGuiTableFlags_SizingStretchProp;
+  if (!ImGui::BeginTable("##tune", 7, flags)) return;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  ImGui::TableSetupColumn("factor", ImGuiTableColumnFlags_WidthStretch, 2.0f);
+  for (const char* c : {"IoU", "PA", "CPA", "MPA", "MIoU"}) ImGui::TableSetupColumn(c, ImGuiTableColumnFlags_WidthStretch, 1.0f);
+  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, ui(60));
+  ImGui::TableHeadersRow();
+  std::vector<const seg::FactorScore*> rows;
+  rows.push_back(&tune_->tuned);
+  for (const seg::FactorScore& s : tune_->presets) rows.push_back(&s);
+  ImFont* mono = ImGui::GetIO().Fonts->Fonts.size() > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    const seg::FactorScore& s = *rows[i];
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    const bool best = s.spec == tune_->best.spec;
+    if (s.tuned)
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s  %s (tuned)", ICON_FLASK, s.spec.c_str());
+    else
+      ImGui::TextUnformatted(s.spec.c_str());
+    if (best) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(0.4f, 0.85f, 0.5f, 1), ICON_CHECK " best");
+    }
+    ImGui::PushFont(mono);
+    for (double v : {s.metrics.iou, s.metrics.pa, s.metrics.cpa, s.metrics.mpa, s.metrics.miou}) {
+      ImGui::TableNextColumn();
+      ImGui::Text("%.4f", v);
+    }
+    ImGui::PopFont();
+    ImGui::TableNextColumn();
+    ImGui::PushID(static_cast<int>(i));
+    if (ImGui::SmallButton("Apply")) {
+      options_.segment.factor = s.factor;
+      options_.preset = preset_index_of(s.factor);
+      dirty_ = true;
+    }
+    help("Use this factor in the live view.");
+    ImGui::PopID();
+  }
+  ImGui::EndTable();
+}
+
+void SegmentationPanel::draw_histogram() {
+  const bool rule = options_.segment.factor.kind == seg::FactorKind::GreenDominant;
+  const float h = ui(150);
+  if (!analysis_ || rule) {
+    ImGui::BeginChild("##hist_empty", ImVec2(-1, h), true);
+    ImGui::TextDisabled(rule ? "G>R and G>B is a rule: no index, no threshold." : "No frame yet.");
+    ImGui::EndChild();
+    histogram_frame_ = {};
+    return;
+  }
+  const FrameAnalysis& a = *analysis_;
+  int t = options_.segment.threshold.kind == seg::ThresholdKind::Fixed ? options_.segment.threshold.fixed_value
+                                                                        : a.segment.threshold;
+  widgets::HistogramOptions ho;
+  ho.title = options_.segment.threshold.kind == seg::ThresholdKind::Fixed ? "index histogram  (fixed threshold)"
+                                                                          : "index histogram  (Otsu; drag to fix)";
+  ho.x_label = "8-bit index";
+  ho.y_label = nullptr;
+  ho.shade_below = true;
+  ho.log_counts = false;
+  ho.frame_out = &histogram_frame_;
+  const std::span<const double> counts(a.segment.histogram.data(), a.segment.histogram.size());
+  if (widgets::histogram("##seg_hist", counts, 0, 256, t, ImVec2(-1, h), ho)) {
+    options_.segment.threshold.kind = seg::ThresholdKind::Fixed;
+    options_.segment.threshold.fixed_value = std::clamp(t, 0, 255);
+    dirty_ = true;
+  }
+  help("Histogram of the 8-bit colour index; pixels above the marker are the class. Click or drag to set a fixed threshold.");
+}
+
+void SegmentationPanel::draw_controls(AppContext& context) {
+  draw_histogram();
+  if (analysis_ && options_.segment.factor.kind == seg::FactorKind::Linear)
+    ImGui::TextDisabled("threshold %d   raw index %.0f .. %.0f%s", analysis_->segment.threshold, analysis_->segment.index_min,
+                        analysis_->segment.index_max, analysis_->segment.quantised_weights ? "   (weights rounded)" : "");
+  seg::SegmentOptions& so = options_.segment;
+  bool changed = false;
+
+  section("COLOUR INDEX");
+  const std::vector<std::string> names = seg::preset_names();
+  row_label("Factor");
+  const std::string current = options_.preset >= 0 ? names[static_cast<size_t>(options_.preset)]
+                                                   : "custom: " + seg::factor_to_string(so.factor);
+  if (ImGui::BeginCombo("##factor", current.c_str())) {
+    for (size_t i = 0; i < names.size(); ++i)
+      if (ImGui::Selectable(names[i].c_str(), options_.preset == static_cast<int>(i))) set_factor_preset(static_cast<int>(i));
+    ImGui::EndCombo();
+  }
+  help("Colour index a*R + b*G + c*B whose high side is the road or crop. 4B-3R-2G: concrete aisles (poultry-house "
+       "paper); 2G-R-B: excess green; ExG-ExR and CIVE for plants; G>R and G>B: a binary rule without threshold.");
+  ImGui::BeginDisabled(so.factor.kind != seg::FactorKind::Linear);
+  float w[3] = {static_cast<float>(so.factor.r), static_cast<float>(so.factor.g), static_cast<float>(so.factor.b)};
+  const char* wl[3] = {"a  (R)", "b  (G)", "c  (B)"};
+  const char* wt[3] = {"Weight a of the red channel. Ctrl+click to type a value.", "Weight b of the green channel.",
+                       "Weight c of the blue channel."};
+  for (int k = 0; k < 3; ++k) {
+    row_label(wl[k]);
+    const std::string id = std::string("##w") + std::to_string(k);
+    if (ImGui::SliderFloat(id.c_str(), &w[k], -8.0f, 8.0f, "%.2f")) {
+      so.factor.kind = seg::FactorKind::Linear;
+      so.factor.r = w[0], so.factor.g = w[1], so.factor.b = w[2];
+      so.factor.offset = 0;
+      // Whole numbers stay exact (the fast path's exact domain); the slider snaps to 0.05.
+      for (double* v : {&so.factor.r, &so.factor.g, &so.factor.b}) *v = std::round(*v * 20.0) / 20.0;
+      so.factor.name = seg::factor_to_string(so.factor);
+      options_.preset = preset_index_of(so.factor);
+      changed = true;
+    }
+    help(wt[k]);
+  }
+  ImGui::EndDisabled();
+  row_label("Range");
+  int range = so.range == seg::RangeMode::MinMax ? 0 : 1;
+  if (ImGui::Combo("##range", &range, "min-max normalise\0clamp to 0..255\0")) {
+    so.range = range == 0 ? seg::RangeMode::MinMax : seg::RangeMode::Clamp;
+    changed = true;
+  }
+  help("How the raw index becomes 8-bit: min-max stretches this frame's range to 0..255 (paper eq. 7); clamp "
+       "saturates it (eq. 6).");
+
+  section("THRESHOLD");
+  row_label("Mode");
+  int mode = static_cast<int>(so.threshold.kind);
+  if (ImGui::Combo("##tmode", &mode, "Otsu\0fixed T\0local K x L\0")) {
+    so.threshold.kind = static_cast<seg::ThresholdKind>(mode);
+    if (so.threshold.kind == seg::ThresholdKind::Fixed && analysis_ && analysis_->segment.threshold >= 0)
+      so.threshold.fixed_value = analysis_->segment.threshold;  // start where Otsu was
+    changed = true;
+  }
+  help("Otsu: maximum between-class variance per frame. Fixed: index > T. Local: the binocular paper's statistical "
+       "filter on top of the Otsu mask (keep a pixel when the white share of its K x L window exceeds gain x the "
+       "image's white share).");
+  if (so.threshold.kind == seg::ThresholdKind::Fixed) {
+    row_label("T");
+    changed |= ImGui::SliderInt("##T", &so.threshold.fixed_value, 0, 255, "%d");
+    help("Fixed threshold on the 8-bit index: pixels with index > T are the class. Dragging the histogram marker sets it too.");
+  }
+  if (so.threshold.kind == seg::ThresholdKind::Local) {
+    row_label("Window K");
+    changed |= ImGui::SliderInt("##K", &so.threshold.window_cols, 3, 101, "%d px");
+    help("Window width K of the statistical filter, pixels.");
+    row_label("Window L");
+    changed |= ImGui::SliderInt("##L", &so.threshold.window_rows, 3, 101, "%d px");
+    help("Window height L of the statistical filter, pixels.");
+    row_label("Gain");
+    float gain = static_cast<float>(so.threshold.local_gain);
+    if (ImGui::SliderFloat("##gain", &gain, 0.2f, 3.0f, "x %.2f")) so.threshold.local_gain = gain, changed = true;
+    help("Keep a pixel when its window's white share exceeds gain x the image's white share.");
+  }
+
+  section("MORPHOLOGY");
+  row_label("Operation");
+  int morph = static_cast<int>(so.morphology);
+  if (ImGui::Combo("##morph", &morph, "none\0open\0close\0open, then close\0")) {
+    so.morphology = static_cast<seg::Morphology>(morph);
+    changed = true;
+  }
+  help("Clean-up after thresholding: open removes specks, close fills holes.");
+  ImGui::BeginDisabled(so.morphology == seg::Morphology::None);
+  row_label("Kernel");
+  changed |= ImGui::SliderInt("##kernel", &so.morph_kernel_px, 1, 31, "%d px");
+  help("Side of the square structuring element, pixels.");
+  ImGui::EndDisabled();
+
+  section("NAVIGATION LINE");
+  row_label("Method");
+  int lc = static_cast<int>(options_.lines);
+  if (ImGui::Combo("##method", &lc, "triangle (paper)\0least squares\0Hough\0all three overlaid\0")) {
+    options_.lines = static_cast<LineChoice>(lc);
+    changed = true;
+  }
+  help("Triangle: minimum enclosing triangle of the largest region; the line through its apex with the mean slope of "
+       "the left and right boundaries (poultry-house paper). Least squares and Hough fit the row midpoints.");
+  row_label("Height");
+  float hm = static_cast<float>(options_.camera_height_m);
+  if (ImGui::SliderFloat("##camh", &hm, 0.10f, 3.0f, "%.3f m")) options_.camera_height_m = hm, changed = true;
+  help("Camera optical centre above the floor, metres (default 0.45 m).");
+  row_label("Tilt");
+  float tilt = static_cast<float>(options_.tilt_deg);
+  if (ImGui::SliderFloat("##tilt", &tilt, -10.0f, 60.0f, "%.1f deg")) options_.tilt_deg = tilt, changed = true;
+  help("Optical axis below the horizontal, degrees (default 8 deg).");
+  if (ImGui::SmallButton("Defaults##cam")) options_.camera_height_m = 0.45, options_.tilt_deg = 8.0, changed = true;
+  help("Camera height 0.45 m, tilt 8 deg.");
+
+  section("OVERLAY");
+  ImGui::Checkbox("Mask", &options_.show_mask);
+  help("Show the predicted class mask over the image.");
+  ImGui::SameLine();
+  if (ImGui::ColorEdit3("##maskcol", options_.mask_colour, ImGuiColorEditFlags_NoInputs)) update_overlays();
+  help("Mask colour.");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(-1);
+  if (ImGui::SliderFloat("##alpha", &options_.mask_alpha, 0.05f, 1.0f, "alpha %.2f")) update_overlays();
+  help("Mask opacity.");
+  ImGui::Checkbox("Lines and triangle", &options_.show_lines);
+  help("Navigation line(s), the minimum enclosing triangle and the left/right boundaries.");
+  ImGui::SameLine();
+  ImGui::Checkbox("Region", &options_.show_region);
+  help("Outline of the largest region the line is fitted to.");
+
+  draw_preset_section(context);
+  if (changed) dirty_ = true;
+}
+
+void SegmentationPanel::save_preset(AppContext& context) {
+  try {
+    const fs::path dir = context.workspace.root() / "presets";
+    fs::create_directories(dir);
+    const std::string stem = sanitize_file_name(preset_name_);
+    fs::path file = dir / (stem + ".yaml");
+    for (int k = 2; fs::exists(file); ++k) file = dir / (stem + "-" + std::to_string(k) + ".yaml");
+    seg::save_preset(file, options_.segment);
+    io::ResultItem item;
+    item.name = preset_name_[0] ? preset_name_ : "segmentation preset";
+    item.kind = io::ResultKind::Preset;
+    item.file = context.workspace.relative(file);
+    item.summary = {{"factor", seg::factor_to_string(options_.segment.factor)},
+                    {"range", seg::to_string(options_.segment.range)},
+                    {"threshold", seg::to_string(options_.segment.threshold)},
+                    {"morphology", seg::to_string(options_.segment.morphology)}};
+    if (analysis_ && analysis_->has_truth) item.summary["IoU_frame"] = analysis_->metrics.iou;
+    const std::string name = context.workspace.add_result(item).name;
+    context.selected_result = context.workspace.results.size() - 1;
+    if (fs::exists(context.workspace.manifest_path())) context.workspace.save();
+    preset_message_ = "saved " + item.file;
+    context.log.info("saved segmentation preset '" + name + "' to " + file.string());
+  } catch (const std::exception& e) {
+    preset_message_ = e.what();
+    context.log.error(std::string("cannot save the preset: ") + e.what());
+  }
+}
+
+void SegmentationPanel::load_preset(AppContext& context, const fs::path& path) {
+  try {
+    options_.segment = seg::load_preset(path);
+    options_.preset = preset_index_of(options_.segment.factor);
+    dirty_ = true;
+    preset_message_ = "loaded " + path.filename().string();
+    context.log.info("loaded segmentation preset " + path.string());
+  } catch (const std::exception& e) {
+    preset_message_ = e.what();
+    context.log.error(std::string("cannot load the preset: ") + e.what());
+  }
+}
+
+void SegmentationPanel::draw_preset_section(AppContext& context) {
+  section("PRESET  (YAML for the robot)");
+  row_label("Name");
+  ImGui::InputText("##pname", preset_name_, sizeof preset_name_);
+  help("Name of the result in the workspace; the file goes to presets/<name>.yaml.");
+  if (ImGui::Button(ICON_SAVE "  Save preset")) save_preset(context);
+  help("Writes factor, range, threshold and morphology as OpenCV YAML (atomic) into the workspace and lists it under Results.");
+  ImGui::SameLine();
+  const io::ResultItem* sel = nullptr;
+  if (context.selected_result && *context.selected_result < context.workspace.results.size() &&
+      context.workspace.results[*context.selected_result].kind == io::ResultKind::Preset)
+    sel = &context.workspace.results[*context.selected_result];
+  ImGui::BeginDisabled(sel == nullptr);
+  if (ImGui::Button(ICON_FOLDER_OPEN "  Load selected") && sel) load_preset(context, context.workspace.resolve(sel->file));
+  ImGui::EndDisabled();
+  help(sel ? ("Loads the preset result '" + sel->name + "'.").c_str() : "Select a preset under Results in the Workspace column first.");
+  row_label("Path");
+  ImGui::InputTextWithHint("##ppath", "preset.yaml", preset_path_, sizeof preset_path_);
+  help("A preset YAML anywhere on disk (relative paths are inside the workspace folder).");
+  if (ImGui::Button("Load from path") && preset_path_[0]) load_preset(context, context.workspace.resolve(preset_path_));
+  if (!preset_message_.empty()) {
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled("%s", preset_message_.c_str());
+    ImGui::PopTextWrapPos();
+  }
+}
+
+}  // namespace furrow::app

@@ -1,0 +1,125 @@
+// Segmentation panel (issue #5): live tuning of the colour-index segmentation and the
+// navigation line on a folder, video or camera — sliders for every parameter, the index
+// histogram with a draggable threshold, mask and line overlays, floor deviation, per-stage
+// timings, metrics against ground-truth masks, playback, sequence stability, auto-tune and
+// preset YAML for the robot. The fast path runs synchronously on every change (it takes a few
+// ms a frame); decoding, sequences and tuning run off the UI thread.
+#pragma once
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/panels/segmentation_analysis.h"
+#include "app/panels/segmentation_source.h"
+#include "app/shell/icons.h"
+#include "app/shell/panel.h"
+#include "core/seg/tune.h"
+#include "widgets/image_view.h"
+#include "widgets/plots.h"
+
+namespace furrow::app {
+
+// Which navigation line(s) the panel fits and draws.
+enum class LineChoice { Triangle, LeastSquares, Hough, All };
+
+// Everything the researcher tunes, with the issue's defaults.
+struct SegPanelOptions {
+  seg::SegmentOptions segment;      // factor, range handling, threshold, morphology (the preset)
+  int preset = 0;                   // index into seg::preset_names(); -1 = free a, b, c weights
+  LineChoice lines = LineChoice::Triangle;
+  double camera_height_m = 0.45;    // optical centre above the floor
+  double tilt_deg = 8.0;            // optical axis below the horizontal
+  bool show_mask = true;            // mask overlay on the image
+  float mask_colour[3] = {0.15f, 0.95f, 0.35f};  // overlay colour, RGB 0..1
+  float mask_alpha = 0.40f;         // overlay opacity
+  bool show_lines = true;           // navigation line(s), boundaries and triangle
+  bool show_region = false;         // outline of the largest region
+  int max_width_px = 1920;          // frames wider than this are reduced for the live preview
+  float playback_fps = 10.0f;       // image folders; videos use their own rate
+  bool loop = true;                 // playback wraps at the end
+};
+
+class SegmentationPanel : public Panel {
+ public:
+  SegmentationPanel();
+  ~SegmentationPanel() override;
+  std::string name() const override { return "Segmentation"; }
+  const char* icon() const override { return ICON_ROAD; }
+  bool can_open(const io::Dataset& d) const override;
+  void open_dataset(AppContext& context, size_t dataset_index) override;
+  void step(AppContext& context, int delta) override;
+  void draw(AppContext& context) override;
+
+  // For tests and scripting: the options, the last analysis and the histogram geometry.
+  const SegPanelOptions& options() const { return options_; }
+  void set_options(const SegPanelOptions& options);  // re-runs the fast path on the next frame
+  const FrameAnalysis* analysis() const { return analysis_ ? &*analysis_ : nullptr; }
+  int current_frame() const { return current_; }
+  const widgets::PlotFrame& histogram_frame() const { return histogram_frame_; }
+  widgets::ImageView& view() { return *view_; }
+  std::optional<size_t> dataset() const { return dataset_; }
+
+ private:
+  void open_source(AppContext& context, const SegSourceSpec& spec);
+  void request_frame(int index);
+  void receive_frames(AppContext& context);
+  void recompute(AppContext& context);
+  void update_overlays();
+  void tick_playback();
+  SegAnalysisOptions analysis_options() const;
+  void set_factor_preset(int index);
+
+  void draw_viewer(AppContext& context, float width, float height);
+  void draw_source_bar(AppContext& context);
+  void draw_playback_bar(AppContext& context);
+  void draw_measurements(AppContext& context);
+  void draw_stability(AppContext& context);
+  void draw_autotune(AppContext& context);
+  void draw_controls(AppContext& context);
+  void draw_histogram();
+  void draw_preset_section(AppContext& context);
+  void save_preset(AppContext& context);
+  void load_preset(AppContext& context, const std::filesystem::path& path);
+  void start_sequence_job(AppContext& context);
+  void start_tune_job(AppContext& context);
+
+  std::shared_ptr<int> alive_ = std::make_shared<int>(0);  // jobs' continuations check it
+  std::filesystem::path workspace_root_;  // for can_open(), which gets no workspace
+  int generation_ = -1;
+  bool searched_ = false;                 // looked for a segmentation dataset in this workspace
+  std::optional<size_t> dataset_;
+  std::unique_ptr<FrameReader> reader_;
+  SegSourceSpec spec_;
+  int camera_index_ = 0;
+
+  SegPanelOptions options_;
+  bool dirty_ = true;                     // options changed: re-run the fast path
+  int current_ = 0;                       // frame shown
+  int requested_ = -1;                    // frame asked of the reader
+  std::optional<FrameReader::Frame> frame_;
+  std::optional<CameraModel> camera_;
+  std::optional<FrameAnalysis> analysis_;
+  int live_max_width_px_ = 1920;          // lowered automatically when a frame takes too long
+  std::string frame_error_;
+
+  bool playing_ = false;
+  double last_advance_s_ = 0;
+
+  std::unique_ptr<widgets::ImageView> view_;
+  widgets::PlotFrame histogram_frame_;
+  bool applied_show_mask_ = true;
+
+  // Sequence stability.
+  std::optional<SequenceResult> sequence_;
+  int sequence_job_ = 0;
+  // Auto-tune.
+  std::optional<seg::TuneResult> tune_;
+  int tune_job_ = 0;
+  // Presets.
+  char preset_name_[96] = "aisle preset";
+  char preset_path_[512] = "";
+  std::string preset_message_;
+};
+
+}  // namespace furrow::app
