@@ -121,6 +121,13 @@ void SegmentationPanel::set_options(const SegPanelOptions& options) {
   dirty_ = true;
 }
 
+std::string SegmentationPanel::settings_key() const {
+  const seg::SegmentOptions& so = options_.segment;
+  return seg::factor_to_string(so.factor) + "|" + seg::to_string(so.range) + "|" + seg::to_string(so.threshold) + "|" +
+         seg::to_string(so.morphology) + std::to_string(so.morph_kernel_px) + "|" + std::to_string(int(options_.lines)) +
+         "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg);
+}
+
 SegAnalysisOptions SegmentationPanel::analysis_options() const {
   SegAnalysisOptions a;
   a.segment = options_.segment;
@@ -636,11 +643,13 @@ void SegmentationPanel::start_sequence_job(AppContext& context) {
   const SegAnalysisOptions options = analysis_options();
   const int generation = context.workspace_generation;
   std::weak_ptr<int> alive = alive_;
-  sequence_job_ = context.jobs.submit("Navigation-line stability", [this, spec, options, generation, alive, &context](const Progress& p) {
+  const std::string key = settings_key();
+  sequence_job_ = context.jobs.submit("Navigation-line stability", [this, spec, options, generation, alive, key, &context](const Progress& p) {
     auto result = std::make_shared<SequenceResult>(analyse_sequence(spec, options, 0, p));
-    return JobRunner::UiContinuation([this, result, generation, alive, &context] {
+    return JobRunner::UiContinuation([this, result, generation, alive, key, &context] {
       if (alive.expired() || generation != context.workspace_generation) return;
       sequence_ = std::move(*result);
+      sequence_settings_ = key;
       context.log.info("stability over " + std::to_string(sequence_->frames) + " frames, " +
                        fmt("%.2f", sequence_->ms_per_frame) + " ms a frame");
     });
@@ -664,6 +673,10 @@ void SegmentationPanel::draw_stability(AppContext& context) {
   } else if (sequence_) {
     ImGui::TextDisabled("%d frames, %.2f ms a frame%s", sequence_->frames, sequence_->ms_per_frame,
                         sequence_->true_lateral_m.empty() ? "" : "; grey: simulator truth");
+    if (sequence_settings_ != settings_key()) {
+      ImGui::SameLine();
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s  settings changed since: compute again", ICON_WARNING);
+    }
   } else {
     ImGui::TextDisabled(camera ? "A live camera has no fixed sequence." : "Not computed yet for these settings.");
   }
@@ -950,12 +963,16 @@ void SegmentationPanel::draw_controls(AppContext& context) {
   ImGui::Checkbox("Mask", &options_.show_mask);
   help("Show the predicted class mask over the image.");
   ImGui::SameLine();
-  if (ImGui::ColorEdit3("##maskcol", options_.mask_colour, ImGuiColorEditFlags_NoInputs)) update_overlays();
+  bool restyle = ImGui::ColorEdit3("##maskcol", options_.mask_colour, ImGuiColorEditFlags_NoInputs);
   help("Mask colour.");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(-1);
-  if (ImGui::SliderFloat("##alpha", &options_.mask_alpha, 0.05f, 1.0f, "alpha %.2f")) update_overlays();
+  restyle |= ImGui::SliderFloat("##alpha", &options_.mask_alpha, 0.05f, 1.0f, "alpha %.2f");
   help("Mask opacity.");
+  if (restyle)
+    view_->set_mask_style(IM_COL32(int(options_.mask_colour[0] * 255), int(options_.mask_colour[1] * 255),
+                                   int(options_.mask_colour[2] * 255), 255),
+                          options_.mask_alpha);
   ImGui::Checkbox("Lines and triangle", &options_.show_lines);
   help("Navigation line(s), the minimum enclosing triangle and the left/right boundaries.");
   ImGui::SameLine();

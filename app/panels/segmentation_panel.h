@@ -55,7 +55,8 @@ class SegmentationPanel : public Panel {
   const SegPanelOptions& options() const { return options_; }
   void set_options(const SegPanelOptions& options);  // re-runs the fast path on the next frame
   const FrameAnalysis* analysis() const { return analysis_ ? &*analysis_ : nullptr; }
-  int current_frame() const { return current_; }
+  int current_frame() const { return current_; }                  // frame asked for (slider)
+  int shown_frame() const { return frame_ ? frame_->index : -1; }  // frame decoded and analysed
   const widgets::PlotFrame& histogram_frame() const { return histogram_frame_; }
   widgets::ImageView& view() { return *view_; }
   std::optional<size_t> dataset() const { return dataset_; }
@@ -68,6 +69,7 @@ class SegmentationPanel : public Panel {
   void update_overlays();
   void tick_playback();
   SegAnalysisOptions analysis_options() const;
+  std::string settings_key() const;  // what a sequence result was computed with
   void set_factor_preset(int index);
 
   void draw_viewer(AppContext& context, float width, float height);
@@ -113,6 +115,7 @@ class SegmentationPanel : public Panel {
   // Sequence stability.
   std::optional<SequenceResult> sequence_;
   int sequence_job_ = 0;
+  std::string sequence_settings_;
   // Auto-tune.
   std::optional<seg::TuneResult> tune_;
   int tune_job_ = 0;

@@ -121,7 +121,8 @@ struct FrameReader::Capture {
   int next_index = 0;  // the index the next read() returns (videos: to avoid a seek per frame)
 };
 
-FrameReader::FrameReader() : thread_([this] { run(); }) {}
+// The thread starts in the body, after every member it reads is constructed.
+FrameReader::FrameReader() { thread_ = std::thread([this] { run(); }); }
 
 FrameReader::~FrameReader() {
   {

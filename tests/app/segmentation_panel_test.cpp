@@ -178,8 +178,9 @@ TEST_F(SegmentationPanelTest, MetricsMatchCoreEvaluationOfTheSameFrame) {
   HeadlessWorkbench bench(1200, 800, settings_);
   SegmentationPanel& panel = open(bench);
   panel.step(bench.shell().context(), +1);
-  for (int i = 0; i < 200 && (panel.current_frame() != 1 || !panel.analysis()); ++i) bench.render(1);
+  for (int i = 0; i < 200 && panel.shown_frame() != 1; ++i) bench.render(1);
   ASSERT_EQ(panel.current_frame(), 1);
+  ASSERT_EQ(panel.shown_frame(), 1);
   ASSERT_NE(panel.analysis(), nullptr);
   ASSERT_TRUE(panel.analysis()->has_truth);
   // Independently: read frame 001 and its mask from disk, segment, compare.
