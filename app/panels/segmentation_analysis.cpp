@@ -106,6 +106,9 @@ std::vector<TruePose> read_true_poses(const fs::path& truth_file) {
       p.stem = fs::path(static_cast<std::string>(n["file"])).stem().string();
       p.lateral_m = static_cast<double>(n["lateral_offset_m"]);
       p.heading_deg = static_cast<double>(n["heading_deg"]);
+      std::vector<double> line;
+      if (!n["nav_line_px"].empty()) n["nav_line_px"] >> line;
+      if (line.size() == 4) p.has_line = true, p.nav_line_px = cv::Vec4d(line[0], line[1], line[2], line[3]);
       out.push_back(p);
     }
   } catch (const cv::Exception&) {

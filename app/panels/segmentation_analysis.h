@@ -81,6 +81,8 @@ SequenceResult analyse_sequence(const SegSourceSpec& spec, const SegAnalysisOpti
 struct TruePose {
   std::string stem;
   double lateral_m = 0, heading_deg = 0;
+  bool has_line = false;
+  cv::Vec4d nav_line_px;  // the true centre line in pixels: floor points 1 m and 5 m ahead (x1, y1, x2, y2)
 };
 std::vector<TruePose> read_true_poses(const std::filesystem::path& truth_file);
 

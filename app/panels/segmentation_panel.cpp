@@ -166,6 +166,9 @@ void SegmentationPanel::open_dataset(AppContext& context, size_t dataset_index) 
 
 void SegmentationPanel::open_source(AppContext& context, const SegSourceSpec& spec) {
   spec_ = spec;
+  true_lines_.clear();
+  for (const TruePose& p : read_true_poses(spec.truth))
+    if (p.has_line) true_lines_[p.stem] = p.nav_line_px;
   reader_->open(spec);
   current_ = 0;
   requested_ = -1;
@@ -221,7 +224,14 @@ void SegmentationPanel::recompute(AppContext& context) {
   try {
     FrameAnalysis a = analyse_frame(frame_->bgr, frame_->truth, analysis_options(), *camera_);
     // Keep the live path within a frame: a slow frame (a 4K camera) halves the preview width.
-    if (a.total_ms > 16.0 && a.image.cols > 480) live_max_width_px_ = std::max(480, a.image.cols / 2);
+    // (Three slow frames in a row, so a cold first call or a busy machine does not shrink it.)
+    slow_frames_ = a.total_ms > 20.0 ? slow_frames_ + 1 : 0;
+    if (slow_frames_ >= 3 && a.image.cols > 480) {
+      live_max_width_px_ = std::max(480, a.image.cols / 2);
+      slow_frames_ = 0;
+      context.log.info("segmentation preview reduced to " + std::to_string(live_max_width_px_) +
+                       " px wide to stay within a frame");
+    }
     const bool new_image = !analysis_ || analysis_->image.data != a.image.data || view_->image().size() != a.image.size();
     analysis_ = std::move(a);
     if (new_image) view_->set_image(analysis_->image);
@@ -245,6 +255,23 @@ void SegmentationPanel::update_overlays() {
   widgets::OverlayLayer& region = view_->layer("region");
   region.clear();
   region.visible = options_.show_region;
+  widgets::OverlayLayer& truth = view_->layer("truth");
+  truth.clear();
+  if (frame_) {
+    auto it = true_lines_.find(frame_->name);
+    if (it != true_lines_.end()) {
+      // The simulator's centre line (floor points 1 m and 5 m ahead), extended to the bottom row.
+      const cv::Vec4d& l = it->second;
+      const double s = a.scale, dy = l[3] - l[1];
+      if (std::abs(dy) > 1e-6) {
+        const double k = (l[2] - l[0]) / dy;
+        const double yb = frame_->bgr.rows - 0.5;
+        truth.add_segment({float(l[2] * s), float(l[3] * s)}, {float((l[0] + k * (yb - l[1])) * s), float(yb * s)},
+                          IM_COL32(230, 230, 230, 150), 1.0f);
+        truth.add_label({float(l[2] * s) + 4, float(l[3] * s) - 18}, "truth", IM_COL32(230, 230, 230, 220));
+      }
+    }
+  }
   widgets::OverlayLayer& lines = view_->layer("lines");
   lines.clear();
   lines.visible = options_.show_lines;
@@ -385,19 +412,20 @@ void SegmentationPanel::draw_viewer(AppContext& context, float width, float heig
   draw_playback_bar(context);
   ImGui::BeginChild("##seg_strip", ImVec2(width, 0), false);
   if (ImGui::BeginTabBar("##seg_strip_tabs")) {
-    if (ImGui::BeginTabItem(ICON_CROSSHAIRS "  Frame")) {
+    if (ImGui::BeginTabItem(ICON_CROSSHAIRS "  Frame", nullptr, tab_request_ == 0 ? ImGuiTabItemFlags_SetSelected : 0)) {
       draw_measurements(context);
       ImGui::EndTabItem();
     }
-    if (ImGui::BeginTabItem(ICON_BAR_CHART "  Stability")) {
+    if (ImGui::BeginTabItem(ICON_BAR_CHART "  Stability", nullptr, tab_request_ == 1 ? ImGuiTabItemFlags_SetSelected : 0)) {
       draw_stability(context);
       ImGui::EndTabItem();
     }
-    if (ImGui::BeginTabItem(ICON_FLASK "  Auto-tune")) {
+    if (ImGui::BeginTabItem(ICON_FLASK "  Auto-tune", nullptr, tab_request_ == 2 ? ImGuiTabItemFlags_SetSelected : 0)) {
       draw_autotune(context);
       ImGui::EndTabItem();
     }
     ImGui::EndTabBar();
+    tab_request_ = -1;
   }
   ImGui::EndChild();
 }
@@ -557,7 +585,9 @@ void SegmentationPanel::draw_measurements(AppContext&) {
     }
     ImGui::EndTable();
   }
-  ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: turned right");
+  ImGui::PushTextWrapPos(0);
+  ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: camera turned right of it");
+  ImGui::PopTextWrapPos();
   if (camera_ && camera_->assumed) ImGui::TextDisabled("%s  intrinsics assumed (78 deg diagonal FOV)", ICON_INFO);
 
   // Metrics against the ground truth.

@@ -5,6 +5,7 @@
 // preset YAML for the robot. The fast path runs synchronously on every change (it takes a few
 // ms a frame); decoding, sequences and tuning run off the UI thread.
 #pragma once
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -60,6 +61,12 @@ class SegmentationPanel : public Panel {
   const widgets::PlotFrame& histogram_frame() const { return histogram_frame_; }
   widgets::ImageView& view() { return *view_; }
   std::optional<size_t> dataset() const { return dataset_; }
+  const std::optional<SequenceResult>& sequence() const { return sequence_; }
+  const std::optional<seg::TuneResult>& tune_result() const { return tune_; }
+  // The Stability and Auto-tune buttons: start the background jobs.
+  void start_sequence_job(AppContext& context);
+  void start_tune_job(AppContext& context);
+  void show_tab(int index) { tab_request_ = index; }  // 0 Frame, 1 Stability, 2 Auto-tune
 
  private:
   void open_source(AppContext& context, const SegSourceSpec& spec);
@@ -83,8 +90,6 @@ class SegmentationPanel : public Panel {
   void draw_preset_section(AppContext& context);
   void save_preset(AppContext& context);
   void load_preset(AppContext& context, const std::filesystem::path& path);
-  void start_sequence_job(AppContext& context);
-  void start_tune_job(AppContext& context);
 
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);  // jobs' continuations check it
   std::filesystem::path workspace_root_;  // for can_open(), which gets no workspace
@@ -105,6 +110,9 @@ class SegmentationPanel : public Panel {
   int live_max_width_px_ = 1920;          // lowered automatically when a frame takes too long
   std::string frame_error_;
 
+  int slow_frames_ = 0;                   // consecutive frames over the live budget
+  std::map<std::string, cv::Vec4d> true_lines_;  // simulator truth per file stem (truth.yaml nav_line_px)
+  int tab_request_ = -1;
   bool playing_ = false;
   double last_advance_s_ = 0;
 

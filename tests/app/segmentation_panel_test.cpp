@@ -224,3 +224,45 @@ TEST_F(SegmentationPanelTest, ClaimsOnlySegmentationSetsAndVideos) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(SegmentationPanelTest, StabilityAndAutoTuneJobsFillTheirTabs) {
+  HeadlessWorkbench bench(1600, 1000, settings_);
+  SegmentationPanel& panel = open(bench);
+  auto o = panel.options();
+  o.lines = furrow::app::LineChoice::All;
+  panel.set_options(o);
+  bench.render(2);
+  ASSERT_NE(panel.analysis(), nullptr);
+  EXPECT_EQ(panel.analysis()->lines.size(), 3u);
+  save_png("segpanel_all_methods.png", bench.render(2));
+
+  auto& context = bench.shell().context();
+  panel.start_sequence_job(context);
+  panel.start_tune_job(context);
+  ASSERT_TRUE(context.jobs.wait_idle(std::chrono::seconds(60)));
+  panel.show_tab(1);
+  const cv::Mat stability = bench.render(3);
+  save_png("segpanel_stability.png", stability);
+  ASSERT_TRUE(panel.sequence().has_value()) << context.log.last().text;
+  const auto& seq = *panel.sequence();
+  ASSERT_EQ(seq.frames, 3);
+  ASSERT_EQ(seq.series.size(), 3u);
+  ASSERT_EQ(seq.true_lateral_m.size(), 3u) << "truth.yaml poses not matched by stem";
+  const double true_lateral[3] = {0.10, -0.05, 0.0};  // the poses written in SetUp
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_DOUBLE_EQ(seq.true_lateral_m[size_t(i)], true_lateral[i]);
+    EXPECT_NEAR(seq.series[0].lateral_m[size_t(i)], true_lateral[i], 0.05) << "triangle, frame " << i;
+  }
+
+  panel.show_tab(2);
+  save_png("segpanel_autotune.png", bench.render(3));
+  ASSERT_TRUE(panel.tune_result().has_value()) << context.log.last().text;
+  const auto& t = *panel.tune_result();
+  EXPECT_EQ(t.images, 3);
+  ASSERT_EQ(t.presets.size(), furrow::seg::presets().size());
+  EXPECT_GE(t.tuned.metrics.iou + 1e-9, t.presets[0].metrics.iou) << "tuned factor worse than 4B-3R-2G";
+}
+
+}  // namespace
