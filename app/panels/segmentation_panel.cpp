@@ -222,6 +222,9 @@ void SegmentationPanel::recompute(AppContext& context) {
   if (!frame_ || !dirty_) return;
   dirty_ = false;
   try {
+    // The first call on a new source pays page faults and thread start-up: run it once more so
+    // the timings shown are the steady-state ones.
+    if (!analysis_) analyse_frame(frame_->bgr, frame_->truth, analysis_options(), *camera_);
     FrameAnalysis a = analyse_frame(frame_->bgr, frame_->truth, analysis_options(), *camera_);
     // Keep the live path within a frame: a slow frame (a 4K camera) halves the preview width.
     // (Three slow frames in a row, so a cold first call or a busy machine does not shrink it.)
@@ -268,7 +271,6 @@ void SegmentationPanel::update_overlays() {
         const double yb = frame_->bgr.rows - 0.5;
         truth.add_segment({float(l[2] * s), float(l[3] * s)}, {float((l[0] + k * (yb - l[1])) * s), float(yb * s)},
                           IM_COL32(230, 230, 230, 150), 1.0f);
-        truth.add_label({float(l[2] * s) + 4, float(l[3] * s) - 18}, "truth", IM_COL32(230, 230, 230, 220));
       }
     }
   }
@@ -384,7 +386,7 @@ void SegmentationPanel::draw_viewer(AppContext& context, float width, float heig
     ImGui::TextDisabled("and drop its images/ folder on the window. A V4L2 camera can be opened from the bar above.");
     return;
   }
-  const float strip_h = std::clamp(height * 0.30f, ui(190), ui(280));
+  const float strip_h = std::clamp(height * 0.30f, ui(215), ui(280));
   const float bar_h = ImGui::GetFrameHeightWithSpacing();
   const float image_h = std::max(ui(120), ImGui::GetContentRegionAvail().y - strip_h - bar_h - ImGui::GetStyle().ItemSpacing.y);
   if (options_.show_mask != applied_show_mask_) {
@@ -478,7 +480,6 @@ void SegmentationPanel::draw_source_bar(AppContext& context) {
       info = std::to_string(spec_.images.size()) + " images, " + std::to_string(spec_.masks_found) + " with masks";
     else if (spec_.kind == SegSourceSpec::Kind::Video)
       info = spec_.video.filename().string();
-    if (camera_) info += (info.empty() ? "" : "  |  ") + std::string("camera model: ") + camera_->source;
     ImGui::TextDisabled("%s", info.c_str());
   }
 }
@@ -510,10 +511,11 @@ void SegmentationPanel::draw_playback_bar(AppContext& context) {
       ImGui::TextDisabled("%s", frame_ ? frame_->name.c_str() : "waiting for a frame");
     return;
   }
-  const float right = ui(230);
+  const float right = ui(spec_.kind == SegSourceSpec::Kind::Images ? 190 : 90);
   ImGui::SetNextItemWidth(std::max(ui(80), ImGui::GetContentRegionAvail().x - right));
   int shown = current_ + 1;
-  if (ImGui::SliderInt("##frame", &shown, 1, n, "frame %d")) {
+  const std::string slider_format = "frame %d of " + std::to_string(n);
+  if (ImGui::SliderInt("##frame", &shown, 1, n, slider_format.c_str())) {
     playing_ = false;
     current_ = std::clamp(shown - 1, 0, n - 1);
     request_frame(current_);
@@ -521,8 +523,6 @@ void SegmentationPanel::draw_playback_bar(AppContext& context) {
   help("Frame of the sequence (drag to scrub; decoded off the UI thread).");
   ImGui::SameLine();
   ImGui::AlignTextToFramePadding();
-  ImGui::Text("%d / %d", current_ + 1, n);
-  ImGui::SameLine();
   ImGui::TextDisabled("%s", frame_ ? frame_->name.c_str() : "");
   if (spec_.kind == SegSourceSpec::Kind::Images) {
     ImGui::SameLine();
@@ -588,7 +588,7 @@ void SegmentationPanel::draw_measurements(AppContext&) {
   ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: camera turned right of it");
   ImGui::PopTextWrapPos();
-  if (camera_ && camera_->assumed) ImGui::TextDisabled("%s  intrinsics assumed (78 deg diagonal FOV)", ICON_INFO);
+  if (camera_) ImGui::TextDisabled("intrinsics: %s", camera_->source.c_str());
 
   // Metrics against the ground truth.
   ImGui::TableNextColumn();
@@ -626,7 +626,12 @@ void SegmentationPanel::draw_measurements(AppContext&) {
 
   // Per-stage timings.
   ImGui::TableNextColumn();
-  ImGui::TextDisabled("TIMINGS  (%dx%d%s)", a.image.cols, a.image.rows, a.scale < 1.0 ? ", reduced" : "");
+  ImGui::TextDisabled("TIMINGS  %dx%d%s", a.image.cols, a.image.rows, a.scale < 1.0 ? " (reduced)" : "");
+  ImGui::SameLine();
+  ImGui::Text("total %.2f ms", a.total_ms);
+  help(("segmentation " + fmt("%.2f", a.segment.total_ms) + " ms + navigation lines and floor conversion " +
+        fmt("%.2f", a.nav_ms) + " ms")
+           .c_str());
   std::vector<std::pair<std::string, double>> stages;
   for (const seg::StageTiming& t : a.segment.timings) stages.push_back({t.stage, t.ms});
   if (!a.lines.empty()) {
@@ -657,14 +662,6 @@ void SegmentationPanel::draw_measurements(AppContext&) {
                                               IM_COL32(90, 140, 200, 230), 2);
     ImGui::Dummy(ImVec2(w, h));
   }
-  ImGui::Separator();
-  ImGui::Text("total");
-  ImGui::SameLine(ui(118));
-  ImGui::PushFont(mono);
-  ImGui::Text("%6.2f ms", a.total_ms);
-  ImGui::PopFont();
-  ImGui::SameLine();
-  ImGui::TextDisabled("segment %.2f + lines %.2f", a.segment.total_ms, a.nav_ms);
   ImGui::EndTable();
 }
 
@@ -859,8 +856,8 @@ void SegmentationPanel::draw_histogram() {
   int t = options_.segment.threshold.kind == seg::ThresholdKind::Fixed ? options_.segment.threshold.fixed_value
                                                                         : a.segment.threshold;
   widgets::HistogramOptions ho;
-  ho.title = options_.segment.threshold.kind == seg::ThresholdKind::Fixed ? "index histogram  (fixed threshold)"
-                                                                          : "index histogram  (Otsu; drag to fix)";
+  ho.title = options_.segment.threshold.kind == seg::ThresholdKind::Fixed ? "index histogram  -  fixed T"
+                                                                          : "index histogram  -  Otsu";
   ho.x_label = "8-bit index";
   ho.y_label = nullptr;
   ho.shade_below = true;
@@ -877,9 +874,14 @@ void SegmentationPanel::draw_histogram() {
 
 void SegmentationPanel::draw_controls(AppContext& context) {
   draw_histogram();
-  if (analysis_ && options_.segment.factor.kind == seg::FactorKind::Linear)
-    ImGui::TextDisabled("threshold %d   raw index %.0f .. %.0f%s", analysis_->segment.threshold, analysis_->segment.index_min,
-                        analysis_->segment.index_max, analysis_->segment.quantised_weights ? "   (weights rounded)" : "");
+  if (analysis_ && options_.segment.factor.kind == seg::FactorKind::Linear) {
+    ImGui::TextDisabled("T = %d  (class: index > T)%s", analysis_->segment.threshold,
+                        analysis_->segment.quantised_weights ? "   weights rounded" : "");
+    help(("Raw index range of this frame: " + fmt("%.0f", analysis_->segment.index_min) + " .. " +
+          fmt("%.0f", analysis_->segment.index_max) +
+          (analysis_->segment.quantised_weights ? ". Non-integer weights are rounded by the fast path." : "."))
+             .c_str());
+  }
   seg::SegmentOptions& so = options_.segment;
   bool changed = false;
 
@@ -1011,6 +1013,10 @@ void SegmentationPanel::draw_controls(AppContext& context) {
 
   draw_preset_section(context);
   if (changed) dirty_ = true;
+}
+
+void SegmentationPanel::set_preset_name(const std::string& name) {
+  std::snprintf(preset_name_, sizeof preset_name_, "%s", name.c_str());
 }
 
 void SegmentationPanel::save_preset(AppContext& context) {

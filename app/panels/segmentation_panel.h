@@ -67,6 +67,10 @@ class SegmentationPanel : public Panel {
   void start_sequence_job(AppContext& context);
   void start_tune_job(AppContext& context);
   void show_tab(int index) { tab_request_ = index; }  // 0 Frame, 1 Stability, 2 Auto-tune
+  // The Save / Load buttons: presets/<name>.yaml in the workspace plus a Preset result item.
+  void set_preset_name(const std::string& name);
+  void save_preset(AppContext& context);
+  void load_preset(AppContext& context, const std::filesystem::path& path);
 
  private:
   void open_source(AppContext& context, const SegSourceSpec& spec);
@@ -88,8 +92,6 @@ class SegmentationPanel : public Panel {
   void draw_controls(AppContext& context);
   void draw_histogram();
   void draw_preset_section(AppContext& context);
-  void save_preset(AppContext& context);
-  void load_preset(AppContext& context, const std::filesystem::path& path);
 
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);  // jobs' continuations check it
   std::filesystem::path workspace_root_;  // for can_open(), which gets no workspace

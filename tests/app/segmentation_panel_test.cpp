@@ -14,6 +14,7 @@
 #include "app/shell/shell.h"
 #include "core/io/workspace.h"
 #include "core/seg/metrics.h"
+#include "core/seg/preset_io.h"
 #include "core/seg/segment.h"
 #include "core/synth/farm_dataset.h"
 
@@ -32,6 +33,15 @@ class SegmentationPanelTest : public ::testing::Test {
     fs::create_directories(dir_);
     setenv("XDG_DATA_HOME", (dir_ / "data").c_str(), 1);
     settings_ = dir_ / "settings.json";
+    // The shared aisle, copied so a test may write into its workspace.
+    fs::copy(suite_dir() / "aisle", dir_ / "aisle", fs::copy_options::recursive);
+  }
+  // A small aisle, rendered once for the suite: 3 views with known poses; images/NNN.png,
+  // masks/NNN.png, truth.yaml and a workspace listing them with meta masks/truth/factor.
+  static fs::path suite_dir() { return fs::temp_directory_path() / ("furrow-segpanel-suite-" + std::to_string(::getpid())); }
+  static void SetUpTestSuite() {
+    const fs::path dir = suite_dir();
+    fs::remove_all(dir);
     // A small aisle: 3 views with known offsets; images/NNN.png, masks/NNN.png, truth.yaml.
     furrow::synth::FarmDatasetOptions o;
     o.kind = furrow::synth::FarmSceneKind::Aisle;
@@ -40,8 +50,8 @@ class SegmentationPanelTest : public ::testing::Test {
     o.aisle.supersample = 1;
     o.seed = 7;
     o.poses = furrow::synth::pair_poses({0.10, -0.05, 0.0}, {5.0, -3.0, 0.0}, 0, 7, o.aisle.lamp_spacing_m);
-    furrow::synth::write_farm_dataset(dir_ / "aisle", o);
-    furrow::io::Workspace w = furrow::io::Workspace::create(dir_ / "aisle");
+    furrow::synth::write_farm_dataset(dir / "aisle", o);
+    furrow::io::Workspace w = furrow::io::Workspace::create(dir / "aisle");
     furrow::io::Dataset d;
     d.name = "simulated aisle";
     d.kind = furrow::io::DatasetKind::ImageSet;
@@ -50,6 +60,7 @@ class SegmentationPanelTest : public ::testing::Test {
     w.add_dataset(d);
     w.save();
   }
+  static void TearDownTestSuite() { fs::remove_all(suite_dir()); }
   void TearDown() override { fs::remove_all(dir_); }
   void save_png(const std::string& name, const cv::Mat& img) {
     fs::create_directories(FURROW_TEST_OUTPUT_DIR);
@@ -263,6 +274,51 @@ TEST_F(SegmentationPanelTest, StabilityAndAutoTuneJobsFillTheirTabs) {
   EXPECT_EQ(t.images, 3);
   ASSERT_EQ(t.presets.size(), furrow::seg::presets().size());
   EXPECT_GE(t.tuned.metrics.iou + 1e-9, t.presets[0].metrics.iou) << "tuned factor worse than 4B-3R-2G";
+}
+
+}  // namespace
+
+namespace {
+
+TEST_F(SegmentationPanelTest, SavedPresetIsAWorkspaceResultAndLoadsBack) {
+  HeadlessWorkbench bench(1000, 700, settings_);
+  SegmentationPanel& panel = open(bench);
+  auto& context = bench.shell().context();
+  auto o = panel.options();
+  o.segment.factor = furrow::seg::parse_factor("5B-3R-3G");
+  o.preset = -1;
+  o.segment.threshold = furrow::seg::parse_threshold("fixed:140");
+  o.segment.morphology = furrow::seg::Morphology::Close;
+  o.segment.morph_kernel_px = 7;
+  panel.set_options(o);
+  panel.set_preset_name("tuned aisle");
+  panel.save_preset(context);
+  ASSERT_EQ(context.workspace.results.size(), 1u) << context.log.last().text;
+  const furrow::io::ResultItem& r = context.workspace.results[0];
+  EXPECT_EQ(r.kind, furrow::io::ResultKind::Preset);
+  EXPECT_EQ(r.name, "tuned aisle");
+  const fs::path file = context.workspace.resolve(r.file);
+  ASSERT_TRUE(fs::exists(file));
+  // Saved into the manifest too, and readable by the robot's loader (core/seg preset io).
+  EXPECT_EQ(furrow::io::Workspace::load(dir_ / "aisle").results.size(), 1u);
+  const furrow::seg::SegmentOptions back = furrow::seg::load_preset(file);
+  EXPECT_DOUBLE_EQ(back.factor.b, 5);
+  EXPECT_DOUBLE_EQ(back.factor.r, -3);
+  EXPECT_EQ(back.threshold.fixed_value, 140);
+  EXPECT_EQ(back.morphology, furrow::seg::Morphology::Close);
+
+  // Change everything, then load the file back through the panel.
+  panel.set_options(furrow::app::SegPanelOptions{});
+  bench.render(2);
+  EXPECT_EQ(panel.options().segment.threshold.kind, furrow::seg::ThresholdKind::Otsu);
+  panel.load_preset(context, file);
+  bench.render(2);
+  EXPECT_EQ(panel.options().segment.threshold.kind, furrow::seg::ThresholdKind::Fixed);
+  EXPECT_EQ(panel.options().segment.threshold.fixed_value, 140);
+  EXPECT_EQ(panel.options().segment.morph_kernel_px, 7);
+  EXPECT_DOUBLE_EQ(panel.options().segment.factor.g, -3);
+  ASSERT_NE(panel.analysis(), nullptr);
+  EXPECT_EQ(panel.analysis()->segment.threshold, 140);
 }
 
 }  // namespace
