@@ -1,5 +1,5 @@
 // The test harness itself: comparisons fail when they should and leave PNGs behind; frames render.
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 
 #include <gtest/gtest.h>
 

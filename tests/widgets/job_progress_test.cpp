@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 
 namespace furrow::widgets {
 namespace {
