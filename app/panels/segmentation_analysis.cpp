@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/seg/live.h"
 #include "core/synth/farm_scene.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
@@ -59,11 +60,9 @@ FrameAnalysis analyse_frame(const cv::Mat& frame, const cv::Mat& truth, const Se
   } else {
     a.image = frame;
   }
-  a.segment = seg::segment_fast(a.image, o.segment);
-  Stopwatch nav;
   seg::GroundCamera ground;
   ground.camera_matrix = camera.camera_matrix;
-  if (a.scale != 1.0 || camera.size != frame.size()) {
+  if (a.image.size() != camera.size) {  // intrinsics follow the reduced image
     const double sx = static_cast<double>(a.image.cols) / std::max(1, camera.size.width);
     const double sy = static_cast<double>(a.image.rows) / std::max(1, camera.size.height);
     ground.camera_matrix(0, 0) *= sx, ground.camera_matrix(1, 1) *= sy;
@@ -73,22 +72,27 @@ FrameAnalysis analyse_frame(const cv::Mat& frame, const cv::Mat& truth, const Se
   ground.distortion = camera.distortion;
   ground.height_m = o.camera_height_m;
   ground.tilt_deg = o.tilt_deg;
-  for (seg::NavMethod method : o.methods) {
+  cv::Mat t = truth;
+  if (!t.empty() && t.size() != a.image.size()) cv::resize(truth, t, a.image.size(), 0, 0, cv::INTER_NEAREST);
+  // core/seg/live.h: the one per-frame call shared with the CLI's numbers.
+  seg::FrameAnalysisOptions fo;
+  fo.segment = o.segment;
+  fo.nav = o.nav;
+  fo.methods = o.methods;
+  fo.camera = ground;
+  seg::FrameAnalysis r = seg::analyze_frame(a.image, fo, t);
+  a.segment = std::move(r.segmentation);
+  for (size_t k = 0; k < r.lines.size(); ++k) {
     MethodLine ml;
-    ml.method = method;
-    seg::NavOptions no = o.nav;
-    no.method = method;
-    ml.line = seg::fit_navigation_line(a.segment.mask, no);
-    if (ml.line.found) ml.ground = seg::line_to_ground(ml.line.line, ground, a.image.rows);
-    else ml.ground.reason = ml.line.reason;
+    ml.method = k < o.methods.size() ? o.methods[k] : r.lines[k].method;
+    ml.line = std::move(r.lines[k]);
+    if (k < r.ground.size()) ml.ground = r.ground[k];
+    if (!ml.line.found) ml.ground.valid = false, ml.ground.reason = ml.line.reason;
+    a.nav_ms += ml.line.total_ms;
     a.lines.push_back(std::move(ml));
   }
-  a.nav_ms = nav.elapsed_ms();
-  if (!truth.empty()) {
-    cv::Mat t = truth;
-    if (t.size() != a.image.size()) cv::resize(truth, t, a.image.size(), 0, 0, cv::INTER_NEAREST);
-    a.confusion = seg::confusion(a.segment.mask, t);
-    a.metrics = seg::metrics_from(a.confusion);
+  if (r.metrics) {
+    a.metrics = *r.metrics;
     a.has_truth = true;
   }
   a.total_ms = total.elapsed_ms();

@@ -1,5 +1,5 @@
-// What the Segmentation panel computes for one frame (fast segmentation, the navigation lines
-// of the chosen methods with their floor deviation, metrics against the ground truth) and over a
+// What the Segmentation panel computes for one frame (core/seg/live.h's analyze_frame on the
+// frame, reduced for the preview when wide, with the camera model scaled to match) and over a
 // sequence (stability of lateral deviation and heading per method). Plain functions on plain
 // data, so the live path on the UI thread, the sequence job and the tests share one code path.
 #pragma once
@@ -38,9 +38,8 @@ struct FrameAnalysis {
   seg::SegmentResult segment;    // mask, histogram, threshold, stage timings
   std::vector<MethodLine> lines; // one per requested method, in order
   bool has_truth = false;
-  seg::Confusion confusion;      // against the ground truth (reduced like the image)
-  seg::Metrics metrics;
-  double nav_ms = 0;             // all line fits and floor conversions
+  seg::Metrics metrics;          // against the ground truth (reduced like the image)
+  double nav_ms = 0;             // all line fits
   double total_ms = 0;           // everything above
 };
 

@@ -235,9 +235,14 @@ void SegmentationPanel::recompute(AppContext& context) {
       context.log.info("segmentation preview reduced to " + std::to_string(live_max_width_px_) +
                        " px wide to stay within a frame");
     }
-    const bool new_image = !analysis_ || analysis_->image.data != a.image.data || view_->image().size() != a.image.size();
+    const bool new_image = !analysis_ || analysis_->image.data != a.image.data || view_->image().size() != a.image.size() ||
+                           options_.show_index != shown_index_;
     analysis_ = std::move(a);
-    if (new_image) view_->set_image(analysis_->image);
+    if (options_.show_index && !analysis_->segment.index_image.empty())
+      view_->set_image(analysis_->segment.index_image);
+    else if (new_image)
+      view_->set_image(analysis_->image);
+    shown_index_ = options_.show_index;
     update_overlays();
   } catch (const std::exception& e) {
     analysis_.reset();
@@ -991,7 +996,14 @@ void SegmentationPanel::draw_controls(AppContext& context) {
   if (ImGui::SmallButton("Defaults##cam")) options_.camera_height_m = 0.45, options_.tilt_deg = 8.0, changed = true;
   help("Camera height 0.45 m, tilt 8 deg.");
 
-  section("OVERLAY");
+  section("VIEW AND OVERLAY");
+  row_label("Show");
+  int show = options_.show_index ? 1 : 0;
+  if (ImGui::Combo("##show", &show, "colour frame\0colour index (8-bit)\0")) {
+    options_.show_index = show == 1;
+    changed = true;
+  }
+  help("The camera frame, or the 8-bit colour index the threshold is applied to.");
   ImGui::Checkbox("Mask", &options_.show_mask);
   help("Show the predicted class mask over the image.");
   ImGui::SameLine();

@@ -36,6 +36,7 @@ struct SegPanelOptions {
   float mask_alpha = 0.40f;         // overlay opacity
   bool show_lines = true;           // navigation line(s), boundaries and triangle
   bool show_region = false;         // outline of the largest region
+  bool show_index = false;          // show the 8-bit colour index instead of the colour frame
   int max_width_px = 1920;          // frames wider than this are reduced for the live preview
   float playback_fps = 10.0f;       // image folders; videos use their own rate
   bool loop = true;                 // playback wraps at the end
@@ -121,6 +122,7 @@ class SegmentationPanel : public Panel {
   std::unique_ptr<widgets::ImageView> view_;
   widgets::PlotFrame histogram_frame_;
   bool applied_show_mask_ = true;
+  bool shown_index_ = false;              // the view holds the index image
 
   // Sequence stability.
   std::optional<SequenceResult> sequence_;
