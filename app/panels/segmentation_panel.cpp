@@ -388,7 +388,8 @@ void SegmentationPanel::draw_viewer(AppContext& context, float width, float heig
         "simulated poultry-house aisle:");
     ImGui::PopTextWrapPos();
     ImGui::TextUnformatted("    furrow synth aisle --out aisle --views 24");
-    ImGui::TextDisabled("and drop its images/ folder on the window. A V4L2 camera can be opened from the bar above.");
+    ImGui::TextDisabled("and drop its images/ folder on the window, or use File > Open demo workspace (it has one).");
+    ImGui::TextDisabled("A V4L2 camera can be opened from the bar above.");
     return;
   }
   const float strip_h = std::clamp(height * 0.30f, ui(215), ui(280));
