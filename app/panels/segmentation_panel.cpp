@@ -149,7 +149,7 @@ void SegmentationPanel::set_factor_preset(int index) {
 void SegmentationPanel::open_dataset(AppContext& context, size_t dataset_index) {
   workspace_root_ = context.workspace.root();
   generation_ = context.workspace_generation;
-  searched_ = true;
+  searched_count_ = context.workspace.datasets.size();
   if (dataset_index >= context.workspace.datasets.size()) return;
   dataset_ = dataset_index;
   const SegSourceSpec spec = make_source_spec(context.workspace, context.workspace.datasets[dataset_index]);
@@ -336,7 +336,7 @@ void SegmentationPanel::draw(AppContext& context) {
   workspace_root_ = context.workspace.root();
   if (generation_ != context.workspace_generation) {
     generation_ = context.workspace_generation;
-    searched_ = false;
+    searched_count_ = static_cast<size_t>(-1);
     dataset_.reset();
     reader_->close();
     spec_ = {};
@@ -346,8 +346,9 @@ void SegmentationPanel::draw(AppContext& context) {
     view_->clear_mask();
     view_->clear_layers();
   }
-  if (!searched_ && spec_.kind == SegSourceSpec::Kind::None) {
-    searched_ = true;
+  // Look again whenever datasets come or go (the demo adds its simulated ones in a job).
+  if (spec_.kind == SegSourceSpec::Kind::None && searched_count_ != context.workspace.datasets.size()) {
+    searched_count_ = context.workspace.datasets.size();
     for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
       if (is_segmentation_dataset(context.workspace, context.workspace.datasets[i])) {
         open_dataset(context, i);

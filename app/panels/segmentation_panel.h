@@ -97,7 +97,7 @@ class SegmentationPanel : public Panel {
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);  // jobs' continuations check it
   std::filesystem::path workspace_root_;  // for can_open(), which gets no workspace
   int generation_ = -1;
-  bool searched_ = false;                 // looked for a segmentation dataset in this workspace
+  size_t searched_count_ = static_cast<size_t>(-1);  // datasets there were when we last looked for one
   std::optional<size_t> dataset_;
   std::unique_ptr<FrameReader> reader_;
   SegSourceSpec spec_;
