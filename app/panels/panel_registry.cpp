@@ -1,8 +1,10 @@
 #include "app/panels/panel_registry.h"
 
+#include "app/panels/calibration_panel.h"
 #include "app/panels/images_panel.h"
 #include "app/panels/jobs_panel.h"
 #include "app/panels/log_panel.h"
+#include "app/panels/stereo_panel.h"
 #include "app/panels/workspace_panel.h"
 
 namespace furrow::app {
@@ -10,6 +12,8 @@ namespace furrow::app {
 std::vector<std::unique_ptr<Panel>> make_panels() {
   std::vector<std::unique_ptr<Panel>> panels;
   panels.push_back(std::make_unique<WorkspacePanel>());
+  panels.push_back(std::make_unique<CalibrationPanel>());
+  panels.push_back(std::make_unique<StereoPanel>());
   panels.push_back(std::make_unique<ImagesPanel>());
   panels.push_back(std::make_unique<JobsPanel>());
   panels.push_back(std::make_unique<LogPanel>());

@@ -1,0 +1,609 @@
+// Calibration panel (mono); see calibration_panel.h.
+#include "app/panels/calibration_panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/util/error.h"
+#include "widgets/image_view.h"
+#include "widgets/viewport3d.h"
+
+namespace furrow::app {
+
+namespace {
+
+constexpr ImU32 kCornerColour = IM_COL32(90, 220, 120, 255);
+constexpr ImU32 kOriginColour = IM_COL32(255, 90, 200, 255);
+constexpr ImU32 kProjectedColour = IM_COL32(255, 200, 60, 255);
+constexpr ImU32 kResidualColour = IM_COL32(255, 80, 70, 255);
+
+ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
+
+void section_title(const char* icon, const char* text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::Text("%s  %s", icon, text);
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+}
+
+// Everything the list row and overlay need to say about one image.
+struct RowLook {
+  StatusLook look;
+  std::string reason;  // tooltip
+};
+
+}  // namespace
+
+CalibrationPanel::CalibrationPanel() : image_view_(std::make_unique<widgets::ImageView>()) {}
+CalibrationPanel::~CalibrationPanel() = default;
+
+bool CalibrationPanel::can_open(const io::Dataset& d) const {
+  return d.kind == io::DatasetKind::ImageSet && looks_like_calibration_set(d);
+}
+
+void CalibrationPanel::reset_state() {
+  detections_.reset();
+  result_.reset();
+  view_of_image_.clear();
+  image_of_view_.clear();
+  included_.clear();
+  selected_ = 0;
+  auto_started_ = false;
+  solve_pending_ = false;
+  result_stale_ = false;
+  last_error_.clear();
+  ++serial_;  // whatever is still running belongs to the old dataset
+  image_view_->clear_image();
+  image_view_->clear_layers();
+  image_info_.clear();
+  scene_dirty_ = scene_reset_ = true;
+  chart_drawn_ = false;
+}
+
+void CalibrationPanel::open_dataset(AppContext& context, size_t dataset_index) {
+  generation_ = context.workspace_generation;
+  if (dataset_ == dataset_index) return;
+  reset_state();
+  dataset_ = dataset_index;
+  if (dataset_index < context.workspace.datasets.size())
+    settings_ = settings_from_meta(context.workspace.datasets[dataset_index].meta);
+  select_image(context, 0);
+}
+
+int CalibrationPanel::selected_view() const {
+  if (selected_ < 0 || static_cast<size_t>(selected_) >= view_of_image_.size()) return -1;
+  return view_of_image_[static_cast<size_t>(selected_)];
+}
+
+void CalibrationPanel::set_view_included(size_t view, bool included) {
+  if (view >= included_.size() || included_[view] == included) return;
+  included_[view] = included;
+  solve_pending_ = true;
+}
+
+void CalibrationPanel::select_image(AppContext& context, int image) {
+  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
+  const io::Dataset& d = context.workspace.datasets[*dataset_];
+  if (d.files.empty()) return;
+  selected_ = std::clamp(image, 0, static_cast<int>(d.files.size()) - 1);
+  scroll_to_selected_ = true;
+  loader_.request(context.workspace.resolve(d.files[static_cast<size_t>(selected_)]));
+  rebuild_overlay();
+  scene_dirty_ = true;
+}
+
+void CalibrationPanel::step(AppContext& context, int delta) {
+  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
+  const int n = static_cast<int>(context.workspace.datasets[*dataset_].files.size());
+  if (n == 0) return;
+  select_image(context, ((selected_ + delta) % n + n) % n);
+}
+
+void CalibrationPanel::start_detect_and_calibrate(AppContext& context) {
+  if (!dataset_ || job_id_ != 0) return;
+  const io::Dataset& d = context.workspace.datasets[*dataset_];
+  board::Chessboard board;
+  try {
+    board = board_of(settings_);
+  } catch (const std::exception& e) {
+    last_error_ = e.what();
+    context.log.error(last_error_);
+    return;
+  }
+  std::vector<std::string> paths;
+  for (const std::string& f : d.files) paths.push_back(context.workspace.resolve(f).string());
+  const calib::MonoOptions options = mono_options_of(settings_);
+  const int serial = ++serial_;
+  const int preview_index = selected_;
+  AppContext* ctx = &context;
+  last_error_.clear();
+  auto_started_ = true;
+  job_id_ = context.jobs.submit(
+      "Detect + calibrate '" + d.name + "'",
+      [this, ctx, serial, paths, board, options, preview_index](const Progress& progress) -> JobRunner::UiContinuation {
+        // Worker thread: only values captured above; `this` is used in the continuation alone.
+        auto detections = std::make_shared<board::DetectionSet>(
+            board::detect_chessboard_files(paths, board, board::DetectOptions{}, progress.sub(0.0, 0.7)));
+        progress.check();
+        std::shared_ptr<calib::MonoResult> result;
+        std::string error;
+        const std::vector<calib::View> views = calib::views_from_detections(*detections);
+        try {
+          result = std::make_shared<calib::MonoResult>(
+              calib::calibrate_mono(board, detections->image_size, views, options, progress.sub(0.7, 1.0)));
+        } catch (const Cancelled&) {
+          throw;
+        } catch (const Error& e) {
+          error = e.what();  // keep the detections: the list says which images failed and why
+        }
+        cv::Mat preview;
+        if (preview_index >= 0 && static_cast<size_t>(preview_index) < paths.size())
+          preview = cv::imread(paths[static_cast<size_t>(preview_index)], cv::IMREAD_COLOR);
+        return [this, ctx, serial, board, detections, result, error, preview, preview_index] {
+          if (serial != serial_) return;
+          job_id_ = 0;
+          board_ = board;
+          detections_ = detections;
+          result_ = result;
+          view_of_image_.assign(detections->images.size(), -1);
+          image_of_view_.clear();
+          for (size_t i = 0; i < detections->images.size(); ++i)
+            if (detections->images[i].found()) {
+              view_of_image_[i] = static_cast<int>(image_of_view_.size());
+              image_of_view_.push_back(static_cast<int>(i));
+            }
+          included_.assign(image_of_view_.size(), true);
+          result_stale_ = false;
+          if (!error.empty()) {
+            last_error_ = error;
+            ctx->log.error("calibration failed: " + error);
+          } else if (result) {
+            char line[200];
+            std::snprintf(line, sizeof line, "calibrated: %d of %zu views, RMS %.3f px, fx %.2f px", result->views_used,
+                          image_of_view_.size(), result->pixel_rms, result->intrinsics.fx);
+            ctx->log.info(line);
+          }
+          if (!preview.empty() && preview_index == selected_) image_view_->set_image(preview);
+          rebuild_overlay();
+          scene_dirty_ = scene_reset_ = true;
+        };
+      });
+}
+
+void CalibrationPanel::start_solve(AppContext& context) {
+  if (!detections_ || job_id_ != 0) return;
+  solve_pending_ = false;
+  calib::MonoOptions options = mono_options_of(settings_);
+  options.view_mask = included_;
+  const int used = static_cast<int>(std::count(included_.begin(), included_.end(), true));
+  if (used < 3) {
+    last_error_ = "only " + std::to_string(used) + " views are switched on: calibration needs at least 3";
+    context.log.error(last_error_);
+    return;
+  }
+  const std::shared_ptr<const board::DetectionSet> detections = detections_;
+  const board::Chessboard board = board_;
+  const int serial = ++serial_;
+  AppContext* ctx = &context;
+  last_error_.clear();
+  job_id_ = context.jobs.submit(
+      "Re-solve calibration (" + std::to_string(used) + " views)",
+      [this, ctx, serial, detections, board, options](const Progress& progress) -> JobRunner::UiContinuation {
+        auto result = std::make_shared<calib::MonoResult>(calib::calibrate_mono(
+            board, detections->image_size, calib::views_from_detections(*detections), options, progress));
+        return [this, ctx, serial, result] {
+          if (serial != serial_) return;
+          job_id_ = 0;
+          result_ = result;
+          result_stale_ = false;
+          char line[160];
+          std::snprintf(line, sizeof line, "re-solved: %d views, RMS %.3f px, fx %.2f px", result->views_used,
+                        result->pixel_rms, result->intrinsics.fx);
+          ctx->log.info(line);
+          rebuild_overlay();
+          scene_dirty_ = true;
+        };
+      });
+}
+
+void CalibrationPanel::track_job(AppContext& context) {
+  if (job_id_ == 0) return;
+  for (const JobInfo& j : context.jobs.snapshot()) {
+    if (j.id != job_id_) continue;
+    job_progress_ = j.progress;
+    job_stage_ = j.stage;
+    if (j.state == JobState::Failed) {
+      last_error_ = j.error;  // the shell's failure sink has logged it
+      job_id_ = 0;
+    } else if (j.state == JobState::Cancelled) {
+      last_error_ = "cancelled";
+      job_id_ = 0;
+    }
+    return;
+  }
+  job_id_ = 0;  // cleared from the jobs list
+}
+
+void CalibrationPanel::rebuild_overlay() {
+  image_view_->clear_layers();
+  if (!detections_ || selected_ < 0 || static_cast<size_t>(selected_) >= detections_->images.size()) return;
+  const board::ImageDetection& det = detections_->images[static_cast<size_t>(selected_)];
+  widgets::OverlayLayer& board_layer = image_view_->layer("board");
+  widgets::OverlayLayer& corners = image_view_->layer("corners");
+  widgets::OverlayLayer& projected = image_view_->layer("reprojected");
+  widgets::OverlayLayer& residuals = image_view_->layer("residuals");
+  projected.visible = false;
+  if (!det.found()) {
+    board_layer.add_label({8, 8}, to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason),
+                          IM_COL32(255, 140, 120, 255));
+    return;
+  }
+  const int cols = board_.cols, rows = board_.rows;
+  const auto& c = det.corners;
+  if (static_cast<int>(c.size()) == cols * rows) {
+    const auto at = [&](int r, int col) { return c[static_cast<size_t>(r * cols + col)]; };
+    board_layer.add_polygon({at(0, 0), at(0, cols - 1), at(rows - 1, cols - 1), at(rows - 1, 0)}, IM_COL32(90, 220, 120, 28),
+                            IM_COL32(90, 220, 120, 160));
+    for (int r = 0; r < rows; ++r) {
+      std::vector<cv::Point2f> line;
+      for (int col = 0; col < cols; ++col) line.push_back(at(r, col));
+      board_layer.add_polyline(line, IM_COL32(90, 220, 120, 90), 1.0f);
+    }
+    board_layer.add_label(at(0, 0) + cv::Point2f(6, -22), "origin", kOriginColour);
+  }
+  for (size_t k = 0; k < c.size(); ++k) corners.add_point(c[k], k == 0 ? 5.0f : 3.0f, k == 0 ? kOriginColour : kCornerColour);
+  const int view = selected_view();
+  if (result_ && view >= 0 && static_cast<size_t>(view) < result_->views.size()) {
+    const calib::ViewResult& v = result_->views[static_cast<size_t>(view)];
+    for (const cv::Point2f& p : v.projected) {
+      widgets::OverlayPoint pt;
+      pt.position = p;
+      pt.radius_px = 4.0f;
+      pt.colour = kProjectedColour;
+      pt.filled = false;
+      projected.points.push_back(pt);
+    }
+    for (size_t k = 0; k < v.projected.size() && k < v.residuals.size(); ++k)
+      residuals.add_arrow(v.projected[k], v.projected[k] + v.residuals[k], kResidualColour, residual_scale_, 1.6f);
+  }
+}
+
+void CalibrationPanel::rebuild_scene(bool reset_camera) {
+  if (!viewport_) return;
+  PoseScene scene;
+  if (result_) {
+    for (size_t i = 0; i < result_->views.size(); ++i) {
+      const calib::ViewResult& v = result_->views[i];
+      scene.camera_from_board.push_back(pose_matrix(v.rvec_camera_from_board, v.t_camera_from_board_m));
+      scene.used.push_back(v.used);
+    }
+    scene.selected = selected_view();
+    const camera::Intrinsics& in = result_->intrinsics;
+    if (in.fx > 0 && in.height > 0) {
+      scene.hfov_deg = 2.0 * std::atan(in.width / (2.0 * in.fx)) * 180.0 / CV_PI;
+      scene.aspect = static_cast<double>(in.width) / in.height;
+    }
+  }
+  scene.board_width_m = (board_.cols - 1) * board_.square_size_m;
+  scene.board_height_m = (board_.rows - 1) * board_.square_size_m;
+  fill_pose_viewport(*viewport_, scene, reset_camera);
+}
+
+void CalibrationPanel::draw(AppContext& context) {
+  if (generation_ != context.workspace_generation) {
+    dataset_.reset();
+    reset_state();
+    generation_ = context.workspace_generation;
+  }
+  if (!dataset_) {
+    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
+      if (can_open(context.workspace.datasets[i])) {
+        open_dataset(context, i);
+        break;
+      }
+  }
+  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) {
+    ImGui::Spacing();
+    ImGui::TextDisabled("No chessboard image set in this workspace.");
+    ImGui::TextDisabled("Add captures with File > Add files (Ctrl+I); a dataset whose meta names a board "
+                        "(e.g. \"board\": \"9x6\") or whose files are named left*/calib* opens here.");
+    return;
+  }
+  const io::Dataset& d = context.workspace.datasets[*dataset_];
+  track_job(context);
+  if (!detections_ && job_id_ == 0 && !auto_started_) start_detect_and_calibrate(context);
+  if (solve_pending_ && job_id_ == 0 && detections_) start_solve(context);
+  if (auto loaded = loader_.poll()) {
+    if (loaded->image.empty()) {
+      image_view_->clear_image();
+      context.log.error(loaded->error);
+    } else {
+      image_view_->set_image(loaded->image);
+    }
+  }
+
+  const float s = ui_scale();
+  const ImGuiStyle& style = ImGui::GetStyle();
+  draw_toolbar(context, d);
+  const ImVec2 avail = ImGui::GetContentRegionAvail();
+  const float left_w = std::round(250 * s);
+  const float right_w = std::round(std::clamp(avail.x * 0.27f, 330 * s, 430 * s));
+  const float center_w = std::max(200.0f, avail.x - left_w - right_w - 2 * style.ItemSpacing.x);
+
+  ImGui::BeginChild("##cal_left", ImVec2(left_w, avail.y), false);
+  {
+    const float editor_h = 10 * ImGui::GetFrameHeightWithSpacing();
+    draw_view_list(context, d, std::max(120.0f, ImGui::GetContentRegionAvail().y - editor_h));
+    section_title(ICON_COGS, "Board and solver");
+    const SettingsChange change = draw_settings_editor(settings_, job_id_ != 0);
+    if (change.board) {
+      // A new board needs a new detection; the old result no longer applies.
+      detections_.reset();
+      result_.reset();
+      auto_started_ = false;
+      rebuild_overlay();
+      scene_dirty_ = true;
+    } else if (change.solver && detections_) {
+      solve_pending_ = true;
+      result_stale_ = true;
+    }
+  }
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("##cal_center", ImVec2(center_w, avail.y), false, ImGuiWindowFlags_NoScrollbar);
+  {
+    const float charts_h = std::round(std::clamp(avail.y * 0.30f, 170 * s, 260 * s));
+    draw_image(context, d, ImVec2(center_w, avail.y - charts_h - style.ItemSpacing.y));
+    draw_charts(context, ImVec2(center_w, charts_h));
+  }
+  ImGui::EndChild();
+  ImGui::SameLine();
+  draw_results(context, d, ImVec2(right_w, avail.y));
+}
+
+void CalibrationPanel::draw_toolbar(AppContext& context, const io::Dataset& d) {
+  ImGui::AlignTextToFramePadding();
+  ImGui::Text("%s  %s", ICON_CAMERA, d.name.c_str());
+  ImGui::SameLine();
+  if (detections_)
+    ImGui::TextDisabled("%zu images, %dx%d px, board %s x %.1f mm", d.files.size(), detections_->image_size.width,
+                        detections_->image_size.height, board_.size_text().c_str(), board_.square_size_m * 1000);
+  else
+    ImGui::TextDisabled("%zu images", d.files.size());
+  ImGui::SameLine();
+  ImGui::Dummy(ImVec2(12 * ui_scale(), 0));
+  ImGui::SameLine();
+  const bool busy = job_id_ != 0;
+  ImGui::BeginDisabled(busy);
+  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) {
+    detections_.reset();
+    auto_started_ = false;
+    start_detect_and_calibrate(context);
+  }
+  item_tooltip("Find the chessboard in every image (time-bounded, with a reason per image), then calibrate. Runs as a job.");
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!detections_);
+  const bool highlight = result_stale_ || solve_pending_;
+  if (highlight) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
+  if (ImGui::Button(CAL_ICON_REFRESH "  Re-solve")) start_solve(context);
+  if (highlight) ImGui::PopStyleColor();
+  ImGui::EndDisabled();
+  item_tooltip("Calibrate again from the detected corners with the views switched on in the list and the current "
+               "model and loss. Runs as a job.");
+  ImGui::EndDisabled();
+  if (busy) {
+    ImGui::SameLine();
+    ImGui::ProgressBar(static_cast<float>(job_progress_), ImVec2(200 * ui_scale(), 0), job_stage_.empty() ? "queued" : job_stage_.c_str());
+    ImGui::SameLine();
+    if (ImGui::Button(CAL_ICON_STOP "  Cancel")) context.jobs.cancel(job_id_);
+    item_tooltip("Stop the running detection or solve; the previous result stays.");
+  } else if (!last_error_.empty()) {
+    ImGui::SameLine();
+    ImGui::TextColored(ImVec4(0.95f, 0.45f, 0.40f, 1), "%s  %s", ICON_WARNING, last_error_.c_str());
+    item_tooltip(last_error_.c_str());
+  } else if (result_) {
+    ImGui::SameLine();
+    ImGui::TextColored(to_vec4(IM_COL32(110, 200, 90, 255)), "%s  RMS %.3f px over %d views", ICON_CHECK, result_->pixel_rms,
+                       result_->views_used);
+  }
+  ImGui::Spacing();
+}
+
+void CalibrationPanel::draw_view_list(AppContext& context, const io::Dataset& d, float height) {
+  const int found = detections_ ? detections_->found_count : 0;
+  const int used = result_ ? result_->views_used : 0;
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  if (detections_)
+    ImGui::Text("%s  Views: %d found, %d used", ICON_LIST, found, used);
+  else
+    ImGui::Text("%s  Views", ICON_LIST);
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+  ImGui::BeginChild("##views", ImVec2(0, height), false);
+  const float rms_w = 64 * ui_scale();
+  for (size_t i = 0; i < d.files.size(); ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    RowLook row{{ICON_QUESTION, IM_COL32(140, 140, 140, 255)}, "not detected yet"};
+    const int view = i < view_of_image_.size() ? view_of_image_[i] : -1;
+    const calib::ViewResult* vr =
+        result_ && view >= 0 && static_cast<size_t>(view) < result_->views.size() ? &result_->views[static_cast<size_t>(view)] : nullptr;
+    if (detections_ && i < detections_->images.size()) {
+      const board::ImageDetection& det = detections_->images[i];
+      row.look = status_look(det.status);
+      row.reason = det.found() ? "board found: " + std::to_string(det.corners.size()) + " corners, edge width " +
+                                     std::to_string(det.edge_width_px).substr(0, 4) + " px"
+                               : to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason);
+      if (vr && !vr->used) {
+        row.look = vr->exclusion.rfind("rejected", 0) == 0 ? rejected_look() : excluded_look();
+        row.reason = vr->exclusion;
+      } else if (vr && vr->flagged) {
+        row.look = flagged_look();
+        row.reason = "RMS far above the other views: check its corners and focus";
+      }
+    }
+    // Hand toggle (found views only).
+    if (view >= 0 && static_cast<size_t>(view) < included_.size()) {
+      bool on = included_[static_cast<size_t>(view)];
+      ImGui::PushStyleVar(ImGuiStyleVar_FramePadding, ImVec2(2, 1));
+      if (ImGui::Checkbox("##in", &on)) set_view_included(static_cast<size_t>(view), on);
+      ImGui::PopStyleVar();
+      item_tooltip(on ? "In the solve. Untick to leave this view out and re-solve."
+                      : "Left out by hand. Tick to put it back and re-solve.");
+    } else {
+      ImGui::Dummy(ImVec2(ImGui::GetFontSize() + 4, ImGui::GetFontSize()));
+    }
+    ImGui::SameLine();
+    ImGui::TextColored(to_vec4(row.look.colour), "%s", row.look.icon);
+    item_tooltip(row.reason.c_str());
+    ImGui::SameLine();
+    const std::string label = file_label(d.files[i]);
+    const float sel_w = std::max(40.0f, ImGui::GetContentRegionAvail().x - rms_w);
+    if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == selected_, 0, ImVec2(sel_w, 0))) select_image(context, static_cast<int>(i));
+    item_tooltip((context.workspace.resolve(d.files[i]).string() + "\n" + row.reason).c_str());
+    if (static_cast<int>(i) == selected_ && scroll_to_selected_) {
+      ImGui::SetScrollHereY();
+      scroll_to_selected_ = false;
+    }
+    if (vr) {
+      ImGui::SameLine();
+      const bool bad = result_ && vr->pixel_rms > result_->rejection_threshold_px;
+      if (bad) ImGui::PushStyleColor(ImGuiCol_Text, to_vec4(IM_COL32(240, 120, 100, 255)));
+      mono_text("%5.2f px", vr->pixel_rms);
+      if (bad) ImGui::PopStyleColor();
+    }
+    ImGui::PopID();
+  }
+  ImGui::EndChild();
+}
+
+void CalibrationPanel::draw_image(AppContext&, const io::Dataset& d, ImVec2 size) {
+  // Header line: which image, its status, and the residual scale.
+  const size_t n = d.files.size();
+  ImGui::AlignTextToFramePadding();
+  ImGui::Text("%s  %s", ICON_PICTURE, static_cast<size_t>(selected_) < n ? file_label(d.files[static_cast<size_t>(selected_)]).c_str() : "");
+  ImGui::SameLine();
+  ImGui::TextDisabled("%d / %zu", selected_ + 1, n);
+  const int view = selected_view();
+  if (result_ && view >= 0 && static_cast<size_t>(view) < result_->views.size()) {
+    const calib::ViewResult& v = result_->views[static_cast<size_t>(view)];
+    ImGui::SameLine();
+    ImGui::TextDisabled("|  RMS %.3f px, max %.2f px, tilt %.0f deg, distance %.0f mm%s", v.pixel_rms, v.max_error_px,
+                        v.tilt_deg, cv::norm(v.t_camera_from_board_m) * 1000, v.used ? "" : "  (not in the solve)");
+  } else if (detections_ && static_cast<size_t>(selected_) < detections_->images.size()) {
+    const board::ImageDetection& det = detections_->images[static_cast<size_t>(selected_)];
+    ImGui::SameLine();
+    ImGui::TextColored(to_vec4(status_look(det.status).colour), "|  %s", (to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason)).c_str());
+  }
+  const float slider_w = 150 * ui_scale();
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, size.x - slider_w - 70 * ui_scale()));
+  ImGui::TextDisabled("residuals");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(slider_w);
+  if (ImGui::SliderFloat("##scale", &residual_scale_, 1.0f, 200.0f, "x %.0f", ImGuiSliderFlags_Logarithmic)) rebuild_overlay();
+  item_tooltip("Residual vectors (observed minus reprojected corner) are drawn this many times longer than they are, "
+               "so sub-pixel errors become visible. Toggle the layers in the image toolbar.");
+  image_view_->draw("##calimage", ImVec2(size.x, std::max(100.0f, size.y - ImGui::GetFrameHeightWithSpacing())));
+}
+
+void CalibrationPanel::draw_charts(AppContext& context, ImVec2 size) {
+  chart_drawn_ = false;
+  const float s = ui_scale();
+  const float heat_w = std::round(std::min(size.x * 0.42f, size.y * 1.25f + 60 * s));
+  const float bar_w = size.x - heat_w - ImGui::GetStyle().ItemSpacing.x;
+  ImGui::BeginChild("##perview", ImVec2(bar_w, size.y), true, ImGuiWindowFlags_NoScrollbar);
+  if (result_) {
+    std::vector<double> values;
+    std::vector<std::string> labels;
+    for (size_t v = 0; v < result_->views.size(); ++v) {
+      values.push_back(result_->views[v].pixel_rms);
+      labels.push_back(std::to_string((v < image_of_view_.size() ? image_of_view_[v] : static_cast<int>(v)) + 1));
+    }
+    char threshold_label[64];
+    std::snprintf(threshold_label, sizeof threshold_label, "reject above %.2f px", result_->rejection_threshold_px);
+    widgets::BarChartOptions o;
+    o.title = "Per-view RMS error (click a bar to open the view)";
+    o.y_label = "px";
+    o.bar_labels = labels;
+    o.selected = selected_view();
+    o.threshold = result_->rejection_threshold_px;
+    o.threshold_label = threshold_label;
+    o.value_format = "%.3f px";
+    o.frame_out = &chart_frame_;
+    const int clicked = widgets::bar_chart("##bars", values, ImGui::GetContentRegionAvail(), o);
+    chart_drawn_ = true;
+    if (clicked >= 0 && static_cast<size_t>(clicked) < image_of_view_.size())
+      select_image(context, image_of_view_[static_cast<size_t>(clicked)]);
+  } else {
+    ImGui::TextDisabled("Per-view RMS error: %s", job_id_ != 0 ? "calibrating..." : "no result yet");
+  }
+  ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginChild("##coverage", ImVec2(heat_w, size.y), true, ImGuiWindowFlags_NoScrollbar);
+  if (result_ && !result_->coverage.counts.empty()) {
+    widgets::HeatMapOptions o;
+    o.title = "Corner coverage (corners per cell)";
+    o.show_values = true;
+    o.min_value = 0;
+    const cv::Point cell = widgets::heat_map("##heat", result_->coverage.counts, ImGui::GetContentRegionAvail(), o);
+    if (cell.x >= 0)
+      ImGui::SetTooltip("cell %d,%d: %d corners", cell.x, cell.y, result_->coverage.counts.at<int>(cell.y, cell.x));
+  } else {
+    ImGui::TextDisabled("Corner coverage: no result yet");
+  }
+  ImGui::EndChild();
+}
+
+void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) {
+  ImGui::BeginChild("##cal_right", size, false);
+  const float s = ui_scale();
+  section_title(ICON_TABLE, "Intrinsics (1-sigma)");
+  if (result_) {
+    const calib::MonoResult& r = *result_;
+    mono_text("RMS %.3f px   %d/%zu views   %d corners", r.pixel_rms, r.views_used, r.views.size(), r.corners_used);
+    ImGui::TextDisabled("%s, %dx%d px, solved in %.0f ms%s", camera::to_string(r.intrinsics.model).c_str(), r.intrinsics.width,
+                        r.intrinsics.height, r.total_ms, result_stale_ ? "  (settings changed)" : "");
+    draw_parameter_table("##params", r.parameters, cv::Size(r.intrinsics.width, r.intrinsics.height));
+    if (!r.warnings.empty()) {
+      ImGui::Spacing();
+      draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
+    }
+    if (!r.coverage.suggestions.empty()) {
+      ImGui::Spacing();
+      section_title(ICON_BULLSEYE, "What to capture next");
+      draw_bullets(r.coverage.suggestions, ICON_CAMERA, IM_COL32(120, 180, 240, 255));
+    } else {
+      ImGui::Spacing();
+      ImGui::TextColored(to_vec4(IM_COL32(110, 200, 90, 255)), "%s  Coverage and tilts are sufficient.", ICON_CHECK);
+    }
+  } else {
+    ImGui::TextDisabled(job_id_ != 0 ? "Detecting and calibrating..." : "No result yet: press Detect + calibrate.");
+  }
+  ImGui::Spacing();
+  section_title(CAL_ICON_DOWNLOAD, "Export to the workspace folder");
+  draw_export_buttons(result_ != nullptr && job_id_ == 0, [&](ExportFormat f) {
+    submit_mono_export(context, result_, board_, d.name, f);
+  });
+  ImGui::Spacing();
+  section_title(ICON_CUBE, "Board poses around the camera");
+  const float view_h = ImGui::GetContentRegionAvail().y;
+  if (view_h > 80 * s) {
+    if (!viewport_) {
+      widgets::ViewportOptions vo;
+      vo.show_hint = false;
+      viewport_ = std::make_unique<widgets::Viewport3D>(vo);
+      scene_dirty_ = scene_reset_ = true;
+    }
+    if (scene_dirty_) {
+      rebuild_scene(scene_reset_);
+      scene_dirty_ = scene_reset_ = false;
+    }
+    viewport_->draw("##poses", ImVec2(ImGui::GetContentRegionAvail().x, view_h - ImGui::GetTextLineHeightWithSpacing()));
+    ImGui::TextDisabled("drag: orbit, wheel: zoom; yellow: selected view");
+  }
+  ImGui::EndChild();
+}
+
+}  // namespace furrow::app

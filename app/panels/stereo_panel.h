@@ -1,0 +1,107 @@
+// Stereo panel: calibrates a stereo pair from synchronised chessboard captures and shows the
+// result the way a technician checks it — per-camera intrinsics with sigmas, right_from_left
+// (rotation in degrees, translation and baseline in mm), the rectified pair side by side with
+// horizontal epipolar lines, and the measured vertical disparity of the corner nearest the
+// cursor, updated as the cursor moves. Detection, the solve and the rectified images are all
+// computed off the UI thread.
+#pragma once
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/panels/calibration_common.h"
+#include "app/shell/icons.h"
+#include "app/shell/panel.h"
+#include "widgets/plots.h"
+
+namespace furrow::widgets {
+class ImageView;
+class Viewport3D;
+}  // namespace furrow::widgets
+
+namespace furrow::app {
+
+class StereoPanel : public Panel {
+ public:
+  StereoPanel();
+  ~StereoPanel() override;
+  std::string name() const override { return "Stereo"; }
+  const char* icon() const override { return CAL_ICON_COLUMNS; }
+  bool can_open(const io::Dataset& d) const override;
+  void open_dataset(AppContext& context, size_t dataset_index) override;
+  void step(AppContext& context, int delta) override;
+  void draw(AppContext& context) override;
+
+  // What the solve produced, in the panel's terms (UI thread).
+  struct Solved {
+    calib::StereoResult result;
+    calib::RectificationMaps maps;
+    // Per input pair (index into result.pairs): corners in rectified pixels, right in the left's order.
+    std::vector<std::vector<cv::Point2f>> left_rectified, right_rectified;
+  };
+  // The corner the cursor is nearest to, with its measured disparities.
+  struct CursorCorner {
+    bool valid = false;
+    int corner = -1;
+    cv::Point2f left, right;      // rectified pixels
+    double vertical_px = 0;       // y_left - y_right: 0 for a perfect rectification
+    double disparity_px = 0;      // x_left - x_right
+    double depth_m = 0;           // Z = f b / d
+  };
+  const Solved* solved() const { return solved_.get(); }
+  int selected_image() const { return selected_; }
+  const CursorCorner& cursor_corner() const { return cursor_; }
+  bool busy() const { return job_id_ != 0; }
+  const std::string& last_error() const { return last_error_; }
+  // The rectified left/right image views (screen <-> image mapping for tests).
+  const widgets::ImageView& left_image_view() const { return *left_view_; }
+  const widgets::ImageView& right_image_view() const { return *right_view_; }
+
+ private:
+  struct Rectified {
+    int image = -1;
+    cv::Mat left, right;
+    std::string error;
+  };
+  void select_image(AppContext& context, int image);
+  void request_images(AppContext& context);
+  void start(AppContext& context);
+  void track_job(AppContext& context);
+  void rebuild_overlays();
+  void update_cursor(const cv::Point2d& image_pt, bool on_left);
+  void rebuild_scene(bool reset_camera);
+  void draw_toolbar(AppContext& context, const io::Dataset& d);
+  void draw_pair_list(AppContext& context, const io::Dataset& d, float height);
+  void draw_pair_views(AppContext& context, const io::Dataset& d, ImVec2 size);
+  void draw_results(AppContext& context, const io::Dataset& d, ImVec2 size);
+  void reset_state();
+
+  int generation_ = -1;
+  std::optional<size_t> dataset_;
+  CalibrationSettings settings_;
+  board::Chessboard board_;
+  std::shared_ptr<const board::DetectionSet> left_det_, right_det_;
+  std::shared_ptr<const Solved> solved_;
+  std::shared_ptr<const calib::StereoResult> result_ptr_;  // aliases solved_->result, for export jobs
+  std::vector<int> pair_of_image_;  // image index -> index into result.pairs, -1 when not in both
+  int selected_ = 0;
+  bool scroll_to_selected_ = false;
+  int job_id_ = 0;
+  int serial_ = 0;
+  bool auto_started_ = false;
+  std::string last_error_, job_stage_;
+  double job_progress_ = 0;
+  CursorCorner cursor_;
+  float epipolar_step_px_ = 32;
+  std::future<Rectified> pending_;
+  std::vector<std::future<Rectified>> abandoned_;
+  int shown_image_ = -1;
+  bool shown_rectified_ = false;
+  std::unique_ptr<widgets::ImageView> left_view_, right_view_;
+  std::unique_ptr<widgets::Viewport3D> viewport_;
+  bool scene_dirty_ = true, scene_reset_ = true;
+};
+
+}  // namespace furrow::app
