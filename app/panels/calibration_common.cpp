@@ -107,24 +107,23 @@ void row_label(const char* label, float label_w) {
 
 }  // namespace
 
-SettingsChange draw_settings_editor(CalibrationSettings& s, bool busy) {
+SettingsChange draw_settings_editor(CalibrationSettings& s) {
+  // Text fields and sliders apply when released (one job per edit, not one per keystroke);
+  // combos and checkboxes apply at once. A change made while a job runs waits for it.
   SettingsChange change;
   const float label_w = 92 * ui_scale();
-  ImGui::BeginDisabled(busy);
   row_label("Board", label_w);
-  if (ImGui::InputText("##board", &s.board_text, ImGuiInputTextFlags_EnterReturnsTrue))
-    change.board = true;
+  ImGui::InputText("##board", &s.board_text);
   if (ImGui::IsItemDeactivatedAfterEdit()) change.board = true;
   item_tooltip("Inner corners of the chessboard as COLSxROWS (a board of 10x7 squares has 9x6 inner corners). "
-               "Press Enter to detect again. If images are reported as 'wrong size', the reason says which size was seen.");
+               "Detection runs again when you leave the field. If images are reported as 'wrong size', the reason "
+               "says which size was seen.");
   row_label("Square", label_w);
   double square_mm = s.square_size_m * 1000.0;
-  if (ImGui::InputDouble("##square", &square_mm, 0.5, 5.0, "%.2f mm")) {
-    s.square_size_m = std::clamp(square_mm, 0.1, 1000.0) / 1000.0;
-    change.board = true;
-  }
-  item_tooltip("Edge length of one printed square, measured on the board with a calliper. Scales every translation "
-               "(board poses, stereo baseline) but not the intrinsics.");
+  if (ImGui::InputDouble("##square", &square_mm, 0.0, 0.0, "%.2f mm")) s.square_size_m = std::clamp(square_mm, 0.1, 1000.0) / 1000.0;
+  if (ImGui::IsItemDeactivatedAfterEdit()) change.solver = true;
+  item_tooltip("Edge length of one printed square in millimetres, measured on the board with a calliper. Scales every "
+               "translation (board poses, stereo baseline) but not the intrinsics.");
   row_label("Model", label_w);
   const char* models[] = {"pinhole (radial-tangential)", "fisheye (equidistant)"};
   if (ImGui::Combo("##model", &s.model, models, 2)) change.solver = true;
@@ -134,16 +133,14 @@ SettingsChange draw_settings_editor(CalibrationSettings& s, bool busy) {
   row_label("k3", label_w);
   if (ImGui::Checkbox("estimate k3##k3", &s.estimate_k3)) change.solver = true;
   ImGui::EndDisabled();
-  item_tooltip("Third radial coefficient. On narrow lenses it is often poorly observed (its sigma larger than its "
-               "value); turn it off then. OpenCV's sample estimates it.");
+  item_tooltip("Third radial coefficient (pinhole only). On narrow lenses it is often poorly observed (its sigma larger "
+               "than its value); turn it off then. OpenCV's sample estimates it.");
   row_label("Robust loss", label_w);
   float loss = static_cast<float>(s.robust_loss_px);
-  if (ImGui::SliderFloat("##loss", &loss, 0.0f, 5.0f, loss <= 0 ? "off" : "Huber %.2f px")) {
-    s.robust_loss_px = loss < 0.05f ? 0.0 : loss;
-    change.solver = true;
-  }
+  if (ImGui::SliderFloat("##loss", &loss, 0.0f, 5.0f, loss < 0.05f ? "off" : "Huber %.2f px")) s.robust_loss_px = loss < 0.05f ? 0.0 : loss;
+  if (ImGui::IsItemDeactivatedAfterEdit()) change.solver = true;
   item_tooltip("Huber loss scale for the Ceres refinement: residuals above it count linearly, so a few bad corners "
-               "pull less. Off = plain least squares (comparable with OpenCV's RMS).");
+               "pull less. Off (far left) = plain least squares, comparable with OpenCV's RMS.");
   row_label("Outliers", label_w);
   if (ImGui::Checkbox("reject automatically##rej", &s.reject_outliers)) change.solver = true;
   item_tooltip("Leave out views whose RMS exceeds median + 5 MAD of the others (never below the floor); "
@@ -151,14 +148,11 @@ SettingsChange draw_settings_editor(CalibrationSettings& s, bool busy) {
   ImGui::BeginDisabled(!s.reject_outliers);
   row_label("Floor", label_w);
   float floor_px = static_cast<float>(s.min_rejection_px);
-  if (ImGui::SliderFloat("##floor", &floor_px, 0.2f, 5.0f, "%.2f px")) {
-    s.min_rejection_px = floor_px;
-    change.solver = true;
-  }
+  if (ImGui::SliderFloat("##floor", &floor_px, 0.2f, 5.0f, "%.2f px")) s.min_rejection_px = floor_px;
+  if (ImGui::IsItemDeactivatedAfterEdit()) change.solver = true;
   ImGui::EndDisabled();
   item_tooltip("A view is never rejected automatically below this RMS: sub-pixel views are usable even when the "
                "others are better.");
-  ImGui::EndDisabled();
   return change;
 }
 
@@ -233,7 +227,8 @@ void draw_parameter_table(const char* id, const std::vector<calib::Parameter>& p
       item_tooltip(warning.c_str());
     } else if (std::isfinite(p.sigma) && p.value != 0) {
       // Relative uncertainty, as a quick read of how well the parameter is observed.
-      ImGui::TextDisabled("%.1g%%", 100.0 * p.sigma / std::abs(p.value));
+      const double rel = 100.0 * p.sigma / std::abs(p.value);
+      ImGui::TextDisabled(rel < 10 ? "%.1f%%" : "%.0f%%", rel);
       item_tooltip("relative 1-sigma uncertainty of this parameter");
     }
   }
@@ -252,9 +247,26 @@ std::vector<calib::Parameter> parameters_of(const camera::Intrinsics& v, const c
   return out;
 }
 
+std::string without_folders(const std::string& text) {
+  // Core messages quote view names, which are full paths: 'a/b/left02.jpg' -> 'left02.jpg'.
+  std::string out;
+  size_t i = 0;
+  while (i < text.size()) {
+    const size_t open = text.find('\'', i);
+    if (open == std::string::npos) break;
+    const size_t close = text.find('\'', open + 1);
+    if (close == std::string::npos) break;
+    const std::string quoted = text.substr(open + 1, close - open - 1);
+    out += text.substr(i, open - i) + "'" + (quoted.find('/') != std::string::npos ? file_label(quoted) : quoted) + "'";
+    i = close + 1;
+  }
+  return out + text.substr(std::min(i, text.size()));
+}
+
 void draw_bullets(const std::vector<std::string>& lines, const char* icon, ImU32 colour) {
   ImGui::PushTextWrapPos(0.0f);
-  for (const std::string& l : lines) {
+  for (const std::string& raw : lines) {
+    const std::string l = without_folders(raw);
     ImGui::PushStyleColor(ImGuiCol_Text, colour);
     ImGui::TextUnformatted(icon);
     ImGui::PopStyleColor();
@@ -330,7 +342,7 @@ io::Format io_format(ExportFormat f) {
 }
 #endif
 
-std::string export_file_name(const std::string& dataset, ExportFormat f) {
+[[maybe_unused]] std::string export_file_name(const std::string& dataset, ExportFormat f) {
   const std::string base = slug(dataset);
   switch (f) {
     case ExportFormat::OpenCv: return base + "_opencv.yaml";
@@ -341,7 +353,7 @@ std::string export_file_name(const std::string& dataset, ExportFormat f) {
   return base + ".json";
 }
 
-const char* format_key(ExportFormat f) {
+[[maybe_unused]] const char* format_key(ExportFormat f) {
   switch (f) {
     case ExportFormat::OpenCv: return "opencv";
     case ExportFormat::Ros: return "ros";
@@ -354,7 +366,7 @@ const char* format_key(ExportFormat f) {
 // Shared by mono and stereo: `write` runs on the worker and returns the files written.
 using Writer = std::function<std::vector<fs::path>(const fs::path& out)>;
 
-void submit_export(AppContext& context, const std::string& dataset_name, ExportFormat format, io::ResultKind kind,
+[[maybe_unused]] void submit_export(AppContext& context, const std::string& dataset_name, ExportFormat format, io::ResultKind kind,
                    nlohmann::json summary, Writer write) {
   const fs::path out = context.workspace.root() / export_file_name(dataset_name, format);
   const std::string result_name = dataset_name + (kind == io::ResultKind::StereoCalibration ? " stereo" : "") + " (" +
@@ -428,7 +440,8 @@ void draw_export_buttons(bool enabled, const std::function<void(ExportFormat)>& 
   bool first = true;
   for (ExportFormat f : {ExportFormat::OpenCv, ExportFormat::Ros, ExportFormat::Kalibr, ExportFormat::Json}) {
     if (!first) ImGui::SameLine();
-    const std::string label = std::string(first ? CAL_ICON_DOWNLOAD "  " : "") + export_format_label(f);
+    const char* short_names[] = {"OpenCV", "ROS", "Kalibr", "JSON"};
+    const std::string label = std::string(first ? CAL_ICON_DOWNLOAD "  " : "") + short_names[static_cast<int>(f)];
     first = false;
     if (ImGui::Button(label.c_str())) on_export(f);
     ImGui::EndDisabled();

@@ -55,11 +55,11 @@ board::Chessboard board_of(const CalibrationSettings& settings);
 calib::MonoOptions mono_options_of(const CalibrationSettings& settings);
 
 struct SettingsChange {
-  bool board = false;   // needs a new detection
-  bool solver = false;  // needs a new solve only
+  bool board = false;   // needs a new detection (board size)
+  bool solver = false;  // needs a new solve only (square size, model, loss, rejection)
 };
 // The editor (board, square, model, k3, robust loss, rejection), every row with a tooltip.
-SettingsChange draw_settings_editor(CalibrationSettings& settings, bool busy);
+SettingsChange draw_settings_editor(CalibrationSettings& settings);
 
 // Glyph, colour and text of a detection outcome (found / not found / partly outside / blurred / wrong size).
 struct StatusLook {
@@ -77,7 +77,9 @@ void draw_parameter_table(const char* id, const std::vector<calib::Parameter>& p
 std::vector<calib::Parameter> parameters_of(const camera::Intrinsics& value, const camera::Intrinsics& sigma,
                                             bool estimate_k3);
 
-// Wrapped text list with an icon per line (warnings, advice).
+// A message with quoted full paths shortened to file names ('…/left02.jpg' -> 'left02.jpg').
+std::string without_folders(const std::string& text);
+// Wrapped text list with an icon per line (warnings, advice); quoted paths shortened.
 void draw_bullets(const std::vector<std::string>& lines, const char* icon, ImU32 colour);
 // A tooltip on the last item (wrapped at a readable width).
 void item_tooltip(const char* text);

@@ -53,9 +53,11 @@ void CalibrationPanel::reset_state() {
   selected_ = 0;
   auto_started_ = false;
   solve_pending_ = false;
+  redetect_pending_ = false;
   result_stale_ = false;
   last_error_.clear();
-  ++serial_;  // whatever is still running belongs to the old dataset
+  ++serial_;  // whatever is still running belongs to the old dataset: its continuation is ignored
+  job_id_ = 0;
   image_view_->clear_image();
   image_view_->clear_layers();
   image_info_.clear();
@@ -105,6 +107,8 @@ void CalibrationPanel::step(AppContext& context, int delta) {
 void CalibrationPanel::start_detect_and_calibrate(AppContext& context) {
   if (!dataset_ || job_id_ != 0) return;
   const io::Dataset& d = context.workspace.datasets[*dataset_];
+  auto_started_ = true;  // also after a failure: never retry every frame
+  redetect_pending_ = false;
   board::Chessboard board;
   try {
     board = board_of(settings_);
@@ -120,7 +124,6 @@ void CalibrationPanel::start_detect_and_calibrate(AppContext& context) {
   const int preview_index = selected_;
   AppContext* ctx = &context;
   last_error_.clear();
-  auto_started_ = true;
   job_id_ = context.jobs.submit(
       "Detect + calibrate '" + d.name + "'",
       [this, ctx, serial, paths, board, options, preview_index](const Progress& progress) -> JobRunner::UiContinuation {
@@ -185,6 +188,7 @@ void CalibrationPanel::start_solve(AppContext& context) {
     return;
   }
   const std::shared_ptr<const board::DetectionSet> detections = detections_;
+  board_.square_size_m = settings_.square_size_m;  // the square scales poses only: no new detection
   const board::Chessboard board = board_;
   const int serial = ++serial_;
   AppContext* ctx = &context;
@@ -314,7 +318,13 @@ void CalibrationPanel::draw(AppContext& context) {
   }
   const io::Dataset& d = context.workspace.datasets[*dataset_];
   track_job(context);
-  if (!detections_ && job_id_ == 0 && !auto_started_) start_detect_and_calibrate(context);
+  // Auto-start only when shown on consecutive frames: a tab bar draws its first tab for one frame
+  // before another tab's selection takes effect, which must not start a calibration.
+  const int frame = ImGui::GetFrameCount();
+  const bool shown_steadily = last_draw_frame_ == frame - 1;
+  last_draw_frame_ = frame;
+  if (job_id_ == 0 && (redetect_pending_ || (!detections_ && !auto_started_ && shown_steadily)))
+    start_detect_and_calibrate(context);
   if (solve_pending_ && job_id_ == 0 && detections_) start_solve(context);
   if (auto loaded = loader_.poll()) {
     if (loaded->image.empty()) {
@@ -338,15 +348,13 @@ void CalibrationPanel::draw(AppContext& context) {
     const float editor_h = 10 * ImGui::GetFrameHeightWithSpacing();
     draw_view_list(context, d, std::max(120.0f, ImGui::GetContentRegionAvail().y - editor_h));
     section_title(ICON_COGS, "Board and solver");
-    const SettingsChange change = draw_settings_editor(settings_, job_id_ != 0);
+    const SettingsChange change = draw_settings_editor(settings_);
     if (change.board) {
-      // A new board needs a new detection; the old result no longer applies.
-      detections_.reset();
-      result_.reset();
-      auto_started_ = false;
-      rebuild_overlay();
-      scene_dirty_ = true;
-    } else if (change.solver && detections_) {
+      // Another board size needs a new detection: stop what runs and start over.
+      if (job_id_ != 0) context.jobs.cancel(job_id_);
+      redetect_pending_ = true;
+      result_stale_ = true;
+    } else if (change.solver && (detections_ || job_id_ != 0)) {
       solve_pending_ = true;
       result_stale_ = true;
     }
@@ -378,11 +386,7 @@ void CalibrationPanel::draw_toolbar(AppContext& context, const io::Dataset& d) {
   ImGui::SameLine();
   const bool busy = job_id_ != 0;
   ImGui::BeginDisabled(busy);
-  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) {
-    detections_.reset();
-    auto_started_ = false;
-    start_detect_and_calibrate(context);
-  }
+  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) start_detect_and_calibrate(context);
   item_tooltip("Find the chessboard in every image (time-bounded, with a reason per image), then calibrate. Runs as a job.");
   ImGui::SameLine();
   ImGui::BeginDisabled(!detections_);
@@ -420,10 +424,18 @@ void CalibrationPanel::draw_view_list(AppContext& context, const io::Dataset& d,
     ImGui::Text("%s  Views: %d found, %d used", ICON_LIST, found, used);
   else
     ImGui::Text("%s  Views", ICON_LIST);
+  const float rms_x = ImGui::GetWindowContentRegionMax().x - ImGui::CalcTextSize("RMS px").x;
+  ImGui::SameLine();
+  if (ImGui::GetCursorPosX() < rms_x) {
+    ImGui::SameLine(rms_x);
+    ImGui::TextUnformatted("RMS px");
+  } else {
+    ImGui::NewLine();
+  }
   ImGui::PopStyleColor();
   ImGui::Separator();
   ImGui::BeginChild("##views", ImVec2(0, height), false);
-  const float rms_w = 64 * ui_scale();
+  const float rms_w = 44 * ui_scale();
   for (size_t i = 0; i < d.files.size(); ++i) {
     ImGui::PushID(static_cast<int>(i));
     RowLook row{{ICON_QUESTION, IM_COL32(140, 140, 140, 255)}, "not detected yet"};
@@ -471,7 +483,7 @@ void CalibrationPanel::draw_view_list(AppContext& context, const io::Dataset& d,
       ImGui::SameLine();
       const bool bad = result_ && vr->pixel_rms > result_->rejection_threshold_px;
       if (bad) ImGui::PushStyleColor(ImGuiCol_Text, to_vec4(IM_COL32(240, 120, 100, 255)));
-      mono_text("%5.2f px", vr->pixel_rms);
+      mono_text("%4.2f", vr->pixel_rms);
       if (bad) ImGui::PopStyleColor();
     }
     ImGui::PopID();
@@ -490,15 +502,17 @@ void CalibrationPanel::draw_image(AppContext&, const io::Dataset& d, ImVec2 size
   if (result_ && view >= 0 && static_cast<size_t>(view) < result_->views.size()) {
     const calib::ViewResult& v = result_->views[static_cast<size_t>(view)];
     ImGui::SameLine();
-    ImGui::TextDisabled("|  RMS %.3f px, max %.2f px, tilt %.0f deg, distance %.0f mm%s", v.pixel_rms, v.max_error_px,
-                        v.tilt_deg, cv::norm(v.t_camera_from_board_m) * 1000, v.used ? "" : "  (not in the solve)");
+    ImGui::TextDisabled("|  RMS %.3f px  max %.2f px  tilt %.0f\xc2\xb0  at %.0f mm%s", v.pixel_rms, v.max_error_px, v.tilt_deg,
+                        cv::norm(v.t_camera_from_board_m) * 1000, v.used ? "" : "  (not in the solve)");
+    item_tooltip("RMS and largest corner residual of this view under the final model; tilt of the board against the "
+                 "image plane; distance of the board origin from the camera.");
   } else if (detections_ && static_cast<size_t>(selected_) < detections_->images.size()) {
     const board::ImageDetection& det = detections_->images[static_cast<size_t>(selected_)];
     ImGui::SameLine();
     ImGui::TextColored(to_vec4(status_look(det.status).colour), "|  %s", (to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason)).c_str());
   }
-  const float slider_w = 150 * ui_scale();
-  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, size.x - slider_w - 70 * ui_scale()));
+  const float slider_w = 110 * ui_scale();
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, size.x - slider_w - ImGui::CalcTextSize("residuals").x - 8 * ui_scale()));
   ImGui::TextDisabled("residuals");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(slider_w);
@@ -557,39 +571,40 @@ void CalibrationPanel::draw_charts(AppContext& context, ImVec2 size) {
 }
 
 void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) {
-  ImGui::BeginChild("##cal_right", size, false);
+  ImGui::BeginChild("##cal_right", size, false, ImGuiWindowFlags_NoScrollbar);
   const float s = ui_scale();
+  const float viewport_h = std::round(std::max(160 * s, size.y * 0.34f));
+  const float export_h = ImGui::GetTextLineHeightWithSpacing() + ImGui::GetFrameHeightWithSpacing() + 2 * ImGui::GetStyle().ItemSpacing.y;
   section_title(ICON_TABLE, "Intrinsics (1-sigma)");
   if (result_) {
     const calib::MonoResult& r = *result_;
-    mono_text("RMS %.3f px   %d/%zu views   %d corners", r.pixel_rms, r.views_used, r.views.size(), r.corners_used);
+    mono_text("RMS %.3f px  %d/%zu views  %d corners", r.pixel_rms, r.views_used, r.views.size(), r.corners_used);
     ImGui::TextDisabled("%s, %dx%d px, solved in %.0f ms%s", camera::to_string(r.intrinsics.model).c_str(), r.intrinsics.width,
                         r.intrinsics.height, r.total_ms, result_stale_ ? "  (settings changed)" : "");
     draw_parameter_table("##params", r.parameters, cv::Size(r.intrinsics.width, r.intrinsics.height));
-    if (!r.warnings.empty()) {
-      ImGui::Spacing();
-      draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
-    }
+    // Warnings and advice scroll in what is left above the export row and the 3-D view.
+    const float notes_h = ImGui::GetContentRegionAvail().y - viewport_h - export_h - 2 * ImGui::GetTextLineHeightWithSpacing();
+    ImGui::BeginChild("##notes", ImVec2(0, std::max(60 * s, notes_h)), false);
+    if (!r.warnings.empty()) draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
+    ImGui::Spacing();
     if (!r.coverage.suggestions.empty()) {
-      ImGui::Spacing();
       section_title(ICON_BULLSEYE, "What to capture next");
       draw_bullets(r.coverage.suggestions, ICON_CAMERA, IM_COL32(120, 180, 240, 255));
     } else {
-      ImGui::Spacing();
       ImGui::TextColored(to_vec4(IM_COL32(110, 200, 90, 255)), "%s  Coverage and tilts are sufficient.", ICON_CHECK);
     }
+    ImGui::EndChild();
   } else {
     ImGui::TextDisabled(job_id_ != 0 ? "Detecting and calibrating..." : "No result yet: press Detect + calibrate.");
+    ImGui::Dummy(ImVec2(0, std::max(0.0f, ImGui::GetContentRegionAvail().y - viewport_h - export_h - 2 * ImGui::GetTextLineHeightWithSpacing())));
   }
-  ImGui::Spacing();
   section_title(CAL_ICON_DOWNLOAD, "Export to the workspace folder");
   draw_export_buttons(result_ != nullptr && job_id_ == 0, [&](ExportFormat f) {
     submit_mono_export(context, result_, board_, d.name, f);
   });
-  ImGui::Spacing();
   section_title(ICON_CUBE, "Board poses around the camera");
-  const float view_h = ImGui::GetContentRegionAvail().y;
-  if (view_h > 80 * s) {
+  const float view_h = ImGui::GetContentRegionAvail().y - ImGui::GetTextLineHeightWithSpacing();
+  if (view_h > 60 * s) {
     if (!viewport_) {
       widgets::ViewportOptions vo;
       vo.show_hint = false;
@@ -600,8 +615,8 @@ void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, I
       rebuild_scene(scene_reset_);
       scene_dirty_ = scene_reset_ = false;
     }
-    viewport_->draw("##poses", ImVec2(ImGui::GetContentRegionAvail().x, view_h - ImGui::GetTextLineHeightWithSpacing()));
-    ImGui::TextDisabled("drag: orbit, wheel: zoom; yellow: selected view");
+    viewport_->draw("##poses", ImVec2(ImGui::GetContentRegionAvail().x, view_h));
+    ImGui::TextDisabled("drag: orbit  wheel: zoom  yellow: selected view, grey: not used");
   }
   ImGui::EndChild();
 }

@@ -76,12 +76,14 @@ class CalibrationPanel : public Panel {
   int job_id_ = 0;
   int serial_ = 0;                  // bumps on every submission: stale continuations are ignored
   bool auto_started_ = false;
+  int last_draw_frame_ = -10;     // ImGui frame of the last draw()
   bool solve_pending_ = false;
+  bool redetect_pending_ = false;  // the board size changed
   bool result_stale_ = false;       // settings changed since the result
   std::string last_error_;
   std::string job_stage_;
   double job_progress_ = 0;
-  float residual_scale_ = 20.0f;
+  float residual_scale_ = 50.0f;
   AsyncImage loader_;
   std::unique_ptr<widgets::ImageView> image_view_;
   std::unique_ptr<widgets::Viewport3D> viewport_;

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -68,8 +69,14 @@ cv::Vec3d euler_xyz_deg(const cv::Matx33d& R) {
 
 }  // namespace
 
-StereoPanel::StereoPanel()
-    : left_view_(std::make_unique<widgets::ImageView>()), right_view_(std::make_unique<widgets::ImageView>()) {}
+StereoPanel::StereoPanel() {
+  // One set of layer toggles above both images (the panel's header) instead of a toolbar each.
+  widgets::ImageViewOptions o;
+  o.show_toolbar = false;
+  o.show_inspector = false;
+  left_view_ = std::make_unique<widgets::ImageView>(o);
+  right_view_ = std::make_unique<widgets::ImageView>(o);
+}
 
 StereoPanel::~StereoPanel() {
   // std::future from std::async blocks in its destructor; the reads are short.
@@ -88,8 +95,10 @@ void StereoPanel::reset_state() {
   pair_of_image_.clear();
   selected_ = 0;
   auto_started_ = false;
+  redetect_pending_ = solve_pending_ = false;
   last_error_.clear();
-  ++serial_;
+  ++serial_;  // a running job's continuation is ignored
+  job_id_ = 0;
   cursor_ = {};
   shown_image_ = -1;
   left_view_->clear_image();
@@ -155,9 +164,11 @@ void StereoPanel::request_images(AppContext& context) {
   });
 }
 
-void StereoPanel::start(AppContext& context) {
+void StereoPanel::start(AppContext& context, bool reuse_detections) {
   if (!dataset_ || job_id_ != 0) return;
   const io::Dataset& d = context.workspace.datasets[*dataset_];
+  auto_started_ = true;  // also after a failure: never retry every frame
+  redetect_pending_ = solve_pending_ = false;
   board::Chessboard board;
   try {
     board = board_of(settings_);
@@ -170,7 +181,6 @@ void StereoPanel::start(AppContext& context) {
     last_error_ = "dataset '" + d.name + "' has " + std::to_string(d.files.size()) + " left and " +
                   std::to_string(d.right_files.size()) + " right images: pairs must match one to one";
     context.log.error(last_error_);
-    auto_started_ = true;
     return;
   }
   std::vector<std::string> lefts, rights;
@@ -180,17 +190,23 @@ void StereoPanel::start(AppContext& context) {
   }
   calib::StereoOptions options;
   options.mono = mono_options_of(settings_);
+  // A new solve of the same board reuses the corners found before (the square size only scales T).
+  std::shared_ptr<const board::DetectionSet> old_left, old_right;
+  if (reuse_detections && left_det_ && right_det_ && board_.cols == board.cols && board_.rows == board.rows)
+    old_left = left_det_, old_right = right_det_;
   const int serial = ++serial_;
   AppContext* ctx = &context;
-  auto_started_ = true;
   last_error_.clear();
   job_id_ = context.jobs.submit(
-      "Stereo calibrate '" + d.name + "'",
-      [this, ctx, serial, lefts, rights, board, options](const Progress& progress) -> JobRunner::UiContinuation {
-        auto L = std::make_shared<board::DetectionSet>(
-            board::detect_chessboard_files(lefts, board, board::DetectOptions{}, progress.sub(0.0, 0.3)));
-        auto R = std::make_shared<board::DetectionSet>(
-            board::detect_chessboard_files(rights, board, board::DetectOptions{}, progress.sub(0.3, 0.6)));
+      std::string(old_left ? "Stereo re-solve '" : "Stereo calibrate '") + d.name + "'",
+      [this, ctx, serial, lefts, rights, board, options, old_left, old_right](const Progress& progress) -> JobRunner::UiContinuation {
+        std::shared_ptr<const board::DetectionSet> L = old_left, R = old_right;
+        if (!L || !R) {
+          L = std::make_shared<board::DetectionSet>(
+              board::detect_chessboard_files(lefts, board, board::DetectOptions{}, progress.sub(0.0, 0.3)));
+          R = std::make_shared<board::DetectionSet>(
+              board::detect_chessboard_files(rights, board, board::DetectOptions{}, progress.sub(0.3, 0.6)));
+        }
         std::vector<calib::StereoView> pairs;
         std::vector<int> image_of_pair;
         for (size_t i = 0; i < L->images.size() && i < R->images.size(); ++i)
@@ -222,6 +238,7 @@ void StereoPanel::start(AppContext& context) {
         } catch (const Error& e) {
           error = e.what();
         }
+        progress.report(1.0, "done");
         return [this, ctx, serial, board, L, R, solved, image_of_pair, error] {
           if (serial != serial_) return;
           job_id_ = 0;
@@ -386,7 +403,12 @@ void StereoPanel::draw(AppContext& context) {
   }
   const io::Dataset& d = context.workspace.datasets[*dataset_];
   track_job(context);
-  if (!left_det_ && job_id_ == 0 && !auto_started_) start(context);
+  // Auto-start only when shown on consecutive frames (see CalibrationPanel::draw).
+  const int frame = ImGui::GetFrameCount();
+  const bool shown_steadily = last_draw_frame_ == frame - 1;
+  last_draw_frame_ = frame;
+  if (job_id_ == 0 && (redetect_pending_ || (!left_det_ && !auto_started_ && shown_steadily))) start(context, false);
+  if (job_id_ == 0 && solve_pending_) start(context, true);
   for (auto it = abandoned_.begin(); it != abandoned_.end();)
     it = it->wait_for(std::chrono::seconds(0)) == std::future_status::ready ? abandoned_.erase(it) : it + 1;
   if (pending_.valid() && pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
@@ -404,8 +426,8 @@ void StereoPanel::draw(AppContext& context) {
   const ImGuiStyle& style = ImGui::GetStyle();
   draw_toolbar(context, d);
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float left_w = std::round(250 * s);
-  const float right_w = std::round(std::clamp(avail.x * 0.27f, 340 * s, 440 * s));
+  const float left_w = std::round(215 * s);
+  const float right_w = std::round(std::clamp(avail.x * 0.25f, 320 * s, 420 * s));
   const float center_w = std::max(200.0f, avail.x - left_w - right_w - 2 * style.ItemSpacing.x);
 
   ImGui::BeginChild("##st_left", ImVec2(left_w, avail.y), false);
@@ -413,11 +435,13 @@ void StereoPanel::draw(AppContext& context) {
     const float editor_h = 10 * ImGui::GetFrameHeightWithSpacing();
     draw_pair_list(context, d, std::max(120.0f, ImGui::GetContentRegionAvail().y - editor_h));
     section_title(ICON_COGS, "Board and solver");
-    const SettingsChange change = draw_settings_editor(settings_, job_id_ != 0);
-    if (change.board || change.solver) {
-      // The stereo solve starts from the detections; rerun both (a few seconds for 13 pairs).
-      left_det_.reset();
-      auto_started_ = false;
+    const SettingsChange change = draw_settings_editor(settings_);
+    if (change.board) {
+      // Another board size needs a new detection: stop what runs and start over.
+      if (job_id_ != 0) context.jobs.cancel(job_id_);
+      redetect_pending_ = true;
+    } else if (change.solver) {
+      solve_pending_ = true;
     }
   }
   ImGui::EndChild();
@@ -444,11 +468,7 @@ void StereoPanel::draw_toolbar(AppContext& context, const io::Dataset& d) {
   ImGui::SameLine();
   const bool busy = job_id_ != 0;
   ImGui::BeginDisabled(busy);
-  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) {
-    left_det_.reset();
-    auto_started_ = false;
-    start(context);
-  }
+  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) start(context, false);
   ImGui::EndDisabled();
   item_tooltip("Detect the board in both images of every pair, calibrate each camera, refine right_from_left jointly "
                "and rectify. Runs as a job.");
@@ -479,7 +499,7 @@ void StereoPanel::draw_pair_list(AppContext& context, const io::Dataset& d, floa
   ImGui::PopStyleColor();
   ImGui::Separator();
   ImGui::BeginChild("##pairs", ImVec2(0, height), false);
-  const float rms_w = 64 * ui_scale();
+  const float rms_w = 44 * ui_scale();
   for (size_t i = 0; i < d.files.size(); ++i) {
     ImGui::PushID(static_cast<int>(i));
     for (int side = 0; side < 2; ++side) {
@@ -503,8 +523,8 @@ void StereoPanel::draw_pair_list(AppContext& context, const io::Dataset& d, floa
       item_tooltip(pr->exclusion.c_str());
     }
     ImGui::SameLine();
-    std::string label = file_label(d.files[i]);
-    if (i < d.right_files.size()) label += " | " + file_label(d.right_files[i]);
+    std::string label = std::filesystem::path(d.files[i]).stem().string();
+    if (i < d.right_files.size()) label += " | " + std::filesystem::path(d.right_files[i]).stem().string();
     const float sel_w = std::max(40.0f, ImGui::GetContentRegionAvail().x - rms_w);
     if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == selected_, 0, ImVec2(sel_w, 0))) select_image(context, static_cast<int>(i));
     if (static_cast<int>(i) == selected_ && scroll_to_selected_) {
@@ -513,7 +533,7 @@ void StereoPanel::draw_pair_list(AppContext& context, const io::Dataset& d, floa
     }
     if (pr && pr->used) {
       ImGui::SameLine();
-      mono_text("%5.2f px", pr->pixel_rms);
+      mono_text("%4.2f", pr->pixel_rms);
       item_tooltip(("left " + std::to_string(pr->left_rms).substr(0, 5) + " px, right " + std::to_string(pr->right_rms).substr(0, 5) + " px RMS").c_str());
     }
     ImGui::PopID();
@@ -524,36 +544,36 @@ void StereoPanel::draw_pair_list(AppContext& context, const io::Dataset& d, floa
 void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImVec2 size) {
   const float s = ui_scale();
   const ImGuiStyle& style = ImGui::GetStyle();
-  // Header: the pair and the live read-out of the corner under the cursor.
+  // Header: the pair, the layer toggles for both images and the epipolar line spacing.
   ImGui::AlignTextToFramePadding();
   ImGui::Text("%s  %s", ICON_PICTURE, static_cast<size_t>(selected_) < d.files.size() ? file_label(d.files[static_cast<size_t>(selected_)]).c_str() : "");
   ImGui::SameLine();
   ImGui::TextDisabled("%d / %zu  %s", selected_ + 1, d.files.size(), solved_ ? "rectified" : "raw (not calibrated yet)");
-  const float slider_w = 130 * s;
-  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, size.x - slider_w - 90 * s));
-  ImGui::TextDisabled("line step");
-  ImGui::SameLine();
+  for (const char* name : {"epipolar lines", "corners", "cursor"}) {
+    ImGui::SameLine();
+    widgets::OverlayLayer* l = left_view_->find_layer(name);
+    widgets::OverlayLayer* r = right_view_->find_layer(name);
+    bool visible = l ? l->visible : true;
+    if (ImGui::Checkbox(name, &visible)) {
+      if (l) l->visible = visible;
+      if (r) r->visible = visible;
+    }
+  }
+  const float slider_w = 90 * s;
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, size.x - slider_w));
   ImGui::SetNextItemWidth(slider_w);
-  if (ImGui::SliderFloat("##step", &epipolar_step_px_, 8.0f, 120.0f, "%.0f px")) rebuild_overlays();
+  if (ImGui::SliderFloat("##step", &epipolar_step_px_, 8.0f, 120.0f, "every %.0f px")) rebuild_overlays();
   item_tooltip("Spacing of the horizontal epipolar lines in the rectified images. After a good rectification every "
                "corner lies on the same row in both images.");
 
-  const float readout_h = 2 * ImGui::GetTextLineHeightWithSpacing() + style.ItemSpacing.y;
-  const float chart_h = std::round(std::clamp(size.y * 0.26f, 130 * s, 220 * s));
-  const float w = (size.x - style.ItemSpacing.x) * 0.5f;
+  const float readout_h = 2 * ImGui::GetTextLineHeightWithSpacing();
+  const float w = std::floor((size.x - style.ItemSpacing.x) * 0.5f);
   const float aspect = left_view_->image().empty() ? 0.75f : static_cast<float>(left_view_->image().rows) / static_cast<float>(left_view_->image().cols);
-  const float toolbar_h = ImGui::GetFrameHeightWithSpacing() * 2;  // ImageView toolbar + inspector
-  const float img_h = std::max(120.0f, std::min(size.y - readout_h - chart_h - ImGui::GetFrameHeightWithSpacing() - style.ItemSpacing.y * 2,
-                                                w * aspect + toolbar_h));
-  ImGui::BeginGroup();
-  ImGui::TextDisabled("left");
+  const float bottom_min = 180 * s;
+  const float img_h = std::max(120.0f, std::min(size.y - ImGui::GetCursorPosY() - readout_h - bottom_min - 2 * style.ItemSpacing.y, w * aspect));
   const widgets::ImageViewEvents le = left_view_->draw("##left", ImVec2(w, img_h));
-  ImGui::EndGroup();
   ImGui::SameLine();
-  ImGui::BeginGroup();
-  ImGui::TextDisabled("right");
   const widgets::ImageViewEvents re = right_view_->draw("##right", ImVec2(w, img_h));
-  ImGui::EndGroup();
   if (le.hovered) update_cursor(le.cursor_image, true);
   if (re.hovered) update_cursor(re.cursor_image, false);
 
@@ -563,18 +583,21 @@ void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImV
     const ImU32 col = std::abs(dy) < 0.5 ? IM_COL32(110, 200, 90, 255) : std::abs(dy) < 1.0 ? IM_COL32(240, 200, 60, 255) : IM_COL32(240, 110, 90, 255);
     ImGui::TextColored(to_vec4(col), "%s  corner %d: vertical disparity %+.2f px", ICON_CROSSHAIRS, cursor_.corner, dy);
     ImGui::SameLine();
-    ImGui::TextDisabled("| left (%.1f, %.1f)  right (%.1f, %.1f)  disparity %.1f px  depth %.0f mm", cursor_.left.x, cursor_.left.y,
-                        cursor_.right.x, cursor_.right.y, cursor_.disparity_px, cursor_.depth_m * 1000);
+    ImGui::TextDisabled("|  disparity %.1f px  depth %.0f mm  |  left (%.1f, %.1f)  right (%.1f, %.1f)", cursor_.disparity_px,
+                        cursor_.depth_m * 1000, cursor_.left.x, cursor_.left.y, cursor_.right.x, cursor_.right.y);
   } else {
-    ImGui::TextDisabled("%s  Move the cursor over a corner to measure its vertical disparity (0 px after a good rectification).", ICON_CROSSHAIRS);
+    ImGui::TextDisabled("%s  Move the cursor over a corner: its vertical disparity (0 px after a good rectification) shows here.", ICON_CROSSHAIRS);
   }
-  if (solved_) {
-    ImGui::TextDisabled("rectification: RMS vertical disparity over all corners %.3f px", solved_->result.rectification.vertical_error_px);
-  } else {
+  if (solved_)
+    ImGui::TextDisabled("Rectification: RMS vertical disparity over all corners of the used pairs %.3f px",
+                        solved_->result.rectification.vertical_error_px);
+  else
     ImGui::NewLine();
-  }
 
-  ImGui::BeginChild("##pairchart", ImVec2(size.x, 0), true, ImGuiWindowFlags_NoScrollbar);
+  // Bottom row: per-pair errors | cameras and boards in 3-D.
+  const float bottom_h = ImGui::GetContentRegionAvail().y;
+  const float chart_w = std::floor((size.x - style.ItemSpacing.x) * 0.55f);
+  ImGui::BeginChild("##pairchart", ImVec2(chart_w, bottom_h), true, ImGuiWindowFlags_NoScrollbar);
   if (solved_) {
     std::vector<double> values;
     std::vector<std::string> labels;
@@ -587,7 +610,7 @@ void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImV
       labels.push_back(std::to_string(image_of_pair[k] + 1));
     }
     widgets::BarChartOptions o;
-    o.title = "Per-pair RMS error, both cameras (click a bar to open the pair)";
+    o.title = "Per-pair RMS, both cameras (click: open)";
     o.y_label = "px";
     o.bar_labels = labels;
     o.selected = static_cast<size_t>(selected_) < pair_of_image_.size() ? pair_of_image_[static_cast<size_t>(selected_)] : -1;
@@ -598,10 +621,28 @@ void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImV
     ImGui::TextDisabled("Per-pair RMS error: %s", job_id_ != 0 ? "calibrating..." : "no result yet");
   }
   ImGui::EndChild();
+  ImGui::SameLine();
+  ImGui::BeginGroup();
+  ImGui::TextDisabled("%s  Cameras (orange left, violet right)", ICON_CUBE);
+  const float view_h = bottom_h - ImGui::GetTextLineHeightWithSpacing();
+  if (view_h > 60 * s) {
+    if (!viewport_) {
+      widgets::ViewportOptions vo;
+      vo.show_hint = false;
+      viewport_ = std::make_unique<widgets::Viewport3D>(vo);
+      scene_dirty_ = scene_reset_ = true;
+    }
+    if (scene_dirty_) {
+      rebuild_scene(scene_reset_);
+      scene_dirty_ = scene_reset_ = false;
+    }
+    viewport_->draw("##stposes", ImVec2(ImGui::GetContentRegionAvail().x, view_h));
+  }
+  ImGui::EndGroup();
 }
 
 void StereoPanel::draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) {
-  ImGui::BeginChild("##st_right", size, false);
+  ImGui::BeginChild("##st_right", size, false, ImGuiWindowFlags_NoScrollbar);
   const float s = ui_scale();
   section_title(ICON_TABLE, "right_from_left (X_right = R X_left + T)");
   if (solved_) {
@@ -659,34 +700,17 @@ void StereoPanel::draw_results(AppContext& context, const io::Dataset& d, ImVec2
       }
       ImGui::EndTabBar();
     }
-    if (!r.warnings.empty()) {
-      ImGui::Spacing();
-      draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
-    }
+    const float export_h = ImGui::GetTextLineHeightWithSpacing() + ImGui::GetFrameHeightWithSpacing() + 2 * ImGui::GetStyle().ItemSpacing.y;
+    ImGui::BeginChild("##notes", ImVec2(0, std::max(60 * s, ImGui::GetContentRegionAvail().y - export_h)), false);
+    if (!r.warnings.empty()) draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
+    ImGui::EndChild();
   } else {
     ImGui::TextDisabled(job_id_ != 0 ? "Detecting and calibrating..." : "No result yet: press Detect + calibrate.");
   }
-  ImGui::Spacing();
   section_title(CAL_ICON_DOWNLOAD, "Export to the workspace folder");
   draw_export_buttons(result_ptr_ != nullptr && job_id_ == 0, [&](ExportFormat f) {
     submit_stereo_export(context, result_ptr_, board_, d.name, f);
   });
-  ImGui::Spacing();
-  section_title(ICON_CUBE, "Cameras and board poses");
-  const float view_h = ImGui::GetContentRegionAvail().y;
-  if (view_h > 80 * s) {
-    if (!viewport_) {
-      widgets::ViewportOptions vo;
-      vo.show_hint = false;
-      viewport_ = std::make_unique<widgets::Viewport3D>(vo);
-      scene_dirty_ = scene_reset_ = true;
-    }
-    if (scene_dirty_) {
-      rebuild_scene(scene_reset_);
-      scene_dirty_ = scene_reset_ = false;
-    }
-    viewport_->draw("##stposes", ImVec2(ImGui::GetContentRegionAvail().x, view_h));
-  }
   ImGui::EndChild();
 }
 

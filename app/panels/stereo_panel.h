@@ -67,7 +67,7 @@ class StereoPanel : public Panel {
   };
   void select_image(AppContext& context, int image);
   void request_images(AppContext& context);
-  void start(AppContext& context);
+  void start(AppContext& context, bool reuse_detections);
   void track_job(AppContext& context);
   void rebuild_overlays();
   void update_cursor(const cv::Point2d& image_pt, bool on_left);
@@ -91,6 +91,9 @@ class StereoPanel : public Panel {
   int job_id_ = 0;
   int serial_ = 0;
   bool auto_started_ = false;
+  int last_draw_frame_ = -10;     // ImGui frame of the last draw()
+  bool redetect_pending_ = false;  // the board size changed
+  bool solve_pending_ = false;     // the solver settings changed
   std::string last_error_, job_stage_;
   double job_progress_ = 0;
   CursorCorner cursor_;

@@ -49,11 +49,13 @@ class CalibrationPanelTest : public ::testing::Test {
   }
   // Renders until the panel's jobs are done and their continuations have run.
   static cv::Mat settle(HeadlessWorkbench& bench) {
+    // A job may finish between a frame's pump and the check, so always wait and render once more.
     cv::Mat img = bench.render(3);
-    for (int i = 0; i < 4 && bench.shell().context().jobs.active_count() > 0; ++i) {
+    int rounds = 0;
+    do {
       EXPECT_TRUE(bench.shell().context().jobs.wait_idle(std::chrono::seconds(15)));
       img = bench.render(3);
-    }
+    } while (bench.shell().context().jobs.active_count() > 0 && ++rounds < 4);
     return img;
   }
   static void click(HeadlessWorkbench& bench, ImVec2 at) {
