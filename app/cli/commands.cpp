@@ -6,6 +6,8 @@ namespace furrow::app {
 void add_gui_commands(CLI::App& root, CommandContext& context);         // open, demo
 void add_screenshot_command(CLI::App& root, CommandContext& context);   // screenshot
 void add_bench_command(CLI::App& root, CommandContext& context);        // bench
+void add_calibrate_command(CLI::App& root, CommandContext& context);    // calibrate mono|stereo
+void add_export_command(CLI::App& root, CommandContext& context);       // export
 
 CLI::App& subcommand_group(CLI::App& root, const std::string& name, const std::string& description) {
   for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; })) {
@@ -20,6 +22,8 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_gui_commands(root, context);
   add_screenshot_command(root, context);
   add_bench_command(root, context);
+  add_calibrate_command(root, context);
+  add_export_command(root, context);
 }
 
 }  // namespace furrow::app
