@@ -4,10 +4,12 @@
 namespace furrow::bench {
 
 Suite io_suite();
+Suite calibration_suite();
 
 std::vector<Suite> all_suites() {
   std::vector<Suite> suites;
   suites.push_back(io_suite());
+  suites.push_back(calibration_suite());
   return suites;
 }
 
