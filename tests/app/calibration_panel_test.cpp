@@ -17,6 +17,7 @@
 #include "app/panels/stereo_panel.h"
 #include "app/shell/headless.h"
 #include "app/shell/shell.h"
+#include "core/io/calibration_file.h"
 #include "widgets/image_view.h"
 
 namespace fs = std::filesystem;
@@ -81,7 +82,7 @@ int count_near(const cv::Mat& bgr, cv::Vec3b colour, int tolerance) {
 TEST_F(CalibrationPanelTest, ChessboardDatasetsOpenInTheCalibrationPanelsAndOthersInImages) {
   HeadlessWorkbench bench(900, 600, settings_);
   furrow::app::Shell& shell = bench.shell();
-  ASSERT_TRUE(shell.open_demo());
+  ASSERT_TRUE(shell.open_demo(/*simulate=*/false));
   auto& ctx = shell.context();
   const auto mono = ctx.workspace.find_dataset("opencv left camera");
   const auto stereo = ctx.workspace.find_dataset("opencv stereo pairs");
@@ -104,7 +105,7 @@ TEST_F(CalibrationPanelTest, ChessboardDatasetsOpenInTheCalibrationPanelsAndOthe
 TEST_F(CalibrationPanelTest, CalibratesTheDemoSetAndTheChartAndToggleDriveTheView) {
   HeadlessWorkbench bench(1500, 950, settings_);
   furrow::app::Shell& shell = bench.shell();
-  ASSERT_TRUE(shell.open_demo());
+  ASSERT_TRUE(shell.open_demo(/*simulate=*/false));
   ASSERT_TRUE(shell.focus("Calibration"));
   auto* panel = dynamic_cast<CalibrationPanel*>(shell.find_panel("Calibration"));
   ASSERT_NE(panel, nullptr);
@@ -160,12 +161,28 @@ TEST_F(CalibrationPanelTest, CalibratesTheDemoSetAndTheChartAndToggleDriveTheVie
   panel->set_view_included(3, true);
   settle(bench);
   EXPECT_EQ(panel->result()->views_used, used_before);
+
+  // Export (what the JSON button does): a file in the workspace folder and a result in the tree.
+  auto& ctx = shell.context();
+  const size_t results_before = ctx.workspace.results.size();
+  furrow::app::submit_mono_export(ctx, std::make_shared<furrow::calib::MonoResult>(*panel->result()),
+                                  furrow::board::parse_chessboard("9x6", 0.025), "opencv left camera",
+                                  furrow::app::ExportFormat::Json);
+  settle(bench);
+  ASSERT_EQ(ctx.workspace.results.size(), results_before + 1) << ctx.log.last().text;
+  const furrow::io::ResultItem& item = ctx.workspace.results.back();
+  EXPECT_EQ(item.kind, furrow::io::ResultKind::Calibration);
+  EXPECT_NEAR(item.summary.value("rms_px", 0.0), panel->result()->pixel_rms, 1e-9);
+  const fs::path file = ctx.workspace.resolve(item.file);
+  ASSERT_TRUE(fs::exists(file)) << file;
+  EXPECT_EQ(file.parent_path(), ctx.workspace.root());
+  EXPECT_NEAR(furrow::io::read_calibration(file).cam0.intrinsics.fx, panel->result()->intrinsics.fx, 1e-6);
 }
 
 TEST_F(CalibrationPanelTest, StereoPanelShowsTheBaselineAndTheVerticalDisparityUnderTheCursor) {
   HeadlessWorkbench bench(1500, 950, settings_);
   furrow::app::Shell& shell = bench.shell();
-  ASSERT_TRUE(shell.open_demo());
+  ASSERT_TRUE(shell.open_demo(/*simulate=*/false));
   ASSERT_TRUE(shell.focus("Stereo"));
   auto* panel = dynamic_cast<StereoPanel*>(shell.find_panel("Stereo"));
   ASSERT_NE(panel, nullptr);
@@ -202,6 +219,20 @@ TEST_F(CalibrationPanelTest, StereoPanelShowsTheBaselineAndTheVerticalDisparityU
   bench.io().MousePos = at2;
   bench.render(2);
   EXPECT_EQ(panel->cursor_corner().corner, 0);
+
+  // ROS export of a stereo result writes the left file and the right one beside it.
+  auto& ctx = shell.context();
+  furrow::app::submit_stereo_export(ctx, std::make_shared<furrow::calib::StereoResult>(r),
+                                    furrow::board::parse_chessboard("9x6", 0.025), "opencv stereo pairs",
+                                    furrow::app::ExportFormat::Ros);
+  settle(bench);
+  ASSERT_FALSE(ctx.workspace.results.empty()) << ctx.log.last().text;
+  const furrow::io::ResultItem& item = ctx.workspace.results.back();
+  EXPECT_EQ(item.kind, furrow::io::ResultKind::StereoCalibration);
+  EXPECT_NEAR(item.summary.value("baseline_mm", 0.0), r.baseline_m * 1000, 1e-9);
+  const fs::path left = ctx.workspace.resolve(item.file);
+  EXPECT_TRUE(fs::exists(left)) << left;
+  EXPECT_TRUE(fs::exists(furrow::io::ros_right_path(left))) << furrow::io::ros_right_path(left);
 }
 
 }  // namespace
