@@ -499,20 +499,24 @@ void CalibrationPanel::draw_image(AppContext&, const io::Dataset& d, ImVec2 size
   ImGui::SameLine();
   ImGui::TextDisabled("%d / %zu", selected_ + 1, n);
   const int view = selected_view();
+  const float slider_w = 110 * ui_scale();
+  const float slider_x = size.x - slider_w - ImGui::CalcTextSize("residuals").x - 8 * ui_scale();
   if (result_ && view >= 0 && static_cast<size_t>(view) < result_->views.size()) {
     const calib::ViewResult& v = result_->views[static_cast<size_t>(view)];
+    char full[200], brief[80];
+    std::snprintf(full, sizeof full, "|  RMS %.3f px  max %.2f px  tilt %.0f\xc2\xb0  at %.0f mm%s", v.pixel_rms, v.max_error_px,
+                  v.tilt_deg, cv::norm(v.t_camera_from_board_m) * 1000, v.used ? "" : "  (not in the solve)");
+    std::snprintf(brief, sizeof brief, "|  RMS %.3f px%s", v.pixel_rms, v.used ? "" : " (not used)");
     ImGui::SameLine();
-    ImGui::TextDisabled("|  RMS %.3f px  max %.2f px  tilt %.0f\xc2\xb0  at %.0f mm%s", v.pixel_rms, v.max_error_px, v.tilt_deg,
-                        cv::norm(v.t_camera_from_board_m) * 1000, v.used ? "" : "  (not in the solve)");
-    item_tooltip("RMS and largest corner residual of this view under the final model; tilt of the board against the "
-                 "image plane; distance of the board origin from the camera.");
+    const bool fits = ImGui::GetCursorPosX() + ImGui::CalcTextSize(full).x + 12 < slider_x;
+    ImGui::TextDisabled("%s", fits ? full : brief);
+    item_tooltip(full + 3);
   } else if (detections_ && static_cast<size_t>(selected_) < detections_->images.size()) {
     const board::ImageDetection& det = detections_->images[static_cast<size_t>(selected_)];
     ImGui::SameLine();
     ImGui::TextColored(to_vec4(status_look(det.status).colour), "|  %s", (to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason)).c_str());
   }
-  const float slider_w = 110 * ui_scale();
-  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, size.x - slider_w - ImGui::CalcTextSize("residuals").x - 8 * ui_scale()));
+  ImGui::SameLine(std::max(ImGui::GetCursorPosX() + 8, slider_x));
   ImGui::TextDisabled("residuals");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(slider_w);
@@ -573,7 +577,7 @@ void CalibrationPanel::draw_charts(AppContext& context, ImVec2 size) {
 void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) {
   ImGui::BeginChild("##cal_right", size, false, ImGuiWindowFlags_NoScrollbar);
   const float s = ui_scale();
-  const float viewport_h = std::round(std::max(160 * s, size.y * 0.34f));
+  const float viewport_h = std::round(std::max(150 * s, size.y * 0.28f));
   const float export_h = ImGui::GetTextLineHeightWithSpacing() + ImGui::GetFrameHeightWithSpacing() + 2 * ImGui::GetStyle().ItemSpacing.y;
   section_title(ICON_TABLE, "Intrinsics (1-sigma)");
   if (result_) {
@@ -585,13 +589,16 @@ void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, I
     // Warnings and advice scroll in what is left above the export row and the 3-D view.
     const float notes_h = ImGui::GetContentRegionAvail().y - viewport_h - export_h - 2 * ImGui::GetTextLineHeightWithSpacing();
     ImGui::BeginChild("##notes", ImVec2(0, std::max(60 * s, notes_h)), false);
-    if (!r.warnings.empty()) draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
-    ImGui::Spacing();
+    // What to capture next comes first: it is what the technician acts on at the rig.
     if (!r.coverage.suggestions.empty()) {
-      section_title(ICON_BULLSEYE, "What to capture next");
+      ImGui::TextDisabled("%s  What to capture next", ICON_BULLSEYE);
       draw_bullets(r.coverage.suggestions, ICON_CAMERA, IM_COL32(120, 180, 240, 255));
     } else {
       ImGui::TextColored(to_vec4(IM_COL32(110, 200, 90, 255)), "%s  Coverage and tilts are sufficient.", ICON_CHECK);
+    }
+    if (!r.warnings.empty()) {
+      ImGui::Spacing();
+      draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
     }
     ImGui::EndChild();
   } else {
@@ -604,7 +611,11 @@ void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, I
   });
   section_title(ICON_CUBE, "Board poses around the camera");
   const float view_h = ImGui::GetContentRegionAvail().y - ImGui::GetTextLineHeightWithSpacing();
-  if (view_h > 60 * s) {
+  // VTK starts (about a second under llvmpipe) only once there is something to show, so the first
+  // frames of a fresh panel stay fast.
+  if (!result_) {
+    ImGui::TextDisabled("(after the solve)");
+  } else if (view_h > 60 * s) {
     if (!viewport_) {
       widgets::ViewportOptions vo;
       vo.show_hint = false;

@@ -625,7 +625,11 @@ void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImV
   ImGui::BeginGroup();
   ImGui::TextDisabled("%s  Cameras (orange left, violet right)", ICON_CUBE);
   const float view_h = bottom_h - ImGui::GetTextLineHeightWithSpacing();
-  if (view_h > 60 * s) {
+  // VTK starts (about a second under llvmpipe) only once there is something to show, so the first
+  // frames of a fresh panel stay fast.
+  if (!solved_) {
+    ImGui::TextDisabled("(after the solve)");
+  } else if (view_h > 60 * s) {
     if (!viewport_) {
       widgets::ViewportOptions vo;
       vo.show_hint = false;
