@@ -57,7 +57,9 @@ void run_screenshot(const ScreenshotOptions& o) {
   // Let background work (demo data, a panel's first computation) finish and show its result;
   // a finished job may start another (new data lets a panel compute), hence a few rounds.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(45);
-  for (int round = 0; round < 6 && shell.context().jobs.active_count() > 0; ++round) {
+  // Round 0 always runs: a job that ends between the last frame and this check has its result
+  // waiting for the next frame's pump, which active_count() does not see.
+  for (int round = 0; round < 6 && (round == 0 || shell.context().jobs.active_count() > 0); ++round) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     shell.context().jobs.wait_idle(left);
