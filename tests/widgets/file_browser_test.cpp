@@ -5,7 +5,7 @@
 
 #include <fstream>
 
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 
 namespace furrow::widgets {
 namespace {

@@ -9,7 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 #include "widgets/file_browser.h"
 #include "widgets/image_view.h"
 #include "widgets/job_progress.h"

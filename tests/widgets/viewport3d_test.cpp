@@ -7,7 +7,7 @@
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
-#include "tests/support/imgui_harness.h"
+#include "tests/support/ui_harness.h"
 
 namespace furrow::widgets {
 namespace {
