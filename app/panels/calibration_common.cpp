@@ -15,12 +15,7 @@
 #include "core/util/error.h"
 #include "widgets/viewport3d.h"
 
-#if __has_include("core/io/calibration_file.h")
 #include "core/io/calibration_file.h"
-#define FURROW_CALPANEL_HAS_EXPORT 1
-#else
-#define FURROW_CALPANEL_HAS_EXPORT 0
-#endif
 
 namespace furrow::app {
 
@@ -326,11 +321,10 @@ const char* export_format_label(ExportFormat f) {
   return "?";
 }
 
-bool exports_available() { return FURROW_CALPANEL_HAS_EXPORT != 0; }
+bool exports_available() { return true; }
 
 namespace {
 
-#if FURROW_CALPANEL_HAS_EXPORT
 io::Format io_format(ExportFormat f) {
   switch (f) {
     case ExportFormat::OpenCv: return io::Format::OpenCv;
@@ -340,9 +334,8 @@ io::Format io_format(ExportFormat f) {
   }
   return io::Format::Json;
 }
-#endif
 
-[[maybe_unused]] std::string export_file_name(const std::string& dataset, ExportFormat f) {
+std::string export_file_name(const std::string& dataset, ExportFormat f) {
   const std::string base = slug(dataset);
   switch (f) {
     case ExportFormat::OpenCv: return base + "_opencv.yaml";
@@ -353,7 +346,7 @@ io::Format io_format(ExportFormat f) {
   return base + ".json";
 }
 
-[[maybe_unused]] const char* format_key(ExportFormat f) {
+const char* format_key(ExportFormat f) {
   switch (f) {
     case ExportFormat::OpenCv: return "opencv";
     case ExportFormat::Ros: return "ros";
@@ -366,7 +359,7 @@ io::Format io_format(ExportFormat f) {
 // Shared by mono and stereo: `write` runs on the worker and returns the files written.
 using Writer = std::function<std::vector<fs::path>(const fs::path& out)>;
 
-[[maybe_unused]] void submit_export(AppContext& context, const std::string& dataset_name, ExportFormat format, io::ResultKind kind,
+void submit_export(AppContext& context, const std::string& dataset_name, ExportFormat format, io::ResultKind kind,
                    nlohmann::json summary, Writer write) {
   const fs::path out = context.workspace.root() / export_file_name(dataset_name, format);
   const std::string result_name = dataset_name + (kind == io::ResultKind::StereoCalibration ? " stereo" : "") + " (" +
@@ -399,7 +392,6 @@ using Writer = std::function<std::vector<fs::path>(const fs::path& out)>;
 
 void submit_mono_export(AppContext& context, std::shared_ptr<const calib::MonoResult> result, const board::Chessboard& board,
                         const std::string& dataset_name, ExportFormat format) {
-#if FURROW_CALPANEL_HAS_EXPORT
   nlohmann::json summary = {{"rms_px", result->pixel_rms},     {"fx", result->intrinsics.fx}, {"fy", result->intrinsics.fy},
                             {"cx", result->intrinsics.cx},     {"cy", result->intrinsics.cy}, {"views", result->views_used},
                             {"model", camera::to_string(result->intrinsics.model)}};
@@ -408,15 +400,10 @@ void submit_mono_export(AppContext& context, std::shared_ptr<const calib::MonoRe
                   const io::WriteReport report = io::write_calibration(io::make_record(*result, board), io_format(format), out);
                   return report.files.empty() ? std::vector<fs::path>{out} : report.files;
                 });
-#else
-  (void)result, (void)board, (void)dataset_name, (void)format;
-  context.log.error("export is not available in this build: core/io/calibration_file.h is missing");
-#endif
 }
 
 void submit_stereo_export(AppContext& context, std::shared_ptr<const calib::StereoResult> result, const board::Chessboard& board,
                           const std::string& dataset_name, ExportFormat format) {
-#if FURROW_CALPANEL_HAS_EXPORT
   nlohmann::json summary = {{"rms_px", result->pixel_rms},
                             {"baseline_mm", result->baseline_m * 1000.0},
                             {"rotation_deg", result->rotation_deg},
@@ -428,10 +415,6 @@ void submit_stereo_export(AppContext& context, std::shared_ptr<const calib::Ster
                   const io::WriteReport report = io::write_calibration(io::make_record(*result, board), io_format(format), out);
                   return report.files.empty() ? std::vector<fs::path>{out} : report.files;
                 });
-#else
-  (void)result, (void)board, (void)dataset_name, (void)format;
-  context.log.error("export is not available in this build: core/io/calibration_file.h is missing");
-#endif
 }
 
 void draw_export_buttons(bool enabled, const std::function<void(ExportFormat)>& on_export) {
