@@ -120,7 +120,7 @@ int subpix_half_window(const std::vector<cv::Point2f>& corners, const Chessboard
       if (c + 1 < board.cols) spacing = std::min(spacing, cv::norm(p - corners[static_cast<size_t>(r * board.cols + c + 1)]));
       if (r + 1 < board.rows) spacing = std::min(spacing, cv::norm(p - corners[static_cast<size_t>((r + 1) * board.cols + c)]));
     }
-  return std::clamp(static_cast<int>(std::floor(0.4 * spacing)), 3, 11);
+  return std::clamp(static_cast<int>(std::floor(options.subpix_window_fraction * spacing)), 3, 11);
 }
 
 }  // namespace

@@ -26,10 +26,14 @@ struct DetectOptions {
   // Detection runs on a copy whose longer side is at most this many pixels; corners are refined
   // at full resolution. Bounds the time on large captures.
   int detect_max_side_px = 1024;
-  // Half window of cornerSubPix in full-resolution pixels. 11 is OpenCV's calibration sample
-  // (results comparable with its published numbers); 0 picks it from the corner spacing
-  // (40 % of the smallest spacing, 3..11), which avoids windows that overlap neighbouring corners.
-  int subpix_half_window_px = 11;
+  // Half window of cornerSubPix in full-resolution pixels; 0 (default) picks it per image as
+  // subpix_window_fraction of the smallest corner spacing, clamped to 3..11 (11 is OpenCV's
+  // calibration sample). A window reaching past the neighbouring corners biases the corner:
+  // the sample's fixed 11 does that on small boards (opencv-doc left02, rendered 720p sets).
+  int subpix_half_window_px = 0;
+  // 0.5: the window ends at the neighbouring corners. Smaller fits the opencv-doc set even better
+  // (RMS 0.18 px at 0.35) but moves its fx 0.5 % away from OpenCV's published value; see docs/calibration.md.
+  double subpix_window_fraction = 0.5;
   // A refined corner closer than this to the image border makes the view "partly outside".
   double border_margin_px = 2.0;
   // Average chessboard edge width (cv::estimateChessboardSharpness, pixels at full resolution)
@@ -37,7 +41,7 @@ struct DetectOptions {
   double max_edge_width_px = 6.0;
   // Variance of the Laplacian of the downscaled image below which a board-less image is
   // reported as "too blurred" rather than "not found".
-  double min_laplacian_variance = 15.0;
+  double min_laplacian_variance = 3.0;
   // When the expected size is not found, try neighbouring sizes (swapped, squares counted,
   // one row/column off) to say what the technician should change. Costs ~5 ms per candidate.
   bool diagnose_wrong_size = true;

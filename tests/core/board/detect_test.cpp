@@ -13,11 +13,21 @@
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
+#include <ctime>
+
 namespace furrow {
 namespace {
 
 namespace fs = std::filesystem;
 const std::string kData = "/usr/share/doc/opencv-doc/examples/data/";
+
+// CPU time of this thread: the bound we control even when the shared 2-core box is loaded
+// (wall time is printed beside it).
+double thread_cpu_ms() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+}
 
 fs::path out_dir(const std::string& name) {
   fs::path d = fs::path(FURROW_TEST_OUTPUT_DIR) / ("board-" + name);
@@ -83,26 +93,32 @@ TEST(ChessboardDetect, FindsAllThirteenOpenCvLeftSamplesFast) {
     char name[32];
     std::snprintf(name, sizeof name, "left%02d.jpg", i);
     const cv::Mat img = cv::imread(kData + name, cv::IMREAD_GRAYSCALE);
-    const board::ImageDetection d = board::detect_chessboard(img, {9, 6, 0.025});
+    board::DetectOptions o;
+    o.subpix_half_window_px = 11;  // the sample's window, to compare corner by corner
+    const double cpu0 = thread_cpu_ms();
+    const board::ImageDetection d = board::detect_chessboard(img, {9, 6, 0.025}, o);
+    worst_ms = std::max(worst_ms, thread_cpu_ms() - cpu0);
     EXPECT_TRUE(d.found()) << name << ": " << d.reason;
     // Same corners as OpenCV's own pipeline with the sample's settings (independent reference).
     std::vector<cv::Point2f> ref;
     ASSERT_TRUE(cv::findChessboardCorners(img, {9, 6}, ref, cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE));
     cv::cornerSubPix(img, ref, {11, 11}, {-1, -1}, cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
     for (size_t k = 0; k < ref.size(); ++k) EXPECT_LT(cv::norm(ref[k] - d.corners[k]), 0.05) << name << " corner " << k;
-    worst_ms = std::max(worst_ms, d.detect_ms);
   }
-  EXPECT_LT(worst_ms, 60.0);  // ~20 ms asked; generous for a loaded 2-core machine
+  EXPECT_LT(worst_ms, 40.0) << "CPU ms of the slowest image";  // ~20 ms asked
+  std::cout << "slowest 640x480 image: " << worst_ms << " CPU ms\n";
 }
 
 TEST(ChessboardDetect, NoBoardIn1080pNoiseIsNotFoundWithin150ms) {
   cv::Mat noise(1080, 1920, CV_8U);
   cv::randu(noise, 0, 256);
   const Stopwatch watch;
+  const double cpu0 = thread_cpu_ms();
   const board::ImageDetection d = board::detect_chessboard(noise, {9, 6, 0.025});
-  const double ms = watch.elapsed_ms();
+  const double cpu_ms = thread_cpu_ms() - cpu0;
   EXPECT_EQ(d.status, board::DetectionStatus::NotFound) << d.reason;
-  EXPECT_LT(ms, 150.0);
+  EXPECT_LT(cpu_ms, 150.0);
+  std::cout << "1080p noise: " << cpu_ms << " CPU ms, " << watch.elapsed_ms() << " ms wall\n";
   EXPECT_FALSE(d.reason.empty());
 }
 
@@ -127,6 +143,7 @@ TEST(ChessboardDetect, BlurredBoardIsReportedAsBlurred) {
   cv::GaussianBlur(sharp, blurred, {0, 0}, 6.0);
   const board::ImageDetection d = board::detect_chessboard(blurred, {9, 6, 0.025});
   EXPECT_EQ(d.status, board::DetectionStatus::TooBlurred) << d.reason;
+  std::cout << "blurred: " << d.reason << "\n";
   const board::ImageDetection s = board::detect_chessboard(sharp, {9, 6, 0.025});
   EXPECT_TRUE(s.found());
   EXPECT_LT(s.edge_width_px, d.edge_width_px + 1e-9);

@@ -143,8 +143,27 @@ TEST(MonoCalibration, OpenCvLeftSamplesMatchPublishedResult) {
   EXPECT_NEAR(r.intrinsics.fx, 535.92, 0.005 * 535.92);  // OpenCV's left_intrinsics.yml
   ASSERT_GE(r.worst_view, 0);
   EXPECT_NE(r.views[static_cast<size_t>(r.worst_view)].name.find("left02"), std::string::npos);
-  std::cout << "opencv left: rms " << r.pixel_rms << " fx " << r.intrinsics.fx << " +- " << r.intrinsics_sigma.fx
+  std::cout << "opencv left: worst " << r.views[static_cast<size_t>(r.worst_view)].pixel_rms << " px, rms " << r.pixel_rms << " fx " << r.intrinsics.fx << " +- " << r.intrinsics_sigma.fx
             << " solve " << r.total_ms << " ms\n";
+}
+
+// The sample's fixed 23x23 cornerSubPix window reaches past left02's neighbouring corners; a
+// window of 35 % of the spacing fits every view far better (and moves fx, see docs/calibration.md).
+TEST(MonoCalibration, SpacingSizedSubpixWindowFitsTheOpenCvSamplesBetter) {
+  const auto files = opencv_left_images();
+  if (!std::filesystem::exists(files[0])) GTEST_SKIP() << "opencv-doc is not installed";
+  const board::Chessboard b{9, 6, 0.025};
+  board::DetectOptions o;
+  o.subpix_half_window_px = 0;
+  o.subpix_window_fraction = 0.35;
+  const board::DetectionSet d = board::detect_chessboard_files(files, b, o);
+  ASSERT_EQ(d.found_count, 13);
+  const calib::MonoResult r = calib::calibrate_mono(b, d.image_size, calib::views_from_detections(d));
+  EXPECT_LT(r.pixel_rms, 0.2);
+  EXPECT_LT(r.views[1].pixel_rms, 0.5);  // left02
+  std::cout << "auto window: rms " << r.pixel_rms << " fx " << r.intrinsics.fx << " +- " << r.intrinsics_sigma.fx << " cx "
+            << r.intrinsics.cx << " cy " << r.intrinsics.cy << " left02 " << r.views[1].pixel_rms << " worst "
+            << r.views[static_cast<size_t>(r.worst_view)].name << "\n";
 }
 
 }  // namespace
