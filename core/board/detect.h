@@ -25,7 +25,7 @@ std::string to_string(DetectionStatus status);  // "found", "not found", ...
 struct DetectOptions {
   // Detection runs on a copy whose longer side is at most this many pixels; corners are refined
   // at full resolution. Bounds the time on large captures.
-  int detect_max_side_px = 1024;
+  int detect_max_side_px = 800;
   // Half window of cornerSubPix in full-resolution pixels; 0 (default) picks it per image as
   // subpix_window_fraction of the smallest corner spacing, clamped to 3..11 (11 is OpenCV's
   // calibration sample). A window reaching past the neighbouring corners biases the corner:
