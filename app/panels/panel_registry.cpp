@@ -1,6 +1,7 @@
 #include "app/panels/panel_registry.h"
 
 #include "app/panels/calibration_panel.h"
+#include "app/panels/cloud_panel.h"
 #include "app/panels/images_panel.h"
 #include "app/panels/jobs_panel.h"
 #include "app/panels/log_panel.h"
@@ -15,6 +16,7 @@ std::vector<std::unique_ptr<Panel>> make_panels() {
   panels.push_back(std::make_unique<CalibrationPanel>());
   panels.push_back(std::make_unique<StereoPanel>());
   panels.push_back(std::make_unique<ImagesPanel>());
+  panels.push_back(std::make_unique<CloudPanel>());
   panels.push_back(std::make_unique<JobsPanel>());
   panels.push_back(std::make_unique<LogPanel>());
   return panels;

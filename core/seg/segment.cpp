@@ -5,6 +5,7 @@
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 
 #include <opencv2/core/hal/intrin.hpp>
 #include <opencv2/imgproc.hpp>
@@ -47,7 +48,9 @@ void check_input(const cv::Mat& bgr) {
 }
 
 // Finishes a result whose mask is set: thresholds with local filter / morphology, fraction, total.
-void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& stage, const Stopwatch& total) {
+// class_pixels >= 0: the class count is already known (from the histogram) and the mask is final.
+void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& stage, const Stopwatch& total,
+            int64_t class_pixels = -1) {
   if (options.threshold.kind == ThresholdKind::Local) {
     stage.restart();
     result.mask = statistical_filter(result.mask, options.threshold.window_cols, options.threshold.window_rows,
@@ -59,7 +62,9 @@ void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& sta
     apply_morphology(result.mask, options);
     result.timings.push_back({"morphology", stage.elapsed_ms()});
   }
-  result.class_fraction = static_cast<double>(cv::countNonZero(result.mask)) / static_cast<double>(result.mask.total());
+  const bool mask_changed = options.threshold.kind == ThresholdKind::Local || options.morphology != Morphology::None;
+  const int64_t count = (class_pixels >= 0 && !mask_changed) ? class_pixels : cv::countNonZero(result.mask);
+  result.class_fraction = static_cast<double>(count) / static_cast<double>(result.mask.total());
   result.total_ms = total.elapsed_ms();
 }
 
@@ -350,10 +355,17 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   SegmentResult result;
   Stopwatch total, stage;
   const int rows = bgr.rows, cols = bgr.cols;
+  // nstripes for cv::parallel_for_; running the body in this thread when not parallel.
+  const auto for_rows = [&options](const cv::Range& range, const std::function<void(const cv::Range&)>& body, int stripes) {
+    if (options.parallel)
+      cv::parallel_for_(range, body, stripes);
+    else
+      body(range);
+  };
   result.mask.create(rows, cols, CV_8U);
 
   if (f.kind == FactorKind::GreenDominant) {
-    cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& r) {
+    for_rows(cv::Range(0, rows), [&](const cv::Range& r) {
       for (int y = r.start; y < r.end; ++y) green_rule_row(bgr.ptr<uint8_t>(y), cols, result.mask.ptr<uint8_t>(y));
     }, kStripes);
     result.timings.push_back({"rule G>R and G>B", stage.elapsed_ms()});
@@ -369,7 +381,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   std::vector<std::vector<uint32_t>> partial(kStripes);
   std::vector<int> stripe_min(kStripes, INT32_MAX), stripe_max(kStripes, INT32_MIN);
   const int hist_step = std::max(1, options.histogram_row_step);
-  cv::parallel_for_(cv::Range(0, kStripes), [&](const cv::Range& r) {
+  for_rows(cv::Range(0, kStripes), [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s) {
       // Four interleaved 16-bit tables: neighbouring pixels often share a value (a uniform road),
       // and one table would serialise their increments; 16-bit counts keep all four in L1.
@@ -460,7 +472,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
 
   // Pass 2: index again (cheaper than storing it) and compare.
   const auto cut16 = static_cast<int16_t>(std::clamp(cut, -32768, 32767));
-  cv::parallel_for_(cv::Range(0, rows), [&](const cv::Range& r) {
+  for_rows(cv::Range(0, rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) threshold_row(bgr.ptr<uint8_t>(y), cols, w, cut16, result.mask.ptr<uint8_t>(y));
   }, kStripes);
   result.timings.push_back({"threshold", stage.elapsed_ms()});
@@ -477,7 +489,12 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
     result.timings.push_back({"index image", stage.elapsed_ms()});
   }
   stage.restart();
-  finish(result, options, stage, total);
+  int64_t class_pixels = -1;
+  if (hist_step == 1) {
+    class_pixels = 0;
+    for (int v = std::max(cut + 1, vmin); v <= vmax; ++v) class_pixels += raw[v - w.lo];
+  }
+  finish(result, options, stage, total, class_pixels);
   return result;
 }
 
