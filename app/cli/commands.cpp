@@ -8,6 +8,7 @@ void add_screenshot_command(CLI::App& root, CommandContext& context);   // scree
 void add_bench_command(CLI::App& root, CommandContext& context);        // bench
 void add_calibrate_command(CLI::App& root, CommandContext& context);    // calibrate mono|stereo
 void add_export_command(CLI::App& root, CommandContext& context);       // export
+void add_synth_command(CLI::App& root, CommandContext& context);        // synth mono|stereo|lidar
 void add_synth_farm_commands(CLI::App& root, CommandContext& context);  // synth aisle, synth rows
 void add_segment_command(CLI::App& root, CommandContext& context);      // segment eval, segment tune
 void add_navline_command(CLI::App& root, CommandContext& context);      // navline
@@ -27,6 +28,7 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_bench_command(root, context);
   add_calibrate_command(root, context);
   add_export_command(root, context);
+  add_synth_command(root, context);
   add_synth_farm_commands(root, context);
   add_segment_command(root, context);
   add_navline_command(root, context);

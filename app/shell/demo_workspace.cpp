@@ -4,6 +4,8 @@
 
 #include "core/io/workspace.h"
 #include "core/synth/capture_set.h"
+#include "core/synth/farm_dataset.h"
+#include "core/synth/lidar_set.h"
 
 namespace furrow::app {
 
@@ -52,7 +54,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   mono.plan.no_board_views = 1;
   mono.seed = 7;
   const fs::path mono_dir = dir / "sim-mono";
-  synth::write_mono_set(mono, mono_dir, progress.sub(0.0, 0.5));
+  synth::write_mono_set(mono, mono_dir, progress.sub(0.0, 0.4));
   io::Dataset m;
   m.name = "simulated 720p camera";
   m.kind = io::DatasetKind::ImageSet;
@@ -68,7 +70,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   stereo.plan.views = 10;
   stereo.seed = 8;
   const fs::path stereo_dir = dir / "sim-stereo";
-  synth::write_stereo_set(stereo, stereo_dir, progress.sub(0.5, 1.0));
+  synth::write_stereo_set(stereo, stereo_dir, progress.sub(0.4, 0.8));
   io::Dataset s;
   s.name = "simulated stereo rig";
   s.kind = io::DatasetKind::StereoPairs;
@@ -80,6 +82,40 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
             {kSimulatedTag, true},
             {"demo_version", kDemoVersion}};
   out.push_back(s);
+
+  // A poultry-house aisle walked with known offsets and headings, with ground-truth masks.
+  synth::FarmDatasetOptions aisle;
+  aisle.kind = synth::FarmSceneKind::Aisle;
+  aisle.seed = 9;
+  aisle.poses = synth::pair_poses({0.0, 0.05, 0.10, 0.15, -0.10, -0.05, 0.0, 0.08},
+                                  {0.0, 2.0, 0.0, 5.0, -5.0, 10.0, -8.0, 3.0}, 0, aisle.seed, 2.5);
+  const fs::path aisle_dir = dir / "sim-aisle";
+  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 0.9));
+  io::Dataset a;
+  a.name = "simulated poultry aisle";
+  a.kind = io::DatasetKind::ImageSet;
+  a.files = listed(aisle_dir / "images", "");
+  a.meta = {{"masks", fs::relative(aisle_dir / "masks", dir).string()},
+            {"truth", fs::relative(aisle_dir / "truth.yaml", dir).string()},
+            {"factor", "4B-3R-2G"},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(a);
+
+  // A VLP-16 and a camera looking at a board on a stand between maize stems.
+  synth::LidarSetOptions lidar;
+  lidar.views = 2;
+  lidar.seed = 10;
+  const fs::path lidar_dir = dir / "sim-lidar";
+  synth::write_lidar_set(lidar, lidar_dir, progress.sub(0.9, 1.0));
+  io::Dataset c;
+  c.name = "simulated VLP-16 scans";
+  c.kind = io::DatasetKind::CloudFrames;
+  for (const auto& e : fs::directory_iterator(lidar_dir))
+    if (e.path().extension() == ".pcd") c.files.push_back(fs::relative(e.path(), dir).string());
+  std::sort(c.files.begin(), c.files.end());
+  c.meta = {{"truth", fs::relative(lidar_dir / "truth.yaml", dir).string()}, {kSimulatedTag, true}, {"demo_version", kDemoVersion}};
+  out.push_back(c);
   progress.report(1.0, "done");
   return out;
 }
