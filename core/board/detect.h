@@ -38,7 +38,7 @@ struct DetectOptions {
   double border_margin_px = 2.0;
   // Average chessboard edge width (cv::estimateChessboardSharpness, pixels at full resolution)
   // above which a found board is "too blurred".
-  double max_edge_width_px = 6.0;
+  double max_edge_width_px = 4.5;  // sharp rendered 720p views: <= 3.4 px; a 12-35 px motion streak: 5.3 px
   // Variance of the Laplacian of the downscaled image below which a board-less image is
   // reported as "too blurred" rather than "not found".
   double min_laplacian_variance = 3.0;

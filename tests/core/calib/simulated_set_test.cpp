@@ -21,11 +21,13 @@ TEST(SimulatedCalibration, RenderedMonoSetRecoversTruthAndExplainsBadCaptures) {
   std::vector<board::ImageDetection> bad;
   std::vector<synth::CaptureKind> bad_kinds;
   cv::Point2d bias(0, 0);
+  double max_good_edge = 0;
   int biased = 0;
   synth::generate_mono_views(o, {}, [&](synth::SimulatedView&& v) {
     board::ImageDetection d = board::detect_chessboard(v.shots[0].image, b);
     d.source = v.shots[0].file;
     if (v.kind == synth::CaptureKind::Good) {
+      max_good_edge = std::max(max_good_edge, d.edge_width_px);
       EXPECT_TRUE(d.found()) << d.source << ": " << d.reason;
       if (d.found()) {  // detection bias against the renderer's exact corners (either numbering)
         const auto& truth = v.shots[0].corners;
@@ -65,10 +67,13 @@ TEST(SimulatedCalibration, RenderedMonoSetRecoversTruthAndExplainsBadCaptures) {
   EXPECT_NEAR(r.intrinsics.cy, t.cy, 0.5);
   ASSERT_EQ(bad.size(), 3u);
   for (size_t i = 0; i < bad.size(); ++i) {
-    std::cout << synth::to_string(bad_kinds[i]) << " -> " << board::to_string(bad[i].status) << ": " << bad[i].reason << "\n";
+    std::cout << synth::to_string(bad_kinds[i]) << " -> " << board::to_string(bad[i].status) << ": " << bad[i].reason
+              << " (edge width " << bad[i].edge_width_px << " px, good views up to " << max_good_edge << ")\n";
     EXPECT_FALSE(bad[i].found()) << synth::to_string(bad_kinds[i]);
     EXPECT_FALSE(bad[i].reason.empty());
   }
+  EXPECT_EQ(bad[0].status, board::DetectionStatus::TooBlurred);
+  EXPECT_EQ(bad[1].status, board::DetectionStatus::PartlyOutside);
   EXPECT_EQ(bad[2].status, board::DetectionStatus::NotFound);
 }
 
