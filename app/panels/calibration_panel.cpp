@@ -40,7 +40,7 @@ struct RowLook {
 CalibrationPanel::CalibrationPanel() : image_view_(std::make_unique<widgets::ImageView>()) {}
 CalibrationPanel::~CalibrationPanel() = default;
 
-bool CalibrationPanel::can_open(const io::Dataset& d) const {
+bool CalibrationPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
   return d.kind == io::DatasetKind::ImageSet && looks_like_calibration_set(d);
 }
 
@@ -304,7 +304,7 @@ void CalibrationPanel::draw(AppContext& context) {
   }
   if (!dataset_) {
     for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace.datasets[i])) {
+      if (can_open(context.workspace, context.workspace.datasets[i])) {
         open_dataset(context, i);
         break;
       }

@@ -28,7 +28,7 @@ class CalibrationPanel : public Panel {
   ~CalibrationPanel() override;
   std::string name() const override { return "Calibration"; }
   const char* icon() const override { return ICON_CAMERA; }
-  bool can_open(const io::Dataset& d) const override;
+  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
   void draw(AppContext& context) override;

@@ -109,7 +109,7 @@ void CloudPanel::draw(AppContext& context) {
   if (generation_ != context.workspace_generation) dataset_.reset(), shown_.reset(), requested_.clear();
   if (!dataset_) {
     for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace.datasets[i])) {
+      if (can_open(context.workspace, context.workspace.datasets[i])) {
         open_dataset(context, i);
         break;
       }

@@ -23,7 +23,7 @@ class CloudPanel : public Panel {
   ~CloudPanel() override;
   std::string name() const override { return "Point clouds"; }
   const char* icon() const override { return ICON_CLOUD; }
-  bool can_open(const io::Dataset& d) const override { return d.kind == io::DatasetKind::CloudFrames; }
+  bool can_open(const io::Workspace&, const io::Dataset& d) const override { return d.kind == io::DatasetKind::CloudFrames; }
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
   void draw(AppContext& context) override;

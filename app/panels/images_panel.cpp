@@ -18,7 +18,7 @@ std::string describe(const cv::Mat& m) {
 ImagesPanel::ImagesPanel()
     : left_view_(std::make_unique<widgets::ImageView>()), right_view_(std::make_unique<widgets::ImageView>()) {}
 
-bool ImagesPanel::can_open(const io::Dataset& d) const {
+bool ImagesPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
   return d.kind == io::DatasetKind::ImageSet || d.kind == io::DatasetKind::StereoPairs || d.kind == io::DatasetKind::MaskSet;
 }
 
@@ -51,7 +51,7 @@ void ImagesPanel::draw(AppContext& context) {
   if (generation_ != context.workspace_generation) dataset_.reset();
   if (!dataset_) {
     for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace.datasets[i])) {
+      if (can_open(context.workspace, context.workspace.datasets[i])) {
         open_dataset(context, i);
         break;
       }

@@ -17,7 +17,7 @@ class ImagesPanel : public Panel {
   ImagesPanel();
   std::string name() const override { return "Images"; }
   const char* icon() const override { return ICON_PICTURE; }
-  bool can_open(const io::Dataset& d) const override;
+  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
   void draw(AppContext& context) override;

@@ -110,10 +110,9 @@ SegmentationPanel::SegmentationPanel()
 
 SegmentationPanel::~SegmentationPanel() = default;
 
-bool SegmentationPanel::can_open(const io::Dataset& d) const {
+bool SegmentationPanel::can_open(const io::Workspace& workspace, const io::Dataset& d) const {
   // Only segmentation sets (with masks) and videos: plain image sets stay with the Images panel.
-  // The shell asks without the workspace, so its root is remembered from the last frame.
-  return is_segmentation_dataset(io::Workspace::create(workspace_root_), d);
+  return is_segmentation_dataset(workspace, d);
 }
 
 void SegmentationPanel::set_options(const SegPanelOptions& options) {
@@ -147,7 +146,6 @@ void SegmentationPanel::set_factor_preset(int index) {
 }
 
 void SegmentationPanel::open_dataset(AppContext& context, size_t dataset_index) {
-  workspace_root_ = context.workspace.root();
   generation_ = context.workspace_generation;
   searched_count_ = context.workspace.datasets.size();
   if (dataset_index >= context.workspace.datasets.size()) return;
@@ -333,7 +331,6 @@ void SegmentationPanel::tick_playback() {
 }
 
 void SegmentationPanel::draw(AppContext& context) {
-  workspace_root_ = context.workspace.root();
   if (generation_ != context.workspace_generation) {
     generation_ = context.workspace_generation;
     searched_count_ = static_cast<size_t>(-1);

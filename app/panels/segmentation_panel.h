@@ -48,7 +48,7 @@ class SegmentationPanel : public Panel {
   ~SegmentationPanel() override;
   std::string name() const override { return "Segmentation"; }
   const char* icon() const override { return ICON_ROAD; }
-  bool can_open(const io::Dataset& d) const override;
+  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
   void draw(AppContext& context) override;
@@ -95,7 +95,6 @@ class SegmentationPanel : public Panel {
   void draw_preset_section(AppContext& context);
 
   std::shared_ptr<int> alive_ = std::make_shared<int>(0);  // jobs' continuations check it
-  std::filesystem::path workspace_root_;  // for can_open(), which gets no workspace
   int generation_ = -1;
   size_t searched_count_ = static_cast<size_t>(-1);  // datasets there were when we last looked for one
   std::optional<size_t> dataset_;

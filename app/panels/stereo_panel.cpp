@@ -83,7 +83,7 @@ StereoPanel::~StereoPanel() {
   if (pending_.valid()) pending_.wait();
 }
 
-bool StereoPanel::can_open(const io::Dataset& d) const {
+bool StereoPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
   return d.kind == io::DatasetKind::StereoPairs && looks_like_calibration_set(d);
 }
 
@@ -390,7 +390,7 @@ void StereoPanel::draw(AppContext& context) {
   }
   if (!dataset_) {
     for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace.datasets[i])) {
+      if (can_open(context.workspace, context.workspace.datasets[i])) {
         open_dataset(context, i);
         break;
       }

@@ -29,7 +29,7 @@ class StereoPanel : public Panel {
   ~StereoPanel() override;
   std::string name() const override { return "Stereo"; }
   const char* icon() const override { return CAL_ICON_COLUMNS; }
-  bool can_open(const io::Dataset& d) const override;
+  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
   void draw(AppContext& context) override;

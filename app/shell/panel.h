@@ -20,7 +20,7 @@ class Panel {
   virtual bool open_by_default() const { return true; }
   virtual void draw(AppContext& context) = 0;
   // Workspace selection: can this panel show the dataset, and show it.
-  virtual bool can_open(const io::Dataset&) const { return false; }
+  virtual bool can_open(const io::Workspace& /*workspace*/, const io::Dataset&) const { return false; }
   virtual void open_dataset(AppContext&, size_t /*dataset_index*/) {}
   // Next/previous item (image, frame) on PageDown/PageUp or Alt+Right/Left.
   virtual void step(AppContext&, int /*delta*/) {}

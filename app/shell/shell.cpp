@@ -62,7 +62,7 @@ Shell::Shell(Settings settings, fs::path settings_path, Platform platform, bool 
     if (index >= context_->workspace.datasets.size()) return false;
     context_->selected_dataset = index;
     for (auto& p : panels_)
-      if (p->can_open(context_->workspace.datasets[index])) {
+      if (p->can_open(context_->workspace, context_->workspace.datasets[index])) {
         p->open_dataset(*context_, index);
         focus(p->name());
         return true;

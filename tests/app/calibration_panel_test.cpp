@@ -97,7 +97,7 @@ TEST_F(CalibrationPanelTest, ChessboardDatasetsOpenInTheCalibrationPanelsAndOthe
   photos.files = {"/tmp/IMG_0001.png", "/tmp/IMG_0002.png"};
   const size_t photos_index = ctx.workspace.datasets.size();
   ctx.workspace.add_dataset(photos);
-  EXPECT_FALSE(shell.find_panel("Calibration")->can_open(ctx.workspace.datasets[photos_index]));
+  EXPECT_FALSE(shell.find_panel("Calibration")->can_open(ctx.workspace, ctx.workspace.datasets[photos_index]));
   ASSERT_TRUE(ctx.open_dataset(photos_index));
   EXPECT_EQ(ctx.settings.active_tab["center"], "Images");
 }

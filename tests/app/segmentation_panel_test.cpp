@@ -219,19 +219,19 @@ TEST_F(SegmentationPanelTest, ClaimsOnlySegmentationSetsAndVideos) {
   furrow::io::Dataset plain;
   plain.kind = furrow::io::DatasetKind::ImageSet;
   plain.files = {"/usr/share/doc/opencv-doc/examples/data/left01.jpg"};
-  EXPECT_FALSE(panel.can_open(plain));
+  EXPECT_FALSE(panel.can_open(bench.shell().context().workspace, plain));
   furrow::io::Dataset with_sibling;  // images/ beside masks/ in the workspace folder
   with_sibling.kind = furrow::io::DatasetKind::ImageSet;
   with_sibling.files = {"images/000.png"};
-  EXPECT_TRUE(panel.can_open(with_sibling));
+  EXPECT_TRUE(panel.can_open(bench.shell().context().workspace, with_sibling));
   furrow::io::Dataset video;
   video.kind = furrow::io::DatasetKind::Video;
   video.files = {"run.mp4"};
-  EXPECT_TRUE(panel.can_open(video));
+  EXPECT_TRUE(panel.can_open(bench.shell().context().workspace, video));
   furrow::io::Dataset stereo;
   stereo.kind = furrow::io::DatasetKind::StereoPairs;
   stereo.files = {"images/000.png"};
-  EXPECT_FALSE(panel.can_open(stereo));
+  EXPECT_FALSE(panel.can_open(bench.shell().context().workspace, stereo));
 }
 
 }  // namespace
