@@ -107,13 +107,7 @@ void CloudPanel::rebuild_scene() {
 
 void CloudPanel::draw(AppContext& context) {
   if (generation_ != context.workspace_generation) dataset_.reset(), shown_.reset(), requested_.clear();
-  if (!dataset_) {
-    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace, context.workspace.datasets[i])) {
-        open_dataset(context, i);
-        break;
-      }
-  }
+  if (!dataset_) open_first_dataset(context);
   if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) {
     ImGui::TextDisabled("No point-cloud dataset. Drop .pcd files on the window to add LiDAR frames.");
     return;

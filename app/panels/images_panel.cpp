@@ -49,13 +49,7 @@ void ImagesPanel::step(AppContext& context, int delta) {
 
 void ImagesPanel::draw(AppContext& context) {
   if (generation_ != context.workspace_generation) dataset_.reset();
-  if (!dataset_) {
-    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace, context.workspace.datasets[i])) {
-        open_dataset(context, i);
-        break;
-      }
-  }
+  if (!dataset_) open_first_dataset(context);
   if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) {
     ImGui::TextDisabled("No image dataset. Add images with File > Add files (Ctrl+I) or drop them on the window.");
     return;

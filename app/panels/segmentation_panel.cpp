@@ -346,11 +346,7 @@ void SegmentationPanel::draw(AppContext& context) {
   // Look again whenever datasets come or go (the demo adds its simulated ones in a job).
   if (spec_.kind == SegSourceSpec::Kind::None && searched_count_ != context.workspace.datasets.size()) {
     searched_count_ = context.workspace.datasets.size();
-    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (is_segmentation_dataset(context.workspace, context.workspace.datasets[i])) {
-        open_dataset(context, i);
-        break;
-      }
+    open_first_dataset(context);
   }
   if (dataset_ && *dataset_ >= context.workspace.datasets.size()) {
     dataset_.reset();

@@ -388,13 +388,7 @@ void StereoPanel::draw(AppContext& context) {
     reset_state();
     generation_ = context.workspace_generation;
   }
-  if (!dataset_) {
-    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
-      if (can_open(context.workspace, context.workspace.datasets[i])) {
-        open_dataset(context, i);
-        break;
-      }
-  }
+  if (!dataset_) open_first_dataset(context);
   if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) {
     ImGui::Spacing();
     ImGui::TextDisabled("No stereo chessboard pairs in this workspace.");

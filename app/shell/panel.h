@@ -22,6 +22,16 @@ class Panel {
   // Workspace selection: can this panel show the dataset, and show it.
   virtual bool can_open(const io::Workspace& /*workspace*/, const io::Dataset&) const { return false; }
   virtual void open_dataset(AppContext&, size_t /*dataset_index*/) {}
+  // Opens the first dataset of the workspace this panel can show (a panel drawn before the user
+  // picked anything shows real data). Returns whether one was opened.
+  bool open_first_dataset(AppContext& context) {
+    for (size_t i = 0; i < context.workspace.datasets.size(); ++i)
+      if (can_open(context.workspace, context.workspace.datasets[i])) {
+        open_dataset(context, i);
+        return true;
+      }
+    return false;
+  }
   // Next/previous item (image, frame) on PageDown/PageUp or Alt+Right/Left.
   virtual void step(AppContext&, int /*delta*/) {}
 };

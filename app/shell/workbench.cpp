@@ -60,7 +60,11 @@ int run_workbench(const std::string& workspace_dir) {
   if (first_start) {
     // First start: most of the screen, so the image gets room; later starts restore the user's size.
     int x = 0, y = 0, w = 0, h = 0;
-    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+    if (GLFWmonitor* monitor = glfwGetPrimaryMonitor()) {
+      glfwGetMonitorWorkarea(monitor, &x, &y, &w, &h);
+      // Without a window manager there is no work area: fall back to the screen mode.
+      if (const GLFWvidmode* mode = glfwGetVideoMode(monitor); (w <= 0 || h <= 0) && mode) w = mode->width, h = mode->height;
+    }
     if (w > 0 && h > 0) {
       settings.window_width = std::max(960, w * 9 / 10);
       settings.window_height = std::max(640, h * 9 / 10);
