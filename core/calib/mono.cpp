@@ -18,13 +18,7 @@ namespace {
 
 using detail::Pose;
 
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+using detail::decimals;
 
 struct State {
   double intr[4] = {0, 0, 0, 0};
@@ -278,8 +272,8 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
     if (drop.empty() || keep.size() < 3) break;
     for (int i : drop) {
       result.rejected_views.push_back(i);
-      result.views[static_cast<size_t>(i)].exclusion = "rejected: " + fmt(result.views[static_cast<size_t>(i)].pixel_rms, 2) +
-                                                       " px > threshold " + fmt(result.rejection_threshold_px, 2) + " px";
+      result.views[static_cast<size_t>(i)].exclusion = "rejected: " + decimals(result.views[static_cast<size_t>(i)].pixel_rms, 2) +
+                                                       " px > threshold " + decimals(result.rejection_threshold_px, 2) + " px";
     }
     used = keep;
   }
@@ -339,24 +333,24 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
   auto& w = result.warnings;
   if (!outcome.covariance_ok) w.push_back("uncertainty could not be computed: the views do not constrain all intrinsics");
   if (max_tilt < 10.0)
-    w.push_back("all boards are nearly fronto-parallel (largest tilt " + fmt(max_tilt, 1) +
+    w.push_back("all boards are nearly fronto-parallel (largest tilt " + decimals(max_tilt, 1) +
                 " deg): focal length and principal point are poorly determined; capture boards tilted 30-45 deg");
   if (outcome.covariance_ok) {
     if (sg.fx > 0.005 * result.intrinsics.fx || sg.fy > 0.005 * result.intrinsics.fy)
-      w.push_back("focal length poorly determined: fx +- " + fmt(sg.fx, 2) + " px, fy +- " + fmt(sg.fy, 2) +
+      w.push_back("focal length poorly determined: fx +- " + decimals(sg.fx, 2) + " px, fy +- " + decimals(sg.fy, 2) +
                   " px; add tilted views at several distances");
     if (sg.cx > 0.01 * image_size.width || sg.cy > 0.01 * image_size.height)
-      w.push_back("principal point poorly determined: cx +- " + fmt(sg.cx, 2) + " px, cy +- " + fmt(sg.cy, 2) +
+      w.push_back("principal point poorly determined: cx +- " + decimals(sg.cx, 2) + " px, cy +- " + decimals(sg.cy, 2) +
                   " px; add views tilted about both axes");
   }
   if (result.views_used < 8) w.push_back("only " + std::to_string(result.views_used) + " views used: 10-20 recommended");
   if (result.coverage.covered_fraction < 0.5)
-    w.push_back("corners cover only " + fmt(100 * result.coverage.covered_fraction, 0) +
+    w.push_back("corners cover only " + decimals(100 * result.coverage.covered_fraction, 0) +
                 " % of the image: distortion is extrapolated near the edges");
   for (int i : used) {
     const ViewResult& v = result.views[static_cast<size_t>(i)];
     if (v.flagged)
-      w.push_back("view '" + v.name + "' has " + fmt(v.pixel_rms, 2) + " px RMS, far above the others: check its corners and focus");
+      w.push_back("view '" + v.name + "' has " + decimals(v.pixel_rms, 2) + " px RMS, far above the others: check its corners and focus");
   }
   for (int i : result.rejected_views)
     w.push_back("view '" + result.views[static_cast<size_t>(i)].name + "' " + result.views[static_cast<size_t>(i)].exclusion);

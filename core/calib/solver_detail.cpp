@@ -1,6 +1,8 @@
 // Shared solver helpers: distortion manifolds, single-view pose fits, robust statistics.
 #include "core/calib/solver_detail.h"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 
@@ -85,6 +87,14 @@ ceres::Solver::Options solver_options(int max_iterations) {
   o.num_threads = 1;
   o.logging_type = ceres::SILENT;
   return o;
+}
+
+std::string decimals(double value, int digits) {
+  std::ostringstream s;
+  s.setf(std::ios::fixed);
+  s.precision(digits);
+  s << value;
+  return s.str();
 }
 
 }  // namespace furrow::calib::detail

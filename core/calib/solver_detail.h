@@ -1,6 +1,7 @@
 // Helpers shared by the mono and stereo solvers (not part of the panel-facing interface).
 #pragma once
 #include <array>
+#include <string>
 #include <vector>
 
 #include <ceres/ceres.h>
@@ -28,5 +29,8 @@ cv::Matx33d rotation_of(const Pose& pose);
 void median_mad(std::vector<double> values, double& median, double& scaled_mad);
 
 ceres::Solver::Options solver_options(int max_iterations);
+
+// A number with a fixed count of decimals, for warnings and summaries.
+std::string decimals(double value, int digits = 3);
 
 }  // namespace furrow::calib::detail

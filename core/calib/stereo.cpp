@@ -19,13 +19,7 @@ namespace {
 
 using detail::Pose;
 
-std::string fmt(double v, int digits = 3) {
-  std::ostringstream s;
-  s.setf(std::ios::fixed);
-  s.precision(digits);
-  s << v;
-  return s.str();
-}
+using detail::decimals;
 
 cv::Matx33d rot(const cv::Vec3d& rvec) {
   cv::Matx33d R;
@@ -146,7 +140,7 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
         right_points[k] = reversed;
         rel[k] = flipped;
       } else {
-        result.pairs[k].exclusion = "its right_from_left disagrees with the others by " + fmt(angle_deg(rel[k].R, R0), 1) +
+        result.pairs[k].exclusion = "its right_from_left disagrees with the others by " + decimals(angle_deg(rel[k].R, R0), 1) +
                                     " deg: board moved between the two exposures?";
         continue;
       }
@@ -332,10 +326,10 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
   for (const StereoPairResult& p : result.pairs)
     if (!p.exclusion.empty()) result.warnings.push_back("pair '" + p.left_name + "' not used: " + p.exclusion);
   if (std::isfinite(result.baseline_sigma_m) && result.baseline_sigma_m > 0.01 * result.baseline_m)
-    result.warnings.push_back("baseline poorly determined: " + fmt(result.baseline_m * 1000, 2) + " +- " +
-                              fmt(result.baseline_sigma_m * 1000, 2) + " mm; add pairs at several distances");
+    result.warnings.push_back("baseline poorly determined: " + decimals(result.baseline_m * 1000, 2) + " +- " +
+                              decimals(result.baseline_sigma_m * 1000, 2) + " mm; add pairs at several distances");
   if (rect.vertical_error_px > 1.0)
-    result.warnings.push_back("rectified corners differ by " + fmt(rect.vertical_error_px, 2) +
+    result.warnings.push_back("rectified corners differ by " + decimals(rect.vertical_error_px, 2) +
                               " px vertically: the pair is not well calibrated");
   result.success = summary.IsSolutionUsable() && std::isfinite(result.pixel_rms);
   result.total_ms = total.elapsed_ms();
