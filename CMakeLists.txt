@@ -15,6 +15,13 @@ option(FURROW_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(FURROW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(FURROW_BUILD_TESTS "Build the test executables" ON)
 
+# ccache, when present, makes rebuilds in a second checkout (or after a branch switch) cheap.
+find_program(FURROW_CCACHE ccache)
+if(FURROW_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER ${FURROW_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${FURROW_CCACHE})
+endif()
+
 # Warnings apply to our targets only (third-party headers come in as SYSTEM through imported targets).
 add_library(furrow_warnings INTERFACE)
 target_compile_options(furrow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers

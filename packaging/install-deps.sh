@@ -12,6 +12,8 @@ packages=(
   libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
   libgtest-dev libgmock-dev libbenchmark-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
+  liblzf-dev libnanoflann-dev pcl-tools ccache
+  clang-14 libclang-rt-14-dev
   fonts-dejavu-core fonts-font-awesome
   xvfb xauth imagemagick
   opencv-doc python3-opencv python3-yaml python3-numpy python3-camera-calibration-parsers bc
