@@ -5,6 +5,6 @@ add_library(furrow_core STATIC ${FURROW_CORE_SOURCES})
 target_include_directories(furrow_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_core
   PUBLIC ${OpenCV_LIBS} Eigen3::Eigen Ceres::ceres nlohmann_json::nlohmann_json Threads::Threads
-  PRIVATE yaml-cpp furrow_warnings)
+  PRIVATE yaml-cpp liblzf::liblzf furrow_warnings)
 target_include_directories(furrow_core SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 target_compile_definitions(furrow_core PUBLIC FURROW_VERSION="${PROJECT_VERSION}")

@@ -26,7 +26,7 @@ foreach(layer core widgets app)
   gtest_discover_tests(furrow_${layer}_tests TEST_PREFIX "${layer}/" DISCOVERY_TIMEOUT 60
                        PROPERTIES ENVIRONMENT "FURROW_TEST=1")
 endforeach()
-target_link_libraries(furrow_core_tests PRIVATE furrow_core)
+target_link_libraries(furrow_core_tests PRIVATE furrow_core liblzf::liblzf)
 if(TARGET furrow_widgets_tests)
   target_link_libraries(furrow_widgets_tests PRIVATE furrow_widgets furrow_core furrow_test_support)
 endif()

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "core/cloud/pcd_io.h"
+#include "core/cloud/cloud_file.h"
 #include "widgets/param_edit.h"
 #include "widgets/plots.h"
 #include "widgets/viewport3d.h"
@@ -53,7 +53,7 @@ void CloudPanel::request(AppContext& context) {
   pending_ = std::async(std::launch::async, [path] {
     Loaded l{path, {}, {}};
     try {
-      l.cloud = cloud::read_pcd(path);
+      l.cloud = cloud::read_cloud(path).cloud;  // PCD, PLY or KITTI .bin
     } catch (const std::exception& e) {
       l.error = e.what();
     }

@@ -1,24 +1,30 @@
-// PCD files (Point Cloud Library format, version 0.7): the writer produces binary PCDs with
-// fields x y z intensity ring azimuth; the reader takes ASCII and binary PCDs with any field
-// layout that has x y z, and rejects NaN coordinates and malformed headers with a message
-// saying what to fix.
+// PCD files (Point Cloud Library format v0.7, also as MATLAB writes it): all three DATA kinds
+// (ascii, binary, binary_compressed with LZF), any field set and order, mixed types. The reader
+// treats the file as hostile: every count in the header is checked against the bytes present
+// before anything is allocated, and each problem is one furrow::Error naming the file.
 #pragma once
 #include <filesystem>
 #include <string>
+#include <string_view>
 
+#include "core/cloud/cloud_fields.h"
 #include "core/cloud/point_cloud.h"
 
 namespace furrow::cloud {
 
-// Writes `cloud` as a binary PCD (unorganised: WIDTH = points, HEIGHT = 1), atomically.
-void write_pcd(const std::filesystem::path& path, const PointCloud& cloud);
-// The bytes write_pcd would write.
-std::string encode_pcd(const PointCloud& cloud);
+enum class PcdData { Ascii, Binary, BinaryCompressed };
 
-// Reads an ASCII or binary PCD. Optional fields (intensity, ring, azimuth) are taken when
-// present; other fields are skipped. Throws furrow::Error naming the file and the problem.
+// The bytes of a PCD holding `cloud`: fields x y z, then intensity, ring (U2) and azimuth where
+// the cloud has them. Unorganised: WIDTH = points, HEIGHT = 1.
+std::string encode_pcd(const PointCloud& cloud, PcdData data = PcdData::Binary);
+// Writes encode_pcd(cloud, data) to `path` atomically.
+void write_pcd(const std::filesystem::path& path, const PointCloud& cloud, PcdData data = PcdData::Binary);
+
+// Parses PCD bytes; `name` (the file) starts every error message.
+CloudReadResult decode_pcd_file(std::string_view bytes, const std::string& name = "PCD",
+                                const CloudReadOptions& options = {});
+// Shorthands returning only the points.
+PointCloud decode_pcd(std::string_view bytes, const std::string& name = "PCD");
 PointCloud read_pcd(const std::filesystem::path& path);
-// Parses PCD bytes; `name` is used in error messages.
-PointCloud decode_pcd(const std::string& bytes, const std::string& name = "PCD");
 
 }  // namespace furrow::cloud

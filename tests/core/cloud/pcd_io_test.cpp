@@ -86,9 +86,10 @@ TEST(PcdIo, ReadsBinaryWithDoublesAndIntegerRing) {
 TEST(PcdIo, RejectsNaNAndBadHeadersWithReasons) {
   const std::string head = "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nPOINTS 2\n";
   EXPECT_NE(error_of(head + "DATA ascii\n1 2 3\nnan 0 0\n").find("NaN"), std::string::npos);
-  EXPECT_NE(error_of(head + "DATA ascii\n1 2 3\n").find("ends after 1 of 2"), std::string::npos);
+  EXPECT_NE(error_of(head + "DATA ascii\n1 2 3\n").find("truncated"), std::string::npos);
+  EXPECT_NE(error_of(head + "DATA ascii\n1 2 3\n4              \n").find("ends after 1 of 2"), std::string::npos);
   EXPECT_NE(error_of(head + "DATA binary\nabc").find("truncated"), std::string::npos);
-  EXPECT_NE(error_of(head + "DATA binary_compressed\n").find("not supported"), std::string::npos);
+  EXPECT_NE(error_of(head + "DATA binary_compressed\n").find("8-byte size header"), std::string::npos);
   EXPECT_NE(error_of("VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nHEIGHT 1\nDATA ascii\n1 2 3\n")
                 .find("inconsistent"),
             std::string::npos);
