@@ -14,6 +14,8 @@ endif()
 option(FURROW_WERROR "Treat warnings as errors (CI turns this on)" OFF)
 option(FURROW_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(FURROW_BUILD_TESTS "Build the test executables" ON)
+# Fuzzing builds furrow_core and the libFuzzer targets in tests/fuzz only, with clang (preset fuzz).
+option(FURROW_FUZZ "Build the libFuzzer targets (clang) instead of the application" OFF)
 
 # ccache, when present, makes rebuilds in a second checkout (or after a branch switch) cheap.
 find_program(FURROW_CCACHE ccache)
@@ -26,12 +28,22 @@ endif()
 add_library(furrow_warnings INTERFACE)
 target_compile_options(furrow_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers
   # GCC 12 reports false -Wrestrict positives inside libstdc++ string concatenation (GCC bug 105329).
-  -Wno-restrict)
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 if(FURROW_WERROR)
   target_compile_options(furrow_warnings INTERFACE -Werror)
 endif()
 if(FURROW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(FURROW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FURROW_FUZZ needs clang (libFuzzer): use `cmake --preset fuzz`")
+  endif()
+  # Every object is instrumented for coverage and checked by ASan/UBSan; only the fuzz
+  # executables link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -42,6 +54,13 @@ find_package(Ceres REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(liblzf REQUIRED)
+
+add_subdirectory(core)
+if(FURROW_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 find_package(CLI11 REQUIRED)
 find_package(glfw3 3.3 REQUIRED)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
@@ -51,7 +70,6 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_package(benchmark REQUIRED)
 
-add_subdirectory(core)
 add_subdirectory(widgets)
 add_subdirectory(tests/bench)
 add_subdirectory(app)

@@ -27,6 +27,8 @@ foreach(layer core widgets app)
                        PROPERTIES ENVIRONMENT "FURROW_TEST=1")
 endforeach()
 target_link_libraries(furrow_core_tests PRIVATE furrow_core liblzf::liblzf)
+# The fuzz targets' entries, replayed over their seeds and past findings (core/fuzz_replay_test.cpp).
+target_sources(furrow_core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_entries.cpp)
 if(TARGET furrow_widgets_tests)
   target_link_libraries(furrow_widgets_tests PRIVATE furrow_widgets furrow_core furrow_test_support)
 endif()

@@ -2,6 +2,8 @@
 // of a column share one azimuth (the VLP-16's 2.3 us firing stagger, < 0.01 deg, is ignored).
 #include "core/synth/lidar.h"
 
+#include "core/cloud/polar.h"
+
 #include <cmath>
 #include <random>
 
@@ -15,7 +17,7 @@ constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
 std::vector<double> SpinningLidar::vlp16_elevations() {
   std::vector<double> e;
-  for (int i = 0; i < 16; ++i) e.push_back(-15.0 + 2.0 * i);
+  for (int i = 0; i < 16; ++i) e.push_back(cloud::vlp16_elevation_deg(i));
   return e;
 }
 
@@ -29,10 +31,7 @@ void SpinningLidar::validate() const {
   require(range_noise_sigma_m >= 0 && range_noise_sigma_m < 1, "range noise sigma must lie in [0, 1) m");
 }
 
-Eigen::Vector3d lidar_point(double r, double el_deg, double az_deg) {
-  const double el = el_deg * kDeg, az = az_deg * kDeg;
-  return {r * std::cos(el) * std::cos(az), r * std::cos(el) * std::sin(az), r * std::sin(el)};
-}
+Eigen::Vector3d lidar_point(double r, double el_deg, double az_deg) { return cloud::polar_to_sensor(r, el_deg, az_deg); }
 
 LidarScan scan_scene(const SpinningLidar& lidar, const Scene& scene, const camera::Pose& world_from_lidar,
                      std::uint64_t seed) {
