@@ -6,6 +6,8 @@
 #include <cmath>
 #include <thread>
 
+#include <opencv2/core/hal/intrin.hpp>
+
 #include "core/util/error.h"
 
 namespace furrow::cloud {
@@ -34,23 +36,59 @@ Kernel make_kernel(const camera::Intrinsics& in, const camera::Pose& pose, const
   return k;
 }
 
+// One point of the pinhole kernel; the SIMD body below does the same operations in the same
+// order, so a point's pixels do not depend on whether it fell in a vector or in the tail.
+inline void pinhole_one(const Kernel& k, const float* p, float* uv, uint8_t* valid) {
+  const float X = p[0], Y = p[1], Z = p[2];
+  const float xc = k.r[0] * X + k.r[1] * Y + k.r[2] * Z + k.t[0];
+  const float yc = k.r[3] * X + k.r[4] * Y + k.r[5] * Z + k.t[1];
+  const float zc = k.r[6] * X + k.r[7] * Y + k.r[8] * Z + k.t[2];
+  const float iz = 1.0f / std::max(zc, 1e-6f);  // the flag below says whether the point is real
+  const float x = xc * iz, y = yc * iz;
+  const float xx = x * x, yy = y * y, xy = x * y;
+  const float r2 = xx + yy;
+  const float radial = 1.0f + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));  // eq. 13 (with k3)
+  const float xd = x * radial + k.p1 * (2.0f * xy) + k.p2 * (r2 + 2.0f * xx);  // eq. 14
+  const float yd = y * radial + k.p1 * (r2 + 2.0f * yy) + k.p2 * (2.0f * xy);
+  uv[0] = k.fx * xd + k.cx;
+  uv[1] = k.fy * yd + k.cy;
+  *valid = static_cast<uint8_t>(zc > k.min_depth && r2 <= k.max_r2);
+}
+
 void pinhole_range(const Kernel& k, const float* xyz, size_t begin, size_t end, float* uv, uint8_t* valid) {
-  for (size_t i = begin; i < end; ++i) {
-    const float X = xyz[3 * i], Y = xyz[3 * i + 1], Z = xyz[3 * i + 2];
-    const float xc = k.r[0] * X + k.r[1] * Y + k.r[2] * Z + k.t[0];
-    const float yc = k.r[3] * X + k.r[4] * Y + k.r[5] * Z + k.t[1];
-    const float zc = k.r[6] * X + k.r[7] * Y + k.r[8] * Z + k.t[2];
-    const bool front = zc > k.min_depth;
-    const float iz = 1.0f / (front ? zc : 1.0f);
-    const float x = xc * iz, y = yc * iz;
-    const float r2 = x * x + y * y;
-    const float radial = 1.0f + r2 * (k.k1 + r2 * (k.k2 + r2 * k.k3));  // eq. 13 (with k3)
-    const float xd = x * radial + 2.0f * k.p1 * x * y + k.p2 * (r2 + 2.0f * x * x);  // eq. 14
-    const float yd = y * radial + k.p1 * (r2 + 2.0f * y * y) + 2.0f * k.p2 * x * y;
-    uv[2 * i] = k.fx * xd + k.cx;
-    uv[2 * i + 1] = k.fy * yd + k.cy;
-    valid[i] = static_cast<uint8_t>(front & (r2 <= k.max_r2));
+  size_t i = begin;
+#if CV_SIMD128
+  using cv::v_float32x4;
+  const v_float32x4 r0 = cv::v_setall_f32(k.r[0]), r1 = cv::v_setall_f32(k.r[1]), r2_ = cv::v_setall_f32(k.r[2]);
+  const v_float32x4 r3 = cv::v_setall_f32(k.r[3]), r4 = cv::v_setall_f32(k.r[4]), r5 = cv::v_setall_f32(k.r[5]);
+  const v_float32x4 r6 = cv::v_setall_f32(k.r[6]), r7 = cv::v_setall_f32(k.r[7]), r8 = cv::v_setall_f32(k.r[8]);
+  const v_float32x4 t0 = cv::v_setall_f32(k.t[0]), t1 = cv::v_setall_f32(k.t[1]), t2 = cv::v_setall_f32(k.t[2]);
+  const v_float32x4 k1 = cv::v_setall_f32(k.k1), k2 = cv::v_setall_f32(k.k2), k3 = cv::v_setall_f32(k.k3);
+  const v_float32x4 p1 = cv::v_setall_f32(k.p1), p2 = cv::v_setall_f32(k.p2);
+  const v_float32x4 fx = cv::v_setall_f32(k.fx), fy = cv::v_setall_f32(k.fy);
+  const v_float32x4 cx = cv::v_setall_f32(k.cx), cy = cv::v_setall_f32(k.cy);
+  const v_float32x4 one = cv::v_setall_f32(1.0f), two = cv::v_setall_f32(2.0f), eps = cv::v_setall_f32(1e-6f);
+  const v_float32x4 md = cv::v_setall_f32(k.min_depth), mr = cv::v_setall_f32(k.max_r2);
+  for (; i + 4 <= end; i += 4) {
+    v_float32x4 X, Y, Z;
+    cv::v_load_deinterleave(xyz + 3 * i, X, Y, Z);
+    const v_float32x4 xc = r0 * X + r1 * Y + r2_ * Z + t0;
+    const v_float32x4 yc = r3 * X + r4 * Y + r5 * Z + t1;
+    const v_float32x4 zc = r6 * X + r7 * Y + r8 * Z + t2;
+    const v_float32x4 iz = one / cv::v_max(zc, eps);
+    const v_float32x4 x = xc * iz, y = yc * iz;
+    const v_float32x4 xx = x * x, yy = y * y, xy = x * y;
+    const v_float32x4 r2 = xx + yy;
+    const v_float32x4 radial = one + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const v_float32x4 xd = x * radial + p1 * (two * xy) + p2 * (r2 + two * xx);
+    const v_float32x4 yd = y * radial + p1 * (r2 + two * yy) + p2 * (two * xy);
+    cv::v_store_interleave(uv + 2 * i, fx * xd + cx, fy * yd + cy);
+    const cv::v_int32x4 ok = cv::v_reinterpret_as_s32((zc > md) & (r2 <= mr));
+    const unsigned bits = static_cast<unsigned>(cv::v_signmask(ok));
+    for (int j = 0; j < 4; ++j) valid[i + j] = static_cast<uint8_t>((bits >> j) & 1u);
   }
+#endif
+  for (; i < end; ++i) pinhole_one(k, xyz + 3 * i, uv + 2 * i, valid + i);
 }
 
 void fisheye_range(const Kernel& k, const float* xyz, size_t begin, size_t end, float* uv, uint8_t* valid) {
