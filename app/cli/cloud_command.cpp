@@ -1,12 +1,15 @@
 // `furrow cloud info|convert`: what a point-cloud file holds, and conversion between the formats
 // Furrow reads and writes (PCD ascii/binary/binary_compressed, PLY, KITTI .bin).
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <limits>
 
 #include "app/cli/command.h"
 #include "core/cloud/cloud_file.h"
+#include "core/cloud/filters.h"
+#include "core/io/atomic_file.h"
 
 namespace furrow::app {
 namespace {
@@ -38,6 +41,61 @@ void print_info(const cloud::CloudReadResult& r) {
     if (r.cloud.has_ring) std::cout << "rings 0.." << rings_max << "\n";
   }
   std::cout << "points=" << r.cloud.size() << " fields=" << joined(i.fields) << "\n";
+}
+
+// The ground and obstacle options both `cloud ground` and `cloud clusters` take.
+struct ObstacleFlags {
+  std::string cloud, csv, roi;
+  double voxel_m = 0, threshold_m = 0.05, max_tilt_deg = 25, min_height_m = 0.02, max_height_m = 0.10;
+  double tolerance_m = 0.2;
+  size_t min_points = 5;
+  bool skip_nan = false;
+
+  void add_to(CLI::App* cmd) {
+    cmd->add_option("--cloud", cloud, "Cloud file (.pcd, .ply, .bin)")->required();
+    cmd->add_option("--csv", csv, "Write per-point (ground) or per-obstacle (clusters) rows to this CSV file");
+    cmd->add_option("--roi", roi, "Keep only x0,x1,y0,y1,z0,z1 (metres, LiDAR frame) before fitting");
+    cmd->add_option("--voxel", voxel_m, "Voxel size for downsampling in metres (0: none)")->check(CLI::NonNegativeNumber);
+    cmd->add_option("--threshold", threshold_m, "Ground inlier distance in metres")->check(CLI::PositiveNumber);
+    cmd->add_option("--max-tilt", max_tilt_deg, "Ground normal at most this far from +z, degrees (0: any plane)");
+    cmd->add_option("--min-height", min_height_m, "Obstacle band: lowest height over the ground, metres");
+    cmd->add_option("--max-height", max_height_m, "Obstacle band: highest height over the ground, metres (paper: 0.10)");
+    cmd->add_option("--tolerance", tolerance_m, "Cluster distance tolerance, metres")->check(CLI::PositiveNumber);
+    cmd->add_option("--min-points", min_points, "Smallest obstacle, points");
+    cmd->add_flag("--skip-nan", skip_nan, "Skip points with NaN coordinates instead of refusing");
+  }
+  cloud::ObstacleOptions options() const {
+    cloud::ObstacleOptions o;
+    if (!roi.empty()) o.roi = cloud::parse_box(roi);
+    o.voxel_m = voxel_m;
+    o.ground.distance_threshold_m = threshold_m;
+    o.ground.max_tilt_deg = max_tilt_deg;
+    o.min_height_m = min_height_m;
+    o.max_height_m = max_height_m;
+    o.clusters.tolerance_m = tolerance_m;
+    o.clusters.min_points = min_points;
+    return o;
+  }
+  cloud::PointCloud read() const {
+    cloud::CloudReadOptions o;
+    o.skip_non_finite = skip_nan;
+    return cloud::read_cloud(cloud, o).cloud;
+  }
+};
+
+void print_ground(const cloud::PlaneFit& g, size_t points) {
+  char b[256];
+  std::snprintf(b, sizeof b, "ground normal %.4f %.4f %.4f d %.4f m, %zu of %zu points, rms %.4f m\n", g.normal.x(),
+                g.normal.y(), g.normal.z(), g.d, g.inliers, points, g.rms_m);
+  std::cout << b << "ransac iterations=" << g.iterations << " predicted_iterations=" << g.predicted_iterations << "\n";
+}
+
+void print_timings(const std::vector<cloud::StageTime>& t) {
+  for (const cloud::StageTime& s : t) {
+    char b[128];
+    std::snprintf(b, sizeof b, "time %-16s %8.2f ms\n", s.stage.c_str(), s.ms);
+    std::cout << b;
+  }
 }
 
 }  // namespace
@@ -73,6 +131,57 @@ void add_cloud_command(CLI::App& root, CommandContext& context) {
     const cloud::CloudReadResult r = cloud::read_cloud(*in, o);
     cloud::write_cloud(*out, r.cloud, *encoding);
     std::cout << "wrote " << *out << " (" << r.cloud.size() << " points)\n";
+    context.exit_code = 0;
+  });
+
+  auto ground_flags = std::make_shared<ObstacleFlags>();
+  auto* ground = group.add_subcommand("ground", "Fit the ground plane (RANSAC with the adaptive iteration count)");
+  ground_flags->add_to(ground);
+  ground->callback([&context, ground_flags] {
+    const cloud::ObstacleResult r = cloud::detect_obstacles(ground_flags->read(), ground_flags->options());
+    print_ground(r.ground, r.filtered.size());
+    print_timings(r.timings);
+    if (!ground_flags->csv.empty()) {
+      std::string csv = "x,y,z,height_m,class\n";
+      const char* names[] = {"dropped", "ground", "obstacle", "above", "noise"};
+      char b[160];
+      for (size_t i = 0; i < r.filtered.size(); ++i) {
+        const cloud::LidarPoint& p = r.filtered.points[i];
+        std::snprintf(b, sizeof b, "%.4f,%.4f,%.4f,%.4f,%s\n", p.x, p.y, p.z, r.ground.signed_distance(p),
+                      names[r.point_class[i]]);
+        csv += b;
+      }
+      io::write_file_atomic(ground_flags->csv, csv);
+    }
+    std::cout << "ground_points=" << r.ground.inliers << " points=" << r.filtered.size() << "\n";
+    context.exit_code = 0;
+  });
+
+  auto cluster_flags = std::make_shared<ObstacleFlags>();
+  auto* clusters = group.add_subcommand(
+      "clusters", "Obstacles: ground removal, the height band over the ground, then Euclidean clustering");
+  cluster_flags->add_to(clusters);
+  clusters->callback([&context, cluster_flags] {
+    const cloud::ObstacleResult r = cloud::detect_obstacles(cluster_flags->read(), cluster_flags->options());
+    print_ground(r.ground, r.filtered.size());
+    std::string csv = "id,x_m,y_m,z_m,size_x_m,size_y_m,size_z_m,points,distance_m,bearing_deg\n";
+    char b[256];
+    for (size_t i = 0; i < r.obstacles.size(); ++i) {
+      const cloud::Cluster& c = r.obstacles[i];
+      const Eigen::Vector3d s = c.size();
+      // Distance and bearing in the LiDAR frame's ground plane: bearing positive to the left (+y).
+      const double dist = std::hypot(c.centroid.x(), c.centroid.y());
+      const double bearing = std::atan2(c.centroid.y(), c.centroid.x()) * 180.0 / 3.14159265358979323846;
+      std::snprintf(b, sizeof b, "%zu,%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,%zu,%.3f,%.2f\n", i, c.centroid.x(), c.centroid.y(),
+                    c.centroid.z(), s.x(), s.y(), s.z(), c.indices.size(), dist, bearing);
+      csv += b;
+      std::snprintf(b, sizeof b, "obstacle %zu at %.2f m, bearing %+.1f deg, %.2f x %.2f x %.2f m, %zu points\n", i,
+                    dist, bearing, s.x(), s.y(), s.z(), c.indices.size());
+      std::cout << b;
+    }
+    print_timings(r.timings);
+    if (!cluster_flags->csv.empty()) io::write_file_atomic(cluster_flags->csv, csv);
+    std::cout << "obstacles=" << r.obstacles.size() << " points=" << r.filtered.size() << "\n";
     context.exit_code = 0;
   });
 }
