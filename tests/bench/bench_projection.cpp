@@ -3,6 +3,7 @@
 // thread on both sides (OpenCV's call is single-threaded, so at N threads it is given N chunks
 // on N threads, as an application would). The floor case only reads the same bytes.
 // Last line: "speedup=X" (at N threads).
+#include <cstring>
 #include <memory>
 #include <random>
 #include <thread>
@@ -91,9 +92,17 @@ Suite projection_suite() {
                      }});
     cases.push_back({"furrow_" + std::to_string(n) + "threads", false, furrow_case(n)});
     cases.push_back({"floor_read_xyz_1thread", false, [state](benchmark::State& st) {
+                       // Integer words with independent lanes: the loop is bound by memory, not by
+                       // the latency of a float add chain.
+                       const auto* bytes = reinterpret_cast<const unsigned char*>(state->xyz.data());
+                       const size_t n = state->xyz.size() * sizeof(float) / sizeof(uint64_t);
                        for (auto _ : st) {
-                         float sum = 0;
-                         for (float v : state->xyz) sum += v;
+                         uint64_t sum = 0;
+                         for (size_t i = 0; i < n; ++i) {
+                           uint64_t w;
+                           std::memcpy(&w, bytes + 8 * i, 8);  // no aliasing games; compiles to a load
+                           sum += w;
+                         }
                          benchmark::DoNotOptimize(sum);
                        }
                      }});
