@@ -6,6 +6,7 @@
 #include "core/cloud/cloud_file.h"
 #include "core/cloud/pcd_io.h"
 #include "core/cloud/ply_io.h"
+#include "core/io/yolo_file.h"
 #include "core/util/error.h"
 
 namespace furrow::fuzz {
@@ -39,6 +40,10 @@ void cloud_sniff(const std::uint8_t* d, std::size_t n) {
   guarded([&] { cloud::decode_cloud(view(d, n), "fuzz.cloud"); });
 }
 
+void yolo(const std::uint8_t* d, std::size_t n) {
+  guarded([&] { io::decode_yolo(view(d, n), 1920, 1080, "fuzz.txt"); });
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -47,6 +52,7 @@ const std::vector<Target>& targets() {
       {"ply", ply},
       {"kitti", kitti},
       {"cloud", cloud_sniff},
+      {"yolo", yolo},
   };
   return kTargets;
 }

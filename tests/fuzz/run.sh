@@ -16,7 +16,7 @@ if [ ${#targets[@]} -eq 0 ]; then
 fi
 seconds=${FUZZ_SECONDS:-10}
 runs=${FUZZ_RUNS:--1}
-status=0
+status=0 passed=0 failed=0
 for t in "${targets[@]}"; do
   work=build/fuzz/work/$t findings=build/fuzz/findings/$t
   mkdir -p "$work" "$findings"
@@ -28,10 +28,12 @@ for t in "${targets[@]}"; do
        -artifact_prefix="$findings/" -print_final_stats=1 >"build/fuzz/$t.log" 2>&1; then
     execs=$(sed -nE 's/^stat::number_of_executed_units: *([0-9]+)/\1/p' "build/fuzz/$t.log")
     echo "fuzz $t: ${execs:-?} executions, no finding"
+    passed=$((passed + 1))
   else
     echo "fuzz $t: FINDING (see build/fuzz/$t.log, input in $findings/)"
     tail -30 "build/fuzz/$t.log"
-    status=1
+    status=1 failed=$((failed + 1))
   fi
 done
+echo "fuzz: $passed passed, $failed failed"
 exit $status

@@ -5,8 +5,14 @@
 #include <GL/gl.h>
 #include <GL/glext.h>
 
+#include <dlfcn.h>
+#include <link.h>
+
+#include <cstring>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 namespace furrow::widgets {
 
@@ -27,6 +33,23 @@ namespace {
                            }() +
                            "); install libegl-mesa0 and libgl1-mesa-dri");
 }
+// Keeps Mesa's driver (and the LLVM it links) loaded once EGL has opened it. Mesa unloads it
+// at eglTerminate; its few exit-time allocations are then left without a module name, so neither
+// a crash stack nor a leak report could say they are the driver's (tests/lsan.supp names it).
+// Drivers are process-lifetime in practice anyway; this costs nothing.
+void pin_gl_driver() {
+  std::vector<std::string> names;
+  dl_iterate_phdr(
+      [](dl_phdr_info* info, size_t, void* out) {
+        const char* n = info->dlpi_name;
+        if (n && (std::strstr(n, "/dri/") || std::strstr(n, "libLLVM") || std::strstr(n, "libgallium")))
+          static_cast<std::vector<std::string>*>(out)->emplace_back(n);
+        return 0;
+      },
+      &names);
+  for (const std::string& n : names) dlopen(n.c_str(), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+}
+
 }  // namespace
 
 EglContext::EglContext(int width, int height) : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
@@ -37,6 +60,7 @@ EglContext::EglContext(int width, int height) : impl_(std::make_unique<Impl>()),
   if (impl_->display == EGL_NO_DISPLAY) fail("no surfaceless display");
   EGLint major = 0, minor = 0;
   if (!eglInitialize(impl_->display, &major, &minor)) fail("eglInitialize");
+  pin_gl_driver();
   if (!eglBindAPI(EGL_OPENGL_API)) fail("eglBindAPI");
   const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
                                    EGL_RED_SIZE, 8, EGL_GREEN_SIZE, 8, EGL_BLUE_SIZE, 8, EGL_ALPHA_SIZE, 8,
