@@ -3,9 +3,10 @@
 #include <imgui.h>
 #include <imgui_stdlib.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <thread>
+
+#include "core/util/spawn.h"
 
 namespace furrow::app {
 
@@ -33,13 +34,24 @@ const char* dataset_kind_label(io::DatasetKind kind) {
   return "";
 }
 
-// Opens the folder in the desktop's file manager without blocking the UI thread.
+// Opens the folder in the desktop's file manager without blocking the UI thread. The folder is
+// xdg-open's one argument, never shell text: a workspace path like "Bob's captures" or
+// "x'; rm -rf ~; '" opens (or fails to open) that folder and runs nothing. The path is made absolute
+// so that it can never be read as an option ("-x") or a URL ("https:...").
 void reveal(const std::filesystem::path& path, Log& log) {
-  const std::filesystem::path dir = std::filesystem::is_directory(path) ? path : path.parent_path();
+  std::error_code ec;
+  const std::filesystem::path dir = std::filesystem::absolute(std::filesystem::is_directory(path, ec) ? path : path.parent_path(), ec);
+  if (dir.empty()) {
+    log.error("cannot reveal " + path.string() + ": " + ec.message());
+    return;
+  }
   log.info("revealing " + dir.string());
   std::thread([dir] {
-    const std::string cmd = "xdg-open '" + dir.string() + "' >/dev/null 2>&1";
-    [[maybe_unused]] int rc = std::system(cmd.c_str());
+    try {
+      [[maybe_unused]] const int rc = run_program({"xdg-open", dir.string()});
+    } catch (const std::exception&) {
+      // No file manager here: revealing is a convenience, the log line above names the folder.
+    }
   }).detach();
 }
 

@@ -5,8 +5,10 @@
 #include <cctype>
 #include <cmath>
 #include <limits>
+#include <new>
 
 #include "core/io/atomic_file.h"
+#include "core/io/calibration_check.h"
 #include "core/io/calibration_formats.h"
 #include "core/util/error.h"
 
@@ -137,26 +139,41 @@ WriteReport write_calibration(const CalibrationRecord& record, Format format, co
   return report;
 }
 
-CalibrationRecord read_calibration(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
-  const std::string source = path.string();
+CalibrationRecord decode_calibration(const std::string& text, const std::string& source) {
   size_t first = text.find_first_not_of(" \t\r\n");
   require(first != std::string::npos, "calibration file '" + source + "' is empty");
+  CalibrationRecord r;
+  bool known = true;
   try {
-    if (text.compare(first, 5, "%YAML") == 0) return detail::read_opencv(text, ".yaml", source);
-    if (text.compare(first, 5, "<?xml") == 0 || text[first] == '<') return detail::read_opencv(text, ".xml", source);
-    if (text[first] == '{') {
-      if (text.find("\"furrow-calibration\"") != std::string::npos) return detail::read_json(text, source);
-      return detail::read_opencv(text, ".json", source);
-    }
-    if (text.find("cam0:") != std::string::npos) return detail::read_kalibr(text, source);
-    if (text.find("distortion_model") != std::string::npos) return detail::read_ros(text, source);
+    if (text.compare(first, 5, "%YAML") == 0)
+      r = detail::read_opencv(text, ".yaml", source);
+    else if (text.compare(first, 5, "<?xml") == 0 || text[first] == '<')
+      r = detail::read_opencv(text, ".xml", source);
+    else if (text[first] == '{' && text.find("\"furrow-calibration\"") != std::string::npos)
+      r = detail::read_json(text, source);
+    else if (text[first] == '{')
+      r = detail::read_opencv(text, ".json", source);
+    else if (text.find("cam0:") != std::string::npos)
+      r = detail::read_kalibr(text, source);
+    else if (text.find("distortion_model") != std::string::npos)
+      r = detail::read_ros(text, source);
+    else
+      known = false;
   } catch (const Error&) {
     throw;
+  } catch (const std::bad_alloc&) {
+    throw Error("out of memory while reading calibration file '" + source + "' (" + std::to_string(text.size()) + " bytes)");
   } catch (const std::exception& e) {
     throw Error("cannot read calibration file '" + source + "': " + e.what());
   }
-  throw Error("'" + source + "' is not a calibration file Furrow knows (OpenCV YAML/XML/JSON, ROS camera_info, Kalibr camchain, Furrow JSON)");
+  if (!known)
+    throw Error("'" + source + "' is not a calibration file Furrow knows (OpenCV YAML/XML/JSON, ROS camera_info, Kalibr camchain, Furrow JSON)");
+  check_calibration(r, source);
+  return r;
+}
+
+CalibrationRecord read_calibration(const std::filesystem::path& path) {
+  return decode_calibration(read_file(path, kMaxCalibrationFileBytes), path.string());
 }
 
 }  // namespace furrow::io

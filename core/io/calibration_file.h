@@ -2,6 +2,7 @@
 // samples use), ROS camera_info YAML, Kalibr camchain YAML and Furrow's JSON; all written
 // atomically and read back into one format-independent record.
 #pragma once
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -66,8 +67,15 @@ struct WriteReport {
 // Writes atomically. OpenCv picks YAML, XML or JSON from the extension (.yaml/.yml/.xml/.json).
 WriteReport write_calibration(const CalibrationRecord& record, Format format, const std::filesystem::path& path);
 
-// Reads any of the formats above, recognised by content. Throws furrow::Error naming the file.
+// Larger files are refused before they are read (a calibration with thousands of views is < 1 MiB).
+inline constexpr std::uint64_t kMaxCalibrationFileBytes = std::uint64_t(64) << 20;
+
+// Reads any of the formats above, recognised by content, and refuses what a robot would trip on
+// (check_calibration in core/io/calibration_check.h). Throws furrow::Error naming the file.
 CalibrationRecord read_calibration(const std::filesystem::path& path);
+
+// The same from the file's bytes; `source` names the file in messages (fuzz targets call this).
+CalibrationRecord decode_calibration(const std::string& text, const std::string& source);
 
 // The path ROS stereo export uses for the right camera: "<stem>_right<ext>".
 std::filesystem::path ros_right_path(const std::filesystem::path& left_path);

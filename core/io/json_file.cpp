@@ -1,10 +1,13 @@
 // Furrow's own JSON calibration file: everything in the record, with explicit units in the names.
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "core/io/calibration_formats.h"
+#include "core/io/json_fields.h"
 #include "core/util/error.h"
 
 namespace furrow::io::detail {
@@ -13,8 +16,6 @@ namespace {
 using nlohmann::json;
 
 json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }  // JSON has no NaN
-double num_of(const json& j) { return j.is_number() ? j.get<double>() : std::numeric_limits<double>::quiet_NaN(); }
-
 template <int R, int C>
 json mat(const cv::Matx<double, R, C>& m) {
   json a = json::array();
@@ -22,11 +23,14 @@ json mat(const cv::Matx<double, R, C>& m) {
   return a;
 }
 
+// An array of exactly R*C numbers; null (how NaN is written) only where `nan_ok`.
 template <int R, int C>
-cv::Matx<double, R, C> mat_of(const json& j) {
+cv::Matx<double, R, C> mat_of(const JsonField& f, bool nan_ok = false) {
+  const std::vector<JsonField> items = f.items(R * C);
+  if (items.size() != static_cast<size_t>(R * C))
+    f.fail("holds " + std::to_string(items.size()) + " numbers, expected " + std::to_string(R * C));
   cv::Matx<double, R, C> m;
-  if (!j.is_array() || j.size() != static_cast<size_t>(R * C)) return m;
-  for (int i = 0; i < R * C; ++i) m.val[i] = num_of(j[static_cast<size_t>(i)]);
+  for (int i = 0; i < R * C; ++i) m.val[i] = nan_ok ? items[static_cast<size_t>(i)].number_or_nan() : items[static_cast<size_t>(i)].number();
   return m;
 }
 
@@ -37,13 +41,21 @@ json intrinsics_json(const camera::Intrinsics& in) {
   return {{"fx_px", num(in.fx)}, {"fy_px", num(in.fy)}, {"cx_px", num(in.cx)}, {"cy_px", num(in.cy)}, {"distortion", d}};
 }
 
-void intrinsics_of(const json& j, camera::Intrinsics& in) {
-  in.fx = num_of(j.at("fx_px"));
-  in.fy = num_of(j.at("fy_px"));
-  in.cx = num_of(j.at("cx_px"));
-  in.cy = num_of(j.at("cy_px"));
-  const json& d = j.at("distortion");
-  for (size_t i = 0; i < d.size() && i < 5; ++i) in.dist[i] = num_of(d[i]);
+// Sigmas may be null (unknown); the intrinsics themselves must be numbers, and the distortion
+// must have the model's count (5 pinhole, 4 fisheye).
+void intrinsics_of(const JsonField& j, camera::Intrinsics& in, bool sigma) {
+  auto value = [&](const char* key) { return sigma ? j[key].number_or_nan() : j[key].number(); };
+  in.fx = value("fx_px");
+  in.fy = value("fy_px");
+  in.cx = value("cx_px");
+  in.cy = value("cy_px");
+  const JsonField d = j["distortion"];
+  const std::vector<JsonField> items = d.items(16);
+  const size_t count = in.model == camera::Model::Fisheye ? 4 : 5;
+  if (items.size() != count)
+    d.fail("holds " + std::to_string(items.size()) + " coefficients; the " + camera::to_string(in.model) + " model has " +
+           std::to_string(count));
+  for (size_t i = 0; i < count; ++i) in.dist[i] = sigma ? items[i].number_or_nan() : items[i].number();
 }
 
 json camera_json(const CameraRecord& c) {
@@ -58,17 +70,19 @@ json camera_json(const CameraRecord& c) {
           {"projection", mat(c.projection)}};
 }
 
-CameraRecord camera_of(const json& j) {
+CameraRecord camera_of(const JsonField& j) {
   CameraRecord c;
-  c.name = j.at("name").get<std::string>();
-  c.intrinsics.model = j.at("model").get<std::string>() == "fisheye" ? camera::Model::Fisheye : camera::Model::Pinhole;
-  c.intrinsics.width = j.at("width_px").get<int>();
-  c.intrinsics.height = j.at("height_px").get<int>();
-  intrinsics_of(j.at("intrinsics"), c.intrinsics);
+  c.name = j["name"].str();
+  const JsonField model = j["model"];
+  if (model.str() != "pinhole" && model.str() != "fisheye") model.fail("is '" + model.str() + "': Furrow knows pinhole and fisheye");
+  c.intrinsics.model = model.str() == "fisheye" ? camera::Model::Fisheye : camera::Model::Pinhole;
+  c.intrinsics.width = static_cast<int>(j["width_px"].integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  c.intrinsics.height = static_cast<int>(j["height_px"].integer(std::numeric_limits<int>::min(), std::numeric_limits<int>::max()));
+  intrinsics_of(j["intrinsics"], c.intrinsics, false);
   c.sigma = nan_sigma(c.intrinsics);
-  if (j.contains("sigma")) intrinsics_of(j.at("sigma"), c.sigma);
-  if (j.contains("rectification")) c.rectification = mat_of<3, 3>(j.at("rectification"));
-  if (j.contains("projection")) c.projection = mat_of<3, 4>(j.at("projection"));
+  if (const auto s = j.find("sigma")) intrinsics_of(*s, c.sigma, true);
+  if (const auto m = j.find("rectification")) c.rectification = mat_of<3, 3>(*m);
+  if (const auto m = j.find("projection")) c.projection = mat_of<3, 4>(*m);
   return c;
 }
 
@@ -108,58 +122,56 @@ std::string write_json(const CalibrationRecord& r) {
 }
 
 CalibrationRecord read_json(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = json::parse(text);
-  } catch (const json::exception& e) {
-    throw Error("cannot parse '" + source + "' as JSON: " + e.what());
+  const json doc = parse_json_text(text, "'" + source + "'");
+  const JsonField j(doc, "'" + source + "'");
+  constexpr long long kMaxInt = std::numeric_limits<int>::max();
+  CalibrationRecord r;
+  const JsonField kind = j["kind"];
+  if (kind.str() != "mono" && kind.str() != "stereo") kind.fail("is '" + kind.str() + "': must be mono or stereo");
+  r.stereo = kind.str() == "stereo";
+  const JsonField board = j["board"];
+  r.board.cols = static_cast<int>(board["cols"].integer(0, kMaxInt));
+  r.board.rows = static_cast<int>(board["rows"].integer(0, kMaxInt));
+  r.board.square_size_m = board["square_size_m"].number();
+  const JsonField cameras = j["cameras"];
+  r.cam0 = camera_of(cameras.at(0));
+  if (r.stereo) r.cam1 = camera_of(cameras.at(1));
+  if (r.stereo && r.cam1.intrinsics.model != r.cam0.intrinsics.model)
+    cameras.at(1)["model"].fail("differs from the left camera's: a stereo calibration has one model for both cameras");
+  r.pixel_rms = j["pixel_rms"].number_or_nan();
+  r.frames = static_cast<int>(j["frames"].integer(0, kMaxInt));
+  if (const auto t = j.find("rejection_threshold_px")) r.rejection_threshold_px = t->number_or_nan();
+  for (const JsonField& v : j["views"].items(1000000)) {
+    ViewRecord w;
+    w.name = v["name"].str();
+    w.pixel_rms = v["pixel_rms"].number_or_nan();
+    w.used = v["used"].boolean();
+    w.exclusion = v["exclusion"].str();
+    const cv::Matx31d rv = mat_of<3, 1>(v["rvec_camera_from_board"], true), tv = mat_of<3, 1>(v["t_camera_from_board_m"], true);
+    w.rvec_camera_from_board = cv::Vec3d(rv(0), rv(1), rv(2));
+    w.t_camera_from_board_m = cv::Vec3d(tv(0), tv(1), tv(2));
+    r.views.push_back(w);
   }
-  try {
-    CalibrationRecord r;
-    r.stereo = j.at("kind").get<std::string>() == "stereo";
-    r.board.cols = j.at("board").at("cols").get<int>();
-    r.board.rows = j.at("board").at("rows").get<int>();
-    r.board.square_size_m = j.at("board").at("square_size_m").get<double>();
-    r.cam0 = camera_of(j.at("cameras").at(0));
-    if (r.stereo) r.cam1 = camera_of(j.at("cameras").at(1));
-    r.pixel_rms = num_of(j.at("pixel_rms"));
-    r.frames = j.at("frames").get<int>();
-    r.rejection_threshold_px = num_of(j.value("rejection_threshold_px", json(0.0)));
-    for (const json& v : j.at("views")) {
-      ViewRecord w;
-      w.name = v.at("name").get<std::string>();
-      w.pixel_rms = num_of(v.at("pixel_rms"));
-      w.used = v.at("used").get<bool>();
-      w.exclusion = v.at("exclusion").get<std::string>();
-      for (size_t k = 0; k < 3; ++k) {
-        w.rvec_camera_from_board[static_cast<int>(k)] = num_of(v.at("rvec_camera_from_board")[k]);
-        w.t_camera_from_board_m[static_cast<int>(k)] = num_of(v.at("t_camera_from_board_m")[k]);
-      }
-      r.views.push_back(w);
-    }
-    r.warnings = j.value("warnings", std::vector<std::string>{});
-    if (r.stereo) {
-      const json& s = j.at("right_from_left");
-      r.R = mat_of<3, 3>(s.at("R"));
-      const cv::Matx31d T = mat_of<3, 1>(s.at("T_m")), Ts = mat_of<3, 1>(s.at("T_sigma_m"));
-      r.T = cv::Vec3d(T(0), T(1), T(2));
-      r.T_sigma_m = cv::Vec3d(Ts(0), Ts(1), Ts(2));
-      r.baseline_sigma_m = num_of(s.at("baseline_sigma_m"));
-      r.E = mat_of<3, 3>(j.at("E"));
-      r.F = mat_of<3, 3>(j.at("F"));
-      const json& q = j.at("rectification");
-      r.rectification.R1 = mat_of<3, 3>(q.at("R1"));
-      r.rectification.R2 = mat_of<3, 3>(q.at("R2"));
-      r.rectification.P1 = mat_of<3, 4>(q.at("P1"));
-      r.rectification.P2 = mat_of<3, 4>(q.at("P2"));
-      r.rectification.Q = mat_of<4, 4>(q.at("Q"));
-      r.rectification.size = cv::Size(q.at("width_px").get<int>(), q.at("height_px").get<int>());
-      r.rectification.vertical_error_px = num_of(q.at("vertical_error_px"));
-    }
-    return r;
-  } catch (const json::exception& e) {
-    throw Error("'" + source + "' is not a complete Furrow calibration JSON: " + e.what());
+  if (const auto w = j.find("warnings")) r.warnings = w->strings(100000);
+  if (r.stereo) {
+    const JsonField s = j["right_from_left"];
+    r.R = mat_of<3, 3>(s["R"]);
+    const cv::Matx31d T = mat_of<3, 1>(s["T_m"]), Ts = mat_of<3, 1>(s["T_sigma_m"], true);
+    r.T = cv::Vec3d(T(0), T(1), T(2));
+    r.T_sigma_m = cv::Vec3d(Ts(0), Ts(1), Ts(2));
+    r.baseline_sigma_m = s["baseline_sigma_m"].number_or_nan();
+    r.E = mat_of<3, 3>(j["E"]);
+    r.F = mat_of<3, 3>(j["F"]);
+    const JsonField q = j["rectification"];
+    r.rectification.R1 = mat_of<3, 3>(q["R1"]);
+    r.rectification.R2 = mat_of<3, 3>(q["R2"]);
+    r.rectification.P1 = mat_of<3, 4>(q["P1"]);
+    r.rectification.P2 = mat_of<3, 4>(q["P2"]);
+    r.rectification.Q = mat_of<4, 4>(q["Q"]);
+    r.rectification.size = cv::Size(static_cast<int>(q["width_px"].integer(0, kMaxInt)), static_cast<int>(q["height_px"].integer(0, kMaxInt)));
+    r.rectification.vertical_error_px = q["vertical_error_px"].number_or_nan();
   }
+  return r;
 }
 
 }  // namespace furrow::io::detail

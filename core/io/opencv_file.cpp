@@ -1,7 +1,10 @@
 // OpenCV FileStorage calibration files with the key names of OpenCV's calibration samples
 // (calibration.cpp for mono, stereo_calib.cpp for stereo) plus Furrow's sigmas and view lists.
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <vector>
 
 #include "core/io/calibration_formats.h"
 #include "core/util/error.h"
@@ -44,49 +47,130 @@ void write_camera_extras(cv::FileStorage& fs, const std::string& suffix, const C
   fs << "intrinsics_sigma" + suffix << sigma_vector(s);
 }
 
-camera::Intrinsics intrinsics_from(camera::Model model, int w, int h, const cv::Mat& K, const cv::Mat& D, const std::string& source) {
-  require(K.rows == 3 && K.cols == 3, "'" + source + "' has no 3x3 camera matrix");
+// Typed access to a FileStorage with messages naming the file and the key. Matrices are checked
+// against the numbers actually present before OpenCV allocates rows x cols.
+class Reader {
+ public:
+  Reader(const cv::FileStorage& fs, std::string source) : fs_(fs), source_(std::move(source)) {}
+  const std::string& source() const { return source_; }
+  bool has(const std::string& key) const { return !fs_[key].empty(); }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& message) const {
+    throw Error("'" + source_ + "': " + key + " " + message);
+  }
+
+  int integer(const std::string& key, int fallback) const {
+    const cv::FileNode n = fs_[key];
+    if (n.empty()) return fallback;
+    if (!n.isInt()) fail(key, "must be an integer");
+    return static_cast<int>(n);
+  }
+  double real(const std::string& key, double fallback) const {
+    const cv::FileNode n = fs_[key];
+    if (n.empty()) return fallback;
+    if (!n.isInt() && !n.isReal()) fail(key, "must be a number");
+    return static_cast<double>(n);
+  }
+  std::string text(const std::string& key, const std::string& fallback) const {
+    const cv::FileNode n = fs_[key];
+    if (n.empty()) return fallback;
+    if (!n.isString()) fail(key, "must be a string");
+    return static_cast<std::string>(n);
+  }
+
+  // An !!opencv-matrix (or empty when absent), as CV_64F.
+  cv::Mat matrix(const std::string& key) const { return matrix_at(fs_[key], key); }
+
+  cv::Mat matrix_at(const cv::FileNode& n, const std::string& key) const {
+    if (n.empty()) return {};
+    if (!n.isMap() || !n["rows"].isInt() || !n["cols"].isInt() || !n["dt"].isString() || n["data"].empty())
+      fail(key, "is not an OpenCV matrix (rows, cols, dt and data)");
+    const long long rows = static_cast<int>(n["rows"]), cols = static_cast<int>(n["cols"]);
+    const std::string dt = static_cast<std::string>(n["dt"]);
+    if (dt.size() != 1 || std::string("ucwsifd").find(dt[0]) == std::string::npos)
+      fail(key, "has dt '" + dt + "': Furrow reads single-channel matrices (dt d, f, i, ...)");
+    const long long present = n["data"].isSeq() ? static_cast<long long>(n["data"].size()) : 1;
+    if (rows < 0 || cols < 0 || rows * cols != present)
+      fail(key, "says " + std::to_string(rows) + "x" + std::to_string(cols) + " but holds " + std::to_string(present) + " numbers");
+    cv::Mat m;
+    try {
+      n >> m;
+    } catch (const cv::Exception& e) {
+      fail(key, "cannot be read as a matrix: " + e.err);
+    }
+    if (!m.empty()) m.convertTo(m, CV_64F);
+    return m;
+  }
+
+  // A matrix that must have rows x cols numbers when present.
+  cv::Mat sized(const std::string& key, int rows, int cols) const {
+    cv::Mat m = matrix(key);
+    if (!m.empty() && m.total() != static_cast<size_t>(rows * cols))
+      fail(key, "holds " + std::to_string(m.total()) + " numbers, expected " + std::to_string(rows) + "x" + std::to_string(cols));
+    return m;
+  }
+
+  std::vector<std::string> strings(const std::string& key) const {
+    const cv::FileNode node = fs_[key];
+    std::vector<std::string> out;
+    if (node.empty()) return out;
+    if (node.isString()) return {static_cast<std::string>(node)};  // XML stores a one-item list as a plain string
+    if (!node.isSeq()) fail(key, "must be a list of names");
+    for (const cv::FileNode& n : node) {
+      if (!n.isString()) fail(key, "must be a list of names");
+      out.push_back(static_cast<std::string>(n));
+    }
+    return out;
+  }
+
+  const cv::FileStorage& storage() const { return fs_; }
+
+ private:
+  const cv::FileStorage& fs_;
+  std::string source_;
+};
+
+// Pinhole files hold k1 k2 p1 p2 [k3 [k4 k5 k6 [s1 s2 s3 s4 [tx ty]]]] (OpenCV's 4, 5, 8, 12 or 14);
+// Furrow's model holds the first five, so the longer forms are read only when their extra terms are 0.
+void distortion_into(camera::Intrinsics& in, const cv::Mat& D, const std::string& key, const Reader& rd) {
+  if (D.empty()) rd.fail(key, "is missing: a calibration needs its distortion coefficients");
+  const size_t n = D.total();
+  const double* d = D.ptr<double>();
+  if (in.model == camera::Model::Fisheye) {
+    if (n != 4) rd.fail(key, "holds " + std::to_string(n) + " coefficients; the fisheye model has exactly 4 (k1 k2 k3 k4)");
+  } else {
+    if (n != 4 && n != 5 && n != 8 && n != 12 && n != 14)
+      rd.fail(key, "holds " + std::to_string(n) + " coefficients; OpenCV's pinhole model has 4, 5, 8, 12 or 14");
+    for (size_t i = 5; i < n; ++i)
+      if (d[i] != 0)
+        rd.fail(key, "coefficient " + std::to_string(i) + " = " + std::to_string(d[i]) +
+                         " is a rational, thin-prism or tilt term, which Furrow's k1 k2 p1 p2 k3 model cannot hold");
+  }
+  for (size_t i = 0; i < n && i < 5; ++i) in.dist[i] = d[i];
+}
+
+camera::Intrinsics intrinsics_from(camera::Model model, int w, int h, const std::string& k_key, const std::string& d_key,
+                                   const Reader& rd) {
+  const cv::Mat K = rd.matrix(k_key);
+  if (K.rows != 3 || K.cols != 3) rd.fail(k_key, K.empty() ? "is missing" : "must be a 3x3 camera matrix");
   camera::Intrinsics in;
   in.model = model;
   in.width = w;
   in.height = h;
-  cv::Mat k;
-  K.convertTo(k, CV_64F);
-  in.fx = k.at<double>(0, 0), in.fy = k.at<double>(1, 1), in.cx = k.at<double>(0, 2), in.cy = k.at<double>(1, 2);
-  cv::Mat d;
-  if (!D.empty()) D.convertTo(d, CV_64F);
-  const int n = std::min<int>(static_cast<int>(d.total()), model == camera::Model::Fisheye ? 4 : 5);
-  for (int i = 0; i < n; ++i) in.dist[static_cast<size_t>(i)] = d.at<double>(i);
+  in.fx = K.at<double>(0, 0), in.fy = K.at<double>(1, 1), in.cx = K.at<double>(0, 2), in.cy = K.at<double>(1, 2);
+  distortion_into(in, rd.matrix(d_key), d_key, rd);
   return in;
 }
 
-camera::Intrinsics sigma_from(const cv::FileNode& node, const camera::Intrinsics& like) {
+camera::Intrinsics sigma_from(const std::string& key, const camera::Intrinsics& like, const Reader& rd) {
   camera::Intrinsics s = nan_sigma(like);
-  cv::Mat v;
-  if (!node.empty()) node >> v;
+  const cv::Mat v = rd.matrix(key);
   if (v.empty()) return s;
-  v.convertTo(v, CV_64F);
   const double* p = v.ptr<double>();
   if (v.total() >= 4) s.fx = p[0], s.fy = p[1], s.cx = p[2], s.cy = p[3];
   for (size_t i = 4; i < v.total() && i < 9; ++i) s.dist[i - 4] = p[i];
   if (like.model == camera::Model::Fisheye) s.dist[4] = 0;
   return s;
-}
-
-std::vector<std::string> read_strings(const cv::FileNode& node) {
-  std::vector<std::string> out;
-  if (node.empty()) return out;
-  if (node.isString()) return {static_cast<std::string>(node)};  // XML stores a one-item list as a plain string
-  if (!node.isSeq()) return out;
-  for (const cv::FileNode& n : node) out.push_back(static_cast<std::string>(n));
-  return out;
-}
-
-cv::Mat mat(const cv::FileStorage& fs, const std::string& key) {
-  cv::Mat m;
-  if (!fs[key].empty()) fs[key] >> m;
-  if (!m.empty()) m.convertTo(m, CV_64F);
-  return m;
 }
 
 }  // namespace
@@ -107,7 +191,7 @@ std::string write_opencv(const CalibrationRecord& r, const std::string& extensio
     cv::Mat per_view(static_cast<int>(used.size()), 1, CV_64F), extrinsics(static_cast<int>(used.size()), 6, CV_64F);
     std::vector<std::string> names, out_names, out_reasons;
     for (size_t i = 0; i < used.size(); ++i) {
-      per_view.at<double>(static_cast<int>(i)) = used[i]->pixel_rms;
+      per_view.ptr<double>()[i] = used[i]->pixel_rms;
       for (int k = 0; k < 3; ++k) {
         extrinsics.at<double>(static_cast<int>(i), k) = used[i]->rvec_camera_from_board[k];
         extrinsics.at<double>(static_cast<int>(i), 3 + k) = used[i]->t_camera_from_board_m[k];
@@ -116,7 +200,7 @@ std::string write_opencv(const CalibrationRecord& r, const std::string& extensio
     }
     cv::Mat out_errors(static_cast<int>(left_out.size()), 1, CV_64F);
     for (size_t i = 0; i < left_out.size(); ++i) {
-      out_errors.at<double>(static_cast<int>(i)) = left_out[i]->pixel_rms;
+      out_errors.ptr<double>()[i] = left_out[i]->pixel_rms;
       out_names.push_back(left_out[i]->name);
       out_reasons.push_back(left_out[i]->exclusion);
     }
@@ -169,69 +253,74 @@ CalibrationRecord read_opencv(const std::string& text, const std::string& extens
     throw Error("cannot parse '" + source + "' as an OpenCV file: " + e.err);
   }
   require(fs.isOpened(), "cannot parse '" + source + "' as an OpenCV file");
+  const Reader rd(fs, source);
   CalibrationRecord r;
-  const camera::Model model =
-      static_cast<std::string>(fs["camera_model"]) == "fisheye" ? camera::Model::Fisheye : camera::Model::Pinhole;
-  if (!fs["board_width"].empty()) r.board.cols = static_cast<int>(fs["board_width"]);
-  if (!fs["board_height"].empty()) r.board.rows = static_cast<int>(fs["board_height"]);
-  if (!fs["square_size"].empty()) r.board.square_size_m = static_cast<double>(fs["square_size"]);
-  r.frames = fs["nr_of_frames"].empty() ? static_cast<int>(fs["nframes"]) : static_cast<int>(fs["nr_of_frames"]);
-  r.warnings = read_strings(fs["warnings"]);
-  const int w = static_cast<int>(fs["image_width"]), h = static_cast<int>(fs["image_height"]);
-  const std::vector<std::string> names = read_strings(fs["view_names"]);
-  const std::vector<std::string> out_names = read_strings(fs["rejected_views"]);
-  const std::vector<std::string> out_reasons = read_strings(fs["rejected_view_reasons"]);
-  const cv::Mat per_view = mat(fs, "per_view_reprojection_errors");
-  if (!fs["M1"].empty()) {
+  const std::string model_name = rd.text("camera_model", "pinhole");
+  if (model_name != "pinhole" && model_name != "fisheye")
+    rd.fail("camera_model", "is '" + model_name + "': Furrow knows pinhole and fisheye");
+  const camera::Model model = model_name == "fisheye" ? camera::Model::Fisheye : camera::Model::Pinhole;
+  r.board.cols = rd.integer("board_width", r.board.cols);
+  r.board.rows = rd.integer("board_height", r.board.rows);
+  r.board.square_size_m = rd.real("square_size", r.board.square_size_m);
+  r.frames = rd.has("nr_of_frames") ? rd.integer("nr_of_frames", 0) : rd.integer("nframes", 0);
+  r.warnings = rd.strings("warnings");
+  if (!rd.has("image_width") || !rd.has("image_height")) rd.fail("image_width", "or image_height is missing");
+  const int w = rd.integer("image_width", 0), h = rd.integer("image_height", 0);
+  const std::vector<std::string> names = rd.strings("view_names");
+  const std::vector<std::string> out_names = rd.strings("rejected_views");
+  const std::vector<std::string> out_reasons = rd.strings("rejected_view_reasons");
+  const cv::Mat per_view = rd.matrix("per_view_reprojection_errors");
+  if (rd.has("M1")) {
     r.stereo = true;
     r.cam0.name = "left";
     r.cam1.name = "right";
-    const int w2 = fs["image_width_2"].empty() ? w : static_cast<int>(fs["image_width_2"]);
-    const int h2 = fs["image_height_2"].empty() ? h : static_cast<int>(fs["image_height_2"]);
-    r.cam0.intrinsics = intrinsics_from(model, w, h, mat(fs, "M1"), mat(fs, "D1"), source);
-    r.cam1.intrinsics = intrinsics_from(model, w2, h2, mat(fs, "M2"), mat(fs, "D2"), source);
-    r.cam0.sigma = sigma_from(fs["M1_sigma"], r.cam0.intrinsics);
-    r.cam1.sigma = sigma_from(fs["M2_sigma"], r.cam1.intrinsics);
-    const cv::Mat R = mat(fs, "R"), T = mat(fs, "T");
-    require(R.total() == 9 && T.total() == 3, "'" + source + "' has M1 but no 3x3 R and 3x1 T");
+    const int w2 = rd.integer("image_width_2", w);
+    const int h2 = rd.integer("image_height_2", h);
+    r.cam0.intrinsics = intrinsics_from(model, w, h, "M1", "D1", rd);
+    r.cam1.intrinsics = intrinsics_from(model, w2, h2, "M2", "D2", rd);
+    r.cam0.sigma = sigma_from("M1_sigma", r.cam0.intrinsics, rd);
+    r.cam1.sigma = sigma_from("M2_sigma", r.cam1.intrinsics, rd);
+    const cv::Mat R = rd.sized("R", 3, 3), T = rd.sized("T", 3, 1);
+    if (R.empty() || T.empty()) rd.fail(R.empty() ? "R" : "T", "is missing: a stereo file (M1) needs the 3x3 R and 3x1 T");
     r.R = cv::Matx33d(R);
     r.T = cv::Vec3d(T.ptr<double>());
-    if (mat(fs, "E").total() == 9) r.E = cv::Matx33d(mat(fs, "E"));
-    if (mat(fs, "F").total() == 9) r.F = cv::Matx33d(mat(fs, "F"));
-    if (mat(fs, "R1").total() == 9) r.rectification.R1 = r.cam0.rectification = cv::Matx33d(mat(fs, "R1"));
-    if (mat(fs, "R2").total() == 9) r.rectification.R2 = r.cam1.rectification = cv::Matx33d(mat(fs, "R2"));
-    if (mat(fs, "P1").total() == 12) r.rectification.P1 = r.cam0.projection = cv::Matx34d(mat(fs, "P1"));
-    if (mat(fs, "P2").total() == 12) r.rectification.P2 = r.cam1.projection = cv::Matx34d(mat(fs, "P2"));
-    if (mat(fs, "Q").total() == 16) r.rectification.Q = cv::Matx44d(mat(fs, "Q"));
+    if (const cv::Mat m = rd.sized("E", 3, 3); !m.empty()) r.E = cv::Matx33d(m);
+    if (const cv::Mat m = rd.sized("F", 3, 3); !m.empty()) r.F = cv::Matx33d(m);
+    if (const cv::Mat m = rd.sized("R1", 3, 3); !m.empty()) r.rectification.R1 = r.cam0.rectification = cv::Matx33d(m);
+    if (const cv::Mat m = rd.sized("R2", 3, 3); !m.empty()) r.rectification.R2 = r.cam1.rectification = cv::Matx33d(m);
+    if (const cv::Mat m = rd.sized("P1", 3, 4); !m.empty()) r.rectification.P1 = r.cam0.projection = cv::Matx34d(m);
+    if (const cv::Mat m = rd.sized("P2", 3, 4); !m.empty()) r.rectification.P2 = r.cam1.projection = cv::Matx34d(m);
+    if (const cv::Mat m = rd.sized("Q", 4, 4); !m.empty()) r.rectification.Q = cv::Matx44d(m);
     r.rectification.size = cv::Size(w, h);
-    if (!fs["rectified_vertical_error"].empty()) r.rectification.vertical_error_px = static_cast<double>(fs["rectified_vertical_error"]);
-    r.pixel_rms = static_cast<double>(fs["rms"]);
-    if (!fs["baseline_sigma"].empty()) r.baseline_sigma_m = static_cast<double>(fs["baseline_sigma"]);
-    if (mat(fs, "T_sigma").total() == 3) r.T_sigma_m = cv::Vec3d(mat(fs, "T_sigma").ptr<double>());
+    r.rectification.vertical_error_px = rd.real("rectified_vertical_error", r.rectification.vertical_error_px);
+    r.pixel_rms = rd.real("rms", 0);
+    r.baseline_sigma_m = rd.real("baseline_sigma", r.baseline_sigma_m);
+    if (const cv::Mat m = rd.sized("T_sigma", 3, 1); !m.empty()) r.T_sigma_m = cv::Vec3d(m.ptr<double>());
     for (size_t i = 0; i < names.size(); ++i)
-      r.views.push_back({names[i], i < per_view.total() ? per_view.at<double>(static_cast<int>(i)) : 0.0, true, "", {}, {}});
+      r.views.push_back({names[i], i < per_view.total() ? per_view.ptr<double>()[i] : 0.0, true, "", {}, {}});
   } else {
-    require(!fs["camera_matrix"].empty(), "'" + source + "' has neither camera_matrix (mono) nor M1 (stereo)");
-    r.cam0.intrinsics = intrinsics_from(model, w, h, mat(fs, "camera_matrix"), mat(fs, "distortion_coefficients"), source);
-    r.cam0.sigma = sigma_from(fs["intrinsics_sigma"], r.cam0.intrinsics);
-    r.pixel_rms = static_cast<double>(fs["avg_reprojection_error"]);
-    r.rejection_threshold_px = static_cast<double>(fs["rejection_threshold"]);
-    const cv::Mat ext = mat(fs, "extrinsic_parameters");
+    if (!rd.has("camera_matrix")) rd.fail("camera_matrix", "is missing, and so is M1: neither a mono nor a stereo calibration");
+    r.cam0.intrinsics = intrinsics_from(model, w, h, "camera_matrix", "distortion_coefficients", rd);
+    r.cam0.sigma = sigma_from("intrinsics_sigma", r.cam0.intrinsics, rd);
+    r.pixel_rms = rd.real("avg_reprojection_error", 0);
+    r.rejection_threshold_px = rd.real("rejection_threshold", 0);
+    const cv::Mat ext = rd.matrix("extrinsic_parameters");
+    if (!ext.empty() && ext.cols != 6) rd.fail("extrinsic_parameters", "must have 6 columns (rvec | tvec per view)");
     const size_t n_used = std::max(names.size(), static_cast<size_t>(per_view.total()));
     for (size_t i = 0; i < n_used; ++i) {
       ViewRecord v;
       v.name = i < names.size() ? names[i] : "view" + std::to_string(i + 1);
-      v.pixel_rms = i < per_view.total() ? per_view.at<double>(static_cast<int>(i)) : 0.0;
-      if (ext.rows > static_cast<int>(i) && ext.cols == 6)
+      v.pixel_rms = i < per_view.total() ? per_view.ptr<double>()[i] : 0.0;
+      if (ext.rows > static_cast<int>(i))
         for (int k = 0; k < 3; ++k) {
           v.rvec_camera_from_board[k] = ext.at<double>(static_cast<int>(i), k);
           v.t_camera_from_board_m[k] = ext.at<double>(static_cast<int>(i), 3 + k);
         }
       r.views.push_back(v);
     }
-    const cv::Mat out_errors = mat(fs, "rejected_view_errors");
+    const cv::Mat out_errors = rd.matrix("rejected_view_errors");
     for (size_t i = 0; i < out_names.size(); ++i)
-      r.views.push_back({out_names[i], i < out_errors.total() ? out_errors.at<double>(static_cast<int>(i)) : 0.0, false,
+      r.views.push_back({out_names[i], i < out_errors.total() ? out_errors.ptr<double>()[i] : 0.0, false,
                          i < out_reasons.size() ? out_reasons[i] : "", {}, {}});
   }
   return r;

@@ -1,8 +1,11 @@
 // ROS camera_info YAML, the layout camera_calibration_parsers reads and writes
 // (image_width, camera_name, camera_matrix, distortion_model, ..., projection_matrix).
+#include <algorithm>
+
 #include <yaml-cpp/yaml.h>
 
 #include "core/io/calibration_formats.h"
+#include "core/io/yaml_fields.h"
 #include "core/util/error.h"
 
 namespace furrow::io::detail {
@@ -16,11 +19,15 @@ void matrix(YAML::Emitter& e, const std::string& key, int rows, int cols, const 
   e << YAML::EndSeq << YAML::EndMap;
 }
 
-std::vector<double> data_of(const YAML::Node& node, const std::string& key, size_t at_least, const std::string& source) {
-  require(node[key].IsDefined() && node[key]["data"].IsDefined(), "'" + source + "' has no " + key + ".data");
-  std::vector<double> v = node[key]["data"].as<std::vector<double>>();
-  require(v.size() >= at_least, "'" + source + "': " + key + " holds " + std::to_string(v.size()) + " numbers, expected " +
-                                    std::to_string(at_least));
+// key.data with exactly `count` numbers (and rows x cols agreeing when given).
+std::vector<double> data_of(const YamlField& doc, const std::string& key, size_t count) {
+  const YamlField m = doc[key];
+  const std::vector<double> v = m["data"].numbers(1000);
+  if (v.size() != count)
+    m["data"].fail("holds " + std::to_string(v.size()) + " numbers, expected " + std::to_string(count));
+  if (const auto rows = m.find("rows"), cols = m.find("cols"); rows && cols &&
+      static_cast<size_t>(rows->integer(0, 1000) * cols->integer(0, 1000)) != count)
+    m.fail("says " + rows->str() + "x" + cols->str() + " but must hold " + std::to_string(count) + " numbers");
   return v;
 }
 
@@ -48,24 +55,42 @@ std::string write_ros(const CalibrationRecord& r, int camera) {
 }
 
 CalibrationRecord read_ros(const std::string& text, const std::string& source) {
-  const YAML::Node n = YAML::Load(text);
+  const YamlField doc(parse_yaml_text(text, source), source);
   CalibrationRecord r;
   CameraRecord& c = r.cam0;
-  c.name = n["camera_name"] ? n["camera_name"].as<std::string>() : "camera";
-  const std::string model = n["distortion_model"] ? n["distortion_model"].as<std::string>() : "plumb_bob";
-  require(model == "plumb_bob" || model == "equidistant" || model == "rational_polynomial",
-          "'" + source + "': distortion_model '" + model + "' is not plumb_bob or equidistant");
+  if (const auto name = doc.find("camera_name")) c.name = name->str();
+  const YamlField model_field = doc["distortion_model"];
+  const std::string model = model_field.str();
   camera::Intrinsics& in = c.intrinsics;
-  in.model = model == "equidistant" ? camera::Model::Fisheye : camera::Model::Pinhole;
-  in.width = n["image_width"].as<int>();
-  in.height = n["image_height"].as<int>();
-  const std::vector<double> K = data_of(n, "camera_matrix", 9, source);
+  in.width = static_cast<int>(doc["image_width"].integer(-(1LL << 31), (1LL << 31) - 1));
+  in.height = static_cast<int>(doc["image_height"].integer(-(1LL << 31), (1LL << 31) - 1));
+  const std::vector<double> K = data_of(doc, "camera_matrix", 9);
   in.fx = K[0], in.fy = K[4], in.cx = K[2], in.cy = K[5];
-  const std::vector<double> D = n["distortion_coefficients"] ? n["distortion_coefficients"]["data"].as<std::vector<double>>()
-                                                             : std::vector<double>{};
-  for (size_t i = 0; i < D.size() && i < (in.model == camera::Model::Fisheye ? 4u : 5u); ++i) in.dist[i] = D[i];
-  if (n["rectification_matrix"]) c.rectification = cv::Matx33d(data_of(n, "rectification_matrix", 9, source).data());
-  if (n["projection_matrix"]) c.projection = cv::Matx34d(data_of(n, "projection_matrix", 12, source).data());
+  // camera_info's models: plumb_bob k1 k2 p1 p2 k3, rational_polynomial k1 k2 p1 p2 k3 k4 k5 k6,
+  // equidistant k1 k2 k3 k4. Furrow's pinhole model is plumb_bob, so a rational_polynomial file is
+  // read only when k4..k6 are 0 (then the two models are the same); otherwise it is refused.
+  const YamlField dist = doc["distortion_coefficients"];
+  if (model == "plumb_bob") {
+    const std::vector<double> D = data_of(doc, "distortion_coefficients", 5);
+    std::copy(D.begin(), D.end(), in.dist.begin());
+  } else if (model == "rational_polynomial") {
+    const std::vector<double> D = data_of(doc, "distortion_coefficients", 8);
+    for (size_t i = 5; i < 8; ++i)
+      if (D[i] != 0)
+        dist["data"].fail("k" + std::to_string(i - 1) + " = " + std::to_string(D[i]) +
+                          ": the rational_polynomial terms k4..k6 are not 0 and Furrow's pinhole model (plumb_bob) "
+                          "cannot hold them; refusing rather than dropping them");
+    std::copy(D.begin(), D.begin() + 5, in.dist.begin());
+    r.warnings.push_back("read rational_polynomial with k4 = k5 = k6 = 0 as plumb_bob");
+  } else if (model == "equidistant") {
+    in.model = camera::Model::Fisheye;
+    const std::vector<double> D = data_of(doc, "distortion_coefficients", 4);
+    std::copy(D.begin(), D.end(), in.dist.begin());
+  } else {
+    model_field.fail("is '" + model + "': Furrow reads plumb_bob, rational_polynomial (with k4..k6 = 0) and equidistant");
+  }
+  if (doc.find("rectification_matrix")) c.rectification = cv::Matx33d(data_of(doc, "rectification_matrix", 9).data());
+  if (doc.find("projection_matrix")) c.projection = cv::Matx34d(data_of(doc, "projection_matrix", 12).data());
   c.sigma = nan_sigma(in);
   return r;
 }

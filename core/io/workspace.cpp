@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdlib>
+#include <limits>
 #include <map>
+#include <new>
 
 #include "core/io/atomic_file.h"
+#include "core/io/json_fields.h"
 #include "core/util/error.h"
 
 namespace furrow::io {
@@ -103,60 +107,110 @@ json Workspace::to_json() const {
   return j;
 }
 
+namespace {
+
+// Bounds a manifest must stay within; far above any real workspace, low enough that a hostile file
+// cannot make Furrow allocate gigabytes.
+constexpr std::uint64_t kMaxManifestBytes = std::uint64_t(64) << 20;
+constexpr size_t kMaxDatasets = 100000;
+constexpr size_t kMaxResults = 100000;
+constexpr size_t kMaxFilesPerDataset = 10000000;
+
+std::string optional_string(const JsonField& parent, const char* key, const std::string& fallback) {
+  const std::optional<JsonField> f = parent.find(key);
+  return f ? f->str() : fallback;
+}
+
+json optional_object(const JsonField& parent, const char* key) {
+  const std::optional<JsonField> f = parent.find(key);
+  if (!f) return json::object();
+  if (!f->json().is_object()) f->fail("must be an object");
+  return f->json();
+}
+
+std::vector<std::string> optional_strings(const JsonField& parent, const char* key) {
+  const std::optional<JsonField> f = parent.find(key);
+  return f ? f->strings(kMaxFilesPerDataset) : std::vector<std::string>{};
+}
+
+// Fills w's title, datasets and results from the manifest document.
+void manifest_from(const JsonField& doc, const std::string& default_title, Workspace& w) {
+  if (!doc.json().is_object() || !doc.has("format") || !doc.json()["format"].is_string() ||
+      doc["format"].str() != "furrow-workspace")
+    throw Error(doc.file() + " is not a Furrow workspace manifest (no \"format\": \"furrow-workspace\")");
+  const std::optional<JsonField> version_field = doc.find("format_version");
+  if (!version_field) throw Error(doc.file() + " has no format_version");
+  const long long version = version_field->integer(1, std::numeric_limits<int>::max());
+  if (version > Workspace::kFormatVersion)
+    throw Error(doc.file() + " was written by a newer Furrow (format " + std::to_string(version) + ", this build reads up to " +
+                std::to_string(Workspace::kFormatVersion) + "); update Furrow");
+  w.title = optional_string(doc, "title", default_title);
+  for (const JsonField& jd : doc["datasets"].items(kMaxDatasets)) {
+    Dataset d;
+    d.name = jd["name"].str();
+    const JsonField kind = jd["kind"];
+    try {
+      d.kind = dataset_kind_from_string(kind.str());
+    } catch (const Error& e) {
+      kind.fail(std::string("is wrong: ") + e.what());
+    }
+    d.files = optional_strings(jd, "files");
+    d.right_files = optional_strings(jd, "right_files");
+    d.meta = optional_object(jd, "meta");
+    if (d.kind == DatasetKind::StereoPairs && d.right_files.size() != d.files.size())
+      jd.fail("(stereo dataset '" + d.name + "') has " + std::to_string(d.files.size()) + " left and " +
+              std::to_string(d.right_files.size()) + " right files");
+    w.datasets.push_back(std::move(d));
+  }
+  for (const JsonField& jr : doc["results"].items(kMaxResults)) {
+    ResultItem r;
+    r.name = jr["name"].str();
+    if (const std::optional<JsonField> kind = jr.find("kind")) {
+      try {
+        r.kind = result_kind_from_string(kind->str());
+      } catch (const Error& e) {
+        kind->fail(std::string("is wrong: ") + e.what());
+      }
+    }
+    r.file = optional_string(jr, "file", "");
+    r.created_utc = optional_string(jr, "created_utc", "");
+    r.summary = optional_object(jr, "summary");
+    w.results.push_back(std::move(r));
+  }
+}
+
+}  // namespace
+
 Workspace Workspace::from_json(const json& j, const fs::path& root) {
-  const std::string where = (root / kManifestName).string();
-  if (!j.is_object() || j.value("format", "") != "furrow-workspace")
-    throw Error(where + " is not a Furrow workspace manifest (no \"format\": \"furrow-workspace\")");
-  const int version = j.value("format_version", 0);
-  if (version > kFormatVersion)
-    throw Error(where + " was written by a newer Furrow (format " + std::to_string(version) + ", this build reads up to " +
-                std::to_string(kFormatVersion) + "); update Furrow. The file was left untouched.");
-  if (version < 1) throw Error(where + " has no valid format_version");
   Workspace w;
   w.root_ = fs::absolute(root).lexically_normal();
+  const std::string where = (root / kManifestName).string();
   try {
-    w.title = j.value("title", w.root_.filename().string());
-    for (const json& jd : j.at("datasets")) {
-      Dataset d;
-      d.name = jd.at("name").get<std::string>();
-      d.kind = dataset_kind_from_string(jd.at("kind").get<std::string>());
-      d.files = jd.value("files", std::vector<std::string>{});
-      d.right_files = jd.value("right_files", std::vector<std::string>{});
-      d.meta = jd.value("meta", json::object());
-      if (d.kind == DatasetKind::StereoPairs && d.right_files.size() != d.files.size())
-        throw Error("stereo dataset '" + d.name + "' has " + std::to_string(d.files.size()) + " left and " +
-                    std::to_string(d.right_files.size()) + " right files");
-      w.datasets.push_back(std::move(d));
-    }
-    for (const json& jr : j.at("results")) {
-      ResultItem r;
-      r.name = jr.at("name").get<std::string>();
-      r.kind = result_kind_from_string(jr.value("kind", "other"));
-      r.file = jr.value("file", "");
-      r.created_utc = jr.value("created_utc", "");
-      r.summary = jr.value("summary", json::object());
-      w.results.push_back(std::move(r));
-    }
-  } catch (const json::exception& e) {
-    throw Error(where + " is damaged: " + e.what() + ". The file was left untouched.");
+    manifest_from(JsonField(j, where), w.root_.filename().string(), w);
   } catch (const Error& e) {
-    throw Error(where + ": " + e.what() + ". The file was left untouched.");
+    throw Error(std::string(e.what()) + ". The file was left untouched.");
+  } catch (const std::bad_alloc&) {
+    throw Error("out of memory while reading " + where + ". The file was left untouched.");
   }
   return w;
 }
 
-Workspace Workspace::load(const fs::path& root) {
-  const fs::path manifest = root / kManifestName;
-  if (!fs::exists(manifest)) throw Error("no " + std::string(kManifestName) + " in " + root.string() + ": not a workspace folder");
-  const std::string text = read_file(manifest);
+Workspace Workspace::decode(std::string_view manifest_text, const fs::path& root) {
+  const std::string where = (root / kManifestName).string();
   json j;
   try {
-    j = json::parse(text);
-  } catch (const json::parse_error& e) {
-    throw Error(manifest.string() + " is not valid JSON (" + e.what() + "). The file was left untouched; " +
-                "fix it by hand or restore workspace.json.bak.");
+    j = parse_json_text(manifest_text, where);
+  } catch (const Error& e) {
+    throw Error(std::string(e.what()) + ". The file was left untouched; fix it by hand or restore workspace.json.bak.");
   }
   return from_json(j, root);
+}
+
+Workspace Workspace::load(const fs::path& root) {
+  const fs::path manifest = root / kManifestName;
+  std::error_code ec;
+  if (!fs::exists(manifest, ec)) throw Error("no " + std::string(kManifestName) + " in " + root.string() + ": not a workspace folder");
+  return decode(read_file(manifest, kMaxManifestBytes), root);
 }
 
 Workspace Workspace::load_recovering(const fs::path& root, bool* recovered) {
@@ -166,7 +220,7 @@ Workspace Workspace::load_recovering(const fs::path& root, bool* recovered) {
   if (fs::exists(autosave, ec) && fs::exists(root / kManifestName, ec) &&
       fs::last_write_time(autosave, ec) > fs::last_write_time(root / kManifestName, ec)) {
     try {
-      Workspace w = from_json(json::parse(read_file(autosave)), root);
+      Workspace w = decode(read_file(autosave, kMaxManifestBytes), root);
       w.dirty_ = true;
       if (recovered) *recovered = true;
       return w;
@@ -178,9 +232,10 @@ Workspace Workspace::load_recovering(const fs::path& root, bool* recovered) {
 }
 
 void Workspace::save() {
-  fs::create_directories(root_);
   const fs::path manifest = manifest_path();
   std::error_code ec;
+  fs::create_directories(root_, ec);
+  if (ec) throw Error("cannot save " + manifest.string() + ": cannot create the folder (" + ec.message() + ")");
   if (fs::exists(manifest, ec)) fs::copy_file(manifest, root_ / "workspace.json.bak", fs::copy_options::overwrite_existing, ec);
   write_file_atomic(manifest, to_json().dump(2) + "\n");
   fs::remove(root_ / kAutosaveName, ec);
@@ -262,10 +317,14 @@ std::vector<std::string> Workspace::add_files(const std::vector<fs::path>& files
   std::vector<fs::path> images, clouds;
   std::vector<std::string> created;
   for (const fs::path& f : files) {
-    if (fs::is_directory(f)) {
+    std::error_code dir_ec;
+    if (fs::is_directory(f, dir_ec)) {
       std::vector<fs::path> inside;
-      for (const auto& e : fs::directory_iterator(f))
-        if (e.is_regular_file() && (is_image(e.path()) || is_cloud(e.path()) || is_video(e.path()))) inside.push_back(e.path());
+      std::error_code ec;
+      for (fs::directory_iterator it(f, ec), end; !ec && it != end; it.increment(ec))
+        if (it->is_regular_file(ec) && (is_image(it->path()) || is_cloud(it->path()) || is_video(it->path())))
+          inside.push_back(it->path());
+      if (ec) throw Error("cannot list folder " + f.string() + ": " + ec.message());
       std::sort(inside.begin(), inside.end());
       require(!inside.empty(), "folder " + f.string() + " holds no images, clouds (.pcd) or videos");
       for (const std::string& n : add_files(inside)) created.push_back(n);

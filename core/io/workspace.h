@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -83,7 +84,11 @@ class Workspace {
   std::optional<size_t> find_dataset(const std::string& name) const;
 
   nlohmann::json to_json() const;
+  // Both throw furrow::Error naming root/workspace.json and the offending key for anything but a
+  // well-formed manifest (wrong types, missing keys, arrays beyond the limits, a non-object root).
   static Workspace from_json(const nlohmann::json& j, const std::filesystem::path& root);
+  // The manifest from its bytes (what load() does after reading the file; fuzz targets call this).
+  static Workspace decode(std::string_view manifest_text, const std::filesystem::path& root);
 
  private:
   // `except`: the index of the item being renamed, which does not collide with itself.
