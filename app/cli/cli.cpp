@@ -2,12 +2,39 @@
 
 #include <cstdio>
 #include <iostream>
+#include <new>
+#include <string>
+#include <vector>
 
 #include "app/cli/command.h"
 #include "app/shell/workbench.h"
 #include "core/util/error.h"
 
 namespace furrow::app {
+
+namespace {
+
+// "furrow export" / "furrow segment eval": the subcommand chain that was running.
+std::string command_line_of(const CLI::App& root) {
+  std::string out = "furrow";
+  for (const CLI::App* app = &root;;) {
+    const std::vector<CLI::App*> subs = app->get_subcommands();
+    if (subs.empty()) break;
+    app = subs.front();
+    out += " " + app->get_name();
+  }
+  return out;
+}
+
+// The message on one line: a library's multi-line text must not break "furrow: <message>".
+std::string one_line(std::string s) {
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  while (!s.empty() && s.back() == ' ') s.pop_back();
+  return s;
+}
+
+}  // namespace
 
 int run_cli(int argc, char** argv) {
   CLI::App root{"Furrow: calibration and segmentation workbench for field-robot vision rigs.\n"
@@ -22,12 +49,18 @@ int run_cli(int argc, char** argv) {
     return context.exit_code;
   } catch (const CLI::ParseError& e) {
     return root.exit(e);
-  } catch (const furrow::Error& e) {
-    std::cerr << "furrow: " << e.what() << "\n";
+  } catch (const std::bad_alloc&) {
+    // Mostly a file whose header declares more data than memory holds; say which command ran.
+    std::cerr << "furrow: out of memory while running '" << command_line_of(root) << "'"
+              << " (an input file may declare more data than this machine can hold)\n";
     return 1;
   } catch (const std::exception& e) {
-    std::cerr << "furrow: unexpected error: " << e.what() << "\n";
-    return 2;
+    // furrow::Error and anything a library let through: one line, the message, exit 1.
+    std::cerr << "furrow: " << one_line(e.what()) << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "furrow: an unknown error stopped '" << command_line_of(root) << "'\n";
+    return 1;
   }
 }
 

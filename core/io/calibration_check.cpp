@@ -46,7 +46,7 @@ void require_rotation(const cv::Matx33d& R, const std::string& what, const std::
 
 void check_camera(const CameraRecord& c, const std::string& source) {
   const camera::Intrinsics& in = c.intrinsics;
-  const std::string who = c.name + " camera";
+  const std::string who = c.name == "camera" || c.name.empty() ? std::string("the camera") : "camera '" + c.name + "'";
   auto bad = [&](bool ok, const std::string& message) { require(ok, "'" + source + "': " + who + " " + message); };
   bad(in.width >= 1 && in.height >= 1 && in.width <= kMaxImageSidePx && in.height <= kMaxImageSidePx,
       "image size " + std::to_string(in.width) + "x" + std::to_string(in.height) + " px is impossible: width and height must be 1.." +

@@ -1,6 +1,7 @@
 // JSON parsing with a depth limit and field access with messages naming the file and the key.
 #include "core/io/json_fields.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <new>
@@ -33,17 +34,38 @@ std::string type_of(const json& j) {
   return "a binary value";
 }
 
+// The deepest nesting of arrays and objects, by one pass over the text (strings skipped). nlohmann's
+// callback parser could enforce this too, but it is quadratic on long arrays.
+int nesting_depth(std::string_view text, int stop_above) {
+  int depth = 0, deepest = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\')
+        ++i;
+      else if (c == '"')
+        in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > stop_above) return deepest;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
 }  // namespace
 
 json parse_json_text(std::string_view text, const std::string& file, int max_depth) {
-  // Deep nesting is refused while parsing: printing or copying such a value later would recurse.
-  const json::parser_callback_t limit = [&](int depth, json::parse_event_t, json&) {
-    if (depth > max_depth)
-      throw Error(file + " nests arrays or objects deeper than " + std::to_string(max_depth) + " levels: not a file Furrow wrote");
-    return true;
-  };
+  // Deep nesting is refused before parsing: printing, copying or destroying such a value recurses.
+  if (nesting_depth(text, max_depth) > max_depth)
+    throw Error(file + " nests arrays or objects deeper than " + std::to_string(max_depth) + " levels: not a file Furrow wrote");
   try {
-    return json::parse(text.begin(), text.end(), limit);
+    return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     throw Error(file + " is not valid JSON (" + plain(e.what()) + ")");
   } catch (const std::bad_alloc&) {

@@ -2,6 +2,7 @@
 // with plain OpenCV): factor weights, range handling, threshold, morphology.
 #pragma once
 #include <filesystem>
+#include <string>
 
 #include "core/seg/segment.h"
 
@@ -14,5 +15,8 @@ void save_preset(const std::filesystem::path& path, const SegmentOptions& option
 
 // Throws furrow::Error naming the file and the missing or bad key.
 SegmentOptions load_preset(const std::filesystem::path& path);
+
+// The same from the file's bytes; `source` names the file in messages (fuzz targets call this).
+SegmentOptions decode_preset(const std::string& text, const std::string& source);
 
 }  // namespace furrow::seg

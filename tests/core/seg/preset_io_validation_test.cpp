@@ -1,0 +1,65 @@
+// Preset files with wrong types or values are refused naming the preset and the key; before, a
+// string where a number belongs read as 0 and threshold errors did not say which file.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "core/seg/preset_io.h"
+#include "core/util/error.h"
+
+namespace furrow::seg {
+namespace {
+
+const std::string kPreset =
+    "%YAML:1.0\n"
+    "furrow_preset: 1\n"
+    "factor: \"5B-3R-3G\"\n"
+    "kind: linear\n"
+    "weights_rgb: [ -3., -3., 5. ]\n"
+    "offset: 0.\n"
+    "range: clamp\n"
+    "threshold: \"local:9x9:1.5\"\n"
+    "morphology: open-close\n"
+    "morph_kernel_px: 7\n";
+
+std::string with(std::string text, const std::string& from, const std::string& to) {
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+void expect_refused(const std::string& text, const std::string& needle) {
+  try {
+    decode_preset(text, "my-preset.yaml");
+    ADD_FAILURE() << "accepted; expected an error mentioning " << needle;
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("my-preset.yaml"), std::string::npos) << m;
+    EXPECT_NE(m.find(needle), std::string::npos) << "expected '" << needle << "' in: " << m;
+  }
+}
+
+TEST(PresetIoValidation, TheBaseReads) {
+  const SegmentOptions o = decode_preset(kPreset, "my-preset.yaml");
+  EXPECT_EQ(o.factor.b, 5);
+  EXPECT_EQ(o.morph_kernel_px, 7);
+  EXPECT_EQ(o.threshold.window_cols, 9);
+}
+
+TEST(PresetIoValidation, WrongTypesAndValuesNameTheKey) {
+  expect_refused(with(kPreset, "morph_kernel_px: 7", "morph_kernel_px: seven"), "morph_kernel_px must be an integer");
+  expect_refused(with(kPreset, "morph_kernel_px: 7", "morph_kernel_px: 0"), "morph_kernel_px is 0, outside 1..255");
+  expect_refused(with(kPreset, "offset: 0.", "offset: .nan"), "offset must be a finite number");
+  expect_refused(with(kPreset, "[ -3., -3., 5. ]", "[ -3., \"x\", 5. ]"), "weights_rgb must be a list of 3 numbers");
+  expect_refused(with(kPreset, "[ -3., -3., 5. ]", "[ -3., 5. ]"), "weights_rgb must be a list of 3 numbers");
+  expect_refused(with(kPreset, "\"local:9x9:1.5\"", "\"local:9y9\""), "threshold is wrong");
+  expect_refused(with(kPreset, "threshold: \"local:9x9:1.5\"", "threshold: 128"), "threshold must be a string");
+  expect_refused(with(kPreset, "range: clamp", "range: stretch"), "range is wrong");
+  expect_refused(with(kPreset, "kind: linear", "kind: 3"), "kind must be a string");
+  expect_refused("%YAML:1.0\nfoo: [1, 2\n", "is not OpenCV YAML");
+  expect_refused("%YAML:1.0\nweights_rgb: [1, 2, 3]\n", "has no furrow_preset key");
+}
+
+}  // namespace
+}  // namespace furrow::seg
