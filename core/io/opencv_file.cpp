@@ -92,6 +92,9 @@ class Reader {
     const long long present = n["data"].isSeq() ? static_cast<long long>(n["data"].size()) : 1;
     if (rows < 0 || cols < 0 || rows * cols != present)
       fail(key, "says " + std::to_string(rows) + "x" + std::to_string(cols) + " but holds " + std::to_string(present) + " numbers");
+    if (n["data"].isSeq())
+      for (const cv::FileNode& v : n["data"])
+        if (!v.isInt() && !v.isReal()) fail(key, "data must hold numbers only");
     cv::Mat m;
     try {
       n >> m;

@@ -38,7 +38,10 @@ int run_program(const std::vector<std::string>& argv, const SpawnOptions& option
   const std::string out = options.stdout_path.empty() ? std::string("/dev/null") : options.stdout_path.string();
   posix_spawn_file_actions_addopen(&fa.actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&fa.actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa.actions, 2, "/dev/null", O_WRONLY, 0);
+  if (options.stderr_to_stdout)
+    posix_spawn_file_actions_adddup2(&fa.actions, 1, 2);
+  else
+    posix_spawn_file_actions_addopen(&fa.actions, 2, "/dev/null", O_WRONLY, 0);
 
   pid_t pid = 0;
   const int rc = ::posix_spawnp(&pid, args[0], &fa.actions, nullptr, args.data(), environ);

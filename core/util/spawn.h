@@ -8,9 +8,10 @@
 namespace furrow {
 
 struct SpawnOptions {
-  // Where the program's standard output goes; empty: /dev/null. Standard error always goes to
-  // /dev/null and standard input reads /dev/null (a file manager must not talk to our terminal).
+  // Where the program's standard output goes; empty: /dev/null. Standard input reads /dev/null
+  // (a file manager must not talk to our terminal).
   std::filesystem::path stdout_path;
+  bool stderr_to_stdout = false;  // false: standard error goes to /dev/null
 };
 
 // Runs argv[0] (looked up in PATH when it has no '/') with argv as its arguments, waits for it and
