@@ -118,7 +118,8 @@ std::string write_json(const CalibrationRecord& r) {
     j["rectification"] = {{"R1", mat(q.R1)}, {"R2", mat(q.R2)}, {"P1", mat(q.P1)}, {"P2", mat(q.P2)}, {"Q", mat(q.Q)},
                           {"width_px", q.size.width}, {"height_px", q.size.height}, {"vertical_error_px", num(q.vertical_error_px)}};
   }
-  return j.dump(2) + "\n";
+  // View names are image file names, which need not be UTF-8: replaced by U+FFFD rather than failing.
+  return j.dump(2, ' ', false, json::error_handler_t::replace) + "\n";
 }
 
 CalibrationRecord read_json(const std::string& text, const std::string& source) {

@@ -179,6 +179,17 @@ void manifest_from(const JsonField& doc, const std::string& default_title, Works
   }
 }
 
+// The manifest's bytes. JSON strings are UTF-8; a file name that is not (Linux allows any bytes)
+// cannot be stored, and is reported instead of nlohmann's "invalid UTF-8 byte".
+std::string manifest_bytes(const Workspace& w, const fs::path& target) {
+  try {
+    return w.to_json().dump(2) + "\n";
+  } catch (const json::type_error&) {
+    throw Error("cannot save " + target.string() +
+                ": a dataset, result or file name is not valid UTF-8, which JSON cannot hold; rename it and save again");
+  }
+}
+
 }  // namespace
 
 Workspace Workspace::from_json(const json& j, const fs::path& root) {
@@ -237,12 +248,12 @@ void Workspace::save() {
   fs::create_directories(root_, ec);
   if (ec) throw Error("cannot save " + manifest.string() + ": cannot create the folder (" + ec.message() + ")");
   if (fs::exists(manifest, ec)) fs::copy_file(manifest, root_ / "workspace.json.bak", fs::copy_options::overwrite_existing, ec);
-  write_file_atomic(manifest, to_json().dump(2) + "\n");
+  write_file_atomic(manifest, manifest_bytes(*this, manifest));
   fs::remove(root_ / kAutosaveName, ec);
   dirty_ = false;
 }
 
-void Workspace::autosave() const { write_file_atomic(root_ / kAutosaveName, to_json().dump(2) + "\n"); }
+void Workspace::autosave() const { write_file_atomic(root_ / kAutosaveName, manifest_bytes(*this, root_ / kAutosaveName)); }
 
 void Workspace::save_as(const fs::path& new_root_in) {
   const fs::path new_root = fs::absolute(new_root_in).lexically_normal();

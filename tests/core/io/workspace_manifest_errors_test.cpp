@@ -88,6 +88,29 @@ TEST(WorkspaceManifestErrors, ArraysBeyondTheLimitsAndDeepNestingAreRefused) {
                  "format_version is 99999999999, outside 1..");
 }
 
+// Linux file names may be any bytes; JSON holds UTF-8 only. The save says so instead of leaking
+// nlohmann's type_error, and the manifest on disk stays as it was.
+TEST(WorkspaceManifestErrors, NonUtf8FileNameIsASaveErrorNamingTheManifest) {
+  const fs::path d = fresh_dir("utf8");
+  Workspace w = Workspace::create(d);
+  w.save();
+  const std::string before = furrow::io::read_file(d / "workspace.json");
+  furrow::io::Dataset ds;
+  ds.name = "captures";
+  ds.files = {"img\xff\xfe.png"};
+  w.add_dataset(ds);
+  try {
+    w.save();
+    ADD_FAILURE() << "a manifest with a non-UTF-8 name was written";
+  } catch (const furrow::Error& e) {
+    EXPECT_NE(std::string(e.what()).find((d / "workspace.json").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("UTF-8"), std::string::npos) << e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "not a furrow::Error: " << e.what();
+  }
+  EXPECT_EQ(furrow::io::read_file(d / "workspace.json"), before);
+}
+
 TEST(WorkspaceManifestErrors, DecodeReadsTheSameBytesAsLoad) {
   const std::string ok = kHead + R"("title": "t", "datasets": [{"name": "a", "kind": "image_set", "files": ["x.png"]}], "results": []})";
   const Workspace w = Workspace::decode(ok, "/tmp/somewhere");
