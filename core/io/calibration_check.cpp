@@ -31,6 +31,8 @@ void require_finite(const cv::Matx<double, R, C>& m, const std::string& what, co
                                          ": every value must be a finite number");
 }
 
+}  // namespace
+
 void require_rotation(const cv::Matx33d& R, const std::string& what, const std::string& source) {
   require_finite(R, what, source);
   const cv::Matx33d e = R.t() * R - cv::Matx33d::eye();
@@ -43,6 +45,8 @@ void require_rotation(const cv::Matx33d& R, const std::string& what, const std::
           "'" + source + "': " + what + " is not a rotation: its determinant is " + num(det) + ", not +1" +
               (det < 0 ? " (a reflection)" : ""));
 }
+
+namespace {
 
 void check_camera(const CameraRecord& c, const std::string& source) {
   const camera::Intrinsics& in = c.intrinsics;

@@ -20,4 +20,8 @@ inline constexpr double kRotationTolerance = 1e-3;     // max |(R^T R - I)_ij| a
 // rectified projections with positive focal lengths.
 void check_calibration(const CalibrationRecord& record, const std::string& source);
 
+// Throws furrow::Error("'<source>': <what> is not a rotation ...") unless R is finite and
+// orthonormal with det +1 within kRotationTolerance. Extrinsic imports use it too.
+void require_rotation(const cv::Matx33d& R, const std::string& what, const std::string& source);
+
 }  // namespace furrow::io
