@@ -69,7 +69,12 @@ bool parse_formula(const std::string& key, std::array<double, 3>& w) {
 
 bool Factor::is_small_integer() const {
   if (kind != FactorKind::Linear) return true;
-  return is_integer(r) && is_integer(g) && is_integer(b) && std::abs(r) + std::abs(g) + std::abs(b) <= 128.0;
+  // Weights that all round to 0 without being 0 (e.g. 1e-13) are not integers for this purpose:
+  // the fast path would see an all-zero factor. Scaling them (the rounded path) keeps their
+  // direction. An all-zero factor stays integral (a constant index, an empty mask).
+  const double sum = std::abs(std::round(r)) + std::abs(std::round(g)) + std::abs(std::round(b));
+  const bool all_zero = r == 0 && g == 0 && b == 0;
+  return is_integer(r) && is_integer(g) && is_integer(b) && (sum > 0 || all_zero) && sum <= 128.0;
 }
 
 std::vector<Factor> presets() {
@@ -133,6 +138,8 @@ Factor parse_factor(const std::string& spec) {
     throw Error("unknown colour factor '" + spec + "': give a preset (" + names +
                 ") or three weights of R,G,B such as \"-3,-2,4\" or a formula such as \"5B-3R-3G\"");
   }
+  require(std::isfinite(w[0]) && std::isfinite(w[1]) && std::isfinite(w[2]),
+          "colour factor '" + spec + "' has a weight that is not a finite number");
   require(w[0] != 0 || w[1] != 0 || w[2] != 0, "colour factor '" + spec + "' has all weights zero");
   Factor f = linear(spec, w[0], w[1], w[2]);
   f.name = factor_to_string(f);

@@ -7,7 +7,8 @@
 
 namespace furrow::seg {
 namespace {
-double ratio(int64_t num, int64_t den) { return den == 0 ? 1.0 : static_cast<double>(num) / static_cast<double>(den); }
+// zero_division = 0, as torchmetrics and scikit-learn default to.
+double ratio(int64_t num, int64_t den) { return den == 0 ? 0.0 : static_cast<double>(num) / static_cast<double>(den); }
 }  // namespace
 
 cv::Mat class_mask(const cv::Mat& mask_pixels, int positive) {
@@ -46,13 +47,20 @@ Confusion confusion(const cv::Mat& predicted, const cv::Mat& truth) {
 }
 
 Metrics metrics_from(const Confusion& c) {
+  require(c.tp >= 0 && c.fp >= 0 && c.fn >= 0 && c.tn >= 0, "confusion counts must not be negative");
+  require(c.total() > 0, "no pixels to score: the confusion is empty");
   Metrics m;
+  m.class_present = c.tp + c.fp + c.fn > 0;
+  m.background_present = c.tn + c.fn + c.fp > 0;
   m.pa = ratio(c.tp + c.tn, c.total());
   m.cpa = ratio(c.tp, c.tp + c.fp);
-  const double cpa_background = ratio(c.tn, c.tn + c.fn);
-  m.mpa = (m.cpa + cpa_background) / 2;
   m.iou = ratio(c.tp, c.tp + c.fp + c.fn);
-  m.miou = (m.iou + ratio(c.tn, c.tn + c.fn + c.fp)) / 2;
+  const double cpa_background = ratio(c.tn, c.tn + c.fn);
+  const double iou_background = ratio(c.tn, c.tn + c.fn + c.fp);
+  // At least one of the two classes is present in a non-empty confusion.
+  const int present = (m.class_present ? 1 : 0) + (m.background_present ? 1 : 0);
+  m.mpa = ((m.class_present ? m.cpa : 0.0) + (m.background_present ? cpa_background : 0.0)) / present;
+  m.miou = ((m.class_present ? m.iou : 0.0) + (m.background_present ? iou_background : 0.0)) / present;
   return m;
 }
 

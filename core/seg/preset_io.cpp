@@ -1,6 +1,8 @@
 // Preset YAML writer and reader.
 #include "core/seg/preset_io.h"
 
+#include <cmath>
+
 #include <opencv2/core.hpp>
 
 #include "core/io/atomic_file.h"
@@ -48,6 +50,8 @@ SegmentOptions load_preset(const std::filesystem::path& path) {
     o.factor.g = w[1];
     o.factor.b = w[2];
     o.factor.offset = fs["offset"].empty() ? 0.0 : static_cast<double>(fs["offset"]);
+    require(std::isfinite(w[0]) && std::isfinite(w[1]) && std::isfinite(w[2]) && std::isfinite(o.factor.offset),
+            where + ": weights_rgb and offset must be finite numbers");
     o.factor.name = fs["factor"].empty() ? factor_to_string(o.factor) : static_cast<std::string>(fs["factor"]);
   }
   if (!fs["range"].empty()) o.range = range_mode_from_string(fs["range"]);

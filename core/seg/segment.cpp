@@ -2,6 +2,7 @@
 #include "core/seg/segment.h"
 
 #include <algorithm>
+#include <array>
 #include <cfloat>
 #include <cmath>
 #include <cstdint>
@@ -70,88 +71,183 @@ void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& sta
 
 // --- fast path kernels -------------------------------------------------------------------
 
+// Largest |index| the int16 kernels may see: 255 * 128 = 32640 < 32767, so no product, partial
+// sum or biased value can overflow, and the SIMD body and the scalar tail agree exactly.
+constexpr int kMaxWeightSum = 128;
+
 struct IntWeights {
-  int r = 0, g = 0, b = 0, offset = 0;
-  int lo = 0, hi = 0;  // the smallest and largest index any pixel can have
+  int r = 0, g = 0, b = 0;
+  int lo = 0, hi = 0;  // the smallest and largest raw index any pixel can have
 };
 
+void check_factor(const Factor& f) {
+  require(std::isfinite(f.r) && std::isfinite(f.g) && std::isfinite(f.b) && std::isfinite(f.offset),
+          "colour factor '" + f.name + "' has a weight or offset that is not a finite number");
+}
+
+// Integer weights for the int16 kernels. Small integer factors are used as they are; any other
+// factor is scaled to sum |w| = 128 (min-max normalisation ignores scale) and apportioned by
+// largest remainder: floor every scaled magnitude, then give the missing units to the largest
+// fractional parts. The sum is then exactly 128 (plain rounding can give 129, and 255 * 129
+// overflows int16) and every weight is within 1 of its scaled value.
 IntWeights integer_weights(const Factor& f, bool& quantised) {
-  IntWeights w;
-  double r = f.r, g = f.g, b = f.b;
+  check_factor(f);
+  const std::array<double, 3> in{f.r, f.g, f.b};
+  std::array<int, 3> out{};
   quantised = !f.is_small_integer();
-  if (quantised) {
-    // Min-max normalisation is invariant to scale, so scale to sum |w| = 128 and round.
-    const double s = 128.0 / (std::abs(r) + std::abs(g) + std::abs(b));
-    r *= s;
-    g *= s;
-    b *= s;
+  if (!quantised) {
+    for (int i = 0; i < 3; ++i) out[i] = static_cast<int>(std::lround(in[i]));
+  } else {
+    // Divide by the largest magnitude first so that huge or subnormal weights stay finite.
+    const double top = std::max({std::abs(in[0]), std::abs(in[1]), std::abs(in[2])});
+    require(top > 0, "colour factor '" + f.name + "' has all weights zero");
+    std::array<double, 3> mag{};
+    double sum = 0;
+    for (int i = 0; i < 3; ++i) sum += (mag[i] = std::abs(in[i]) / top);
+    std::array<int, 3> units{};
+    int total = 0;
+    for (int i = 0; i < 3; ++i) {
+      mag[i] *= kMaxWeightSum / sum;
+      units[i] = std::min(kMaxWeightSum, static_cast<int>(std::floor(mag[i])));
+      total += units[i];
+    }
+    std::array<int, 3> order{0, 1, 2};
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return mag[a] - units[a] > mag[b] - units[b]; });
+    for (int k = 0; total < kMaxWeightSum && k < 3; ++k)
+      if (in[order[k]] != 0) {
+        ++units[order[k]];
+        ++total;
+      }
+    for (int i = 0; i < 3; ++i) out[i] = in[i] < 0 ? -units[i] : units[i];
   }
-  w.r = static_cast<int>(std::lround(r));
-  w.g = static_cast<int>(std::lround(g));
-  w.b = static_cast<int>(std::lround(b));
-  w.offset = static_cast<int>(std::lround(f.offset));
-  for (int c : {w.r, w.g, w.b}) (c < 0 ? w.lo : w.hi) += 255 * c;
+  IntWeights w;
+  w.r = out[0];
+  w.g = out[1];
+  w.b = out[2];
+  for (int c : out) (c < 0 ? w.lo : w.hi) += 255 * c;
+  require(std::abs(w.r) + std::abs(w.g) + std::abs(w.b) <= kMaxWeightSum,
+          "internal error: fast-path weights of '" + f.name + "' exceed the int16 range");
   return w;
 }
 
-// Computes the int16 index of `n` BGR pixels into `out`.
-inline void index_row(const uint8_t* bgr, int n, const IntWeights& w, int16_t* out) {
+#if CV_SIMD128
+// Biased index (raw - lo) of 16 BGR pixels. Wrapping arithmetic, like the scalar tail's cast,
+// so both compute the same value by construction (no value wraps while sum |w| <= 128).
+inline void index16(const uint8_t* bgr, const cv::v_int16x8& vr, const cv::v_int16x8& vg, const cv::v_int16x8& vb,
+                    const cv::v_int16x8& vlo, cv::v_int16x8& v0, cv::v_int16x8& v1) {
+  cv::v_uint8x16 b8, g8, r8;
+  cv::v_load_deinterleave(bgr, b8, g8, r8);
+  cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
+  cv::v_expand(b8, b0, b1);
+  cv::v_expand(g8, g0, g1);
+  cv::v_expand(r8, r0, r1);
+  v0 = cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr),
+                                                    cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg)),
+                                     cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb)),
+                      vlo);
+  v1 = cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr),
+                                                    cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg)),
+                                     cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb)),
+                      vlo);
+}
+#endif
+
+inline uint16_t index1(const uint8_t* px, const IntWeights& w) {
+  return static_cast<uint16_t>(w.r * px[2] + w.g * px[1] + w.b * px[0] - w.lo);
+}
+
+// Biased index (raw - lo, in 0 .. hi - lo) of `n` BGR pixels into `out`.
+inline void index_row(const uint8_t* bgr, int n, const IntWeights& w, uint16_t* out) {
   int x = 0;
 #if CV_SIMD128
   const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
   const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
   const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
+  const cv::v_int16x8 vlo = cv::v_setall_s16(static_cast<short>(w.lo));
   for (; x + 16 <= n; x += 16) {
-    cv::v_uint8x16 b8, g8, r8;
-    cv::v_load_deinterleave(bgr + 3 * x, b8, g8, r8);
-    cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
-    cv::v_expand(b8, b0, b1);
-    cv::v_expand(g8, g0, g1);
-    cv::v_expand(r8, r0, r1);
-    const cv::v_int16x8 v0 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb);
-    const cv::v_int16x8 v1 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb);
-    cv::v_store(out + x, v0);
-    cv::v_store(out + x + 8, v1);
+    cv::v_int16x8 v0, v1;
+    index16(bgr + 3 * x, vr, vg, vb, vlo, v0, v1);
+    cv::v_store(out + x, cv::v_reinterpret_as_u16(v0));
+    cv::v_store(out + x + 8, cv::v_reinterpret_as_u16(v1));
   }
 #endif
-  for (; x < n; ++x)
-    out[x] = static_cast<int16_t>(w.r * bgr[3 * x + 2] + w.g * bgr[3 * x + 1] + w.b * bgr[3 * x]);
+  for (; x < n; ++x) out[x] = index1(bgr + 3 * x, w);
 }
 
-// mask = index > cut, for `n` pixels.
+// mask = biased index > cut, for `n` pixels (cut in -1 .. hi - lo).
 inline void threshold_row(const uint8_t* bgr, int n, const IntWeights& w, int16_t cut, uint8_t* mask) {
   int x = 0;
 #if CV_SIMD128
   const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
   const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
   const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
+  const cv::v_int16x8 vlo = cv::v_setall_s16(static_cast<short>(w.lo));
   const cv::v_int16x8 vc = cv::v_setall_s16(cut);
   for (; x + 16 <= n; x += 16) {
-    cv::v_uint8x16 b8, g8, r8;
-    cv::v_load_deinterleave(bgr + 3 * x, b8, g8, r8);
-    cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
-    cv::v_expand(b8, b0, b1);
-    cv::v_expand(g8, g0, g1);
-    cv::v_expand(r8, r0, r1);
-    const cv::v_int16x8 v0 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb);
-    const cv::v_int16x8 v1 = cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg) +
-                             cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb);
+    cv::v_int16x8 v0, v1;
+    index16(bgr + 3 * x, vr, vg, vb, vlo, v0, v1);
     const cv::v_int16x8 m0 = v0 > vc, m1 = v1 > vc;
     cv::v_store(mask + x, cv::v_reinterpret_as_u8(cv::v_pack(m0, m1)));
   }
 #endif
-  for (; x < n; ++x) {
-    const int v = w.r * bgr[3 * x + 2] + w.g * bgr[3 * x + 1] + w.b * bgr[3 * x];
-    mask[x] = v > cut ? 255 : 0;
-  }
+  for (; x < n; ++x) mask[x] = static_cast<int16_t>(index1(bgr + 3 * x, w)) > cut ? 255 : 0;
 }
+
+// Histogram of biased index values in four interleaved 16-bit tables: neighbouring pixels often
+// share a value (a uniform road), and one table would serialise their increments; 16-bit counts
+// keep all four in L1. Every pixel is counted, the tail of a row included, and the tables are
+// flushed into 64-bit totals before any counter can pass 65535, whatever the width.
+class SplitHistogram {
+ public:
+  explicit SplitHistogram(int bins) : bins_(bins), tables_(4 * static_cast<size_t>(bins), 0), totals_(bins, 0) {}
+
+  void add(const uint16_t* v, int n) {
+    constexpr int kChunk = 4 * 16384;  // pixels per step: at most 16384 increments per table
+    for (int x0 = 0; x0 < n; x0 += kChunk) {
+      const int len = std::min(kChunk, n - x0);
+      const int per_table = (len + 3) / 4;
+      if (pending_ + per_table > 65535) flush();
+      const uint16_t* p = v + x0;
+      uint16_t* h0 = tables_.data();
+      uint16_t* h1 = h0 + bins_;
+      uint16_t* h2 = h1 + bins_;
+      uint16_t* h3 = h2 + bins_;
+      int x = 0;
+      for (; x + 4 <= len; x += 4) {
+        ++h0[p[x]];
+        ++h1[p[x + 1]];
+        ++h2[p[x + 2]];
+        ++h3[p[x + 3]];
+      }
+      uint16_t* tail[3] = {h0, h1, h2};
+      for (int k = 0; x < len; ++x, ++k) ++tail[k][p[x]];
+      pending_ += per_table;
+    }
+  }
+
+  // Flushes and hands over the totals.
+  std::vector<uint64_t> take() {
+    flush();
+    return std::move(totals_);
+  }
+
+ private:
+  void flush() {
+    if (pending_ == 0) return;
+    const size_t b = static_cast<size_t>(bins_);
+    for (size_t i = 0; i < b; ++i) {
+      totals_[i] += static_cast<uint64_t>(tables_[i]) + tables_[i + b] + tables_[i + 2 * b] + tables_[i + 3 * b];
+      tables_[i] = tables_[i + b] = tables_[i + 2 * b] = tables_[i + 3 * b] = 0;
+    }
+    pending_ = 0;
+  }
+
+  int bins_;
+  std::vector<uint16_t> tables_;
+  std::vector<uint64_t> totals_;
+  int pending_ = 0;  // the most increments any one table received since the last flush
+};
 
 inline void green_rule_row(const uint8_t* bgr, int n, uint8_t* mask) {
   int x = 0;
@@ -300,6 +396,7 @@ SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& option
   SegmentResult result;
   Stopwatch total, stage;
   const Factor& f = options.factor;
+  check_factor(f);
   if (f.kind == FactorKind::GreenDominant) {
     std::vector<cv::Mat> ch;
     cv::split(bgr, ch);
@@ -348,6 +445,7 @@ SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& option
 SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   check_input(bgr);
   const Factor& f = options.factor;
+  check_factor(f);
   if (f.kind == FactorKind::Linear && !f.is_small_integer() && options.range == RangeMode::Clamp) {
     // Clamping is not scale-invariant, so rounded weights would change the answer: stay exact.
     return segment_reference(bgr, options);
@@ -374,104 +472,94 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   }
 
   const IntWeights w = integer_weights(f, result.quantised_weights);
-  const int bins = w.hi - w.lo + 1;
+  result.fast_weights_rgb = {w.r, w.g, w.b};
+  const int bins = w.hi - w.lo + 1;  // biased index values 0 .. hi - lo, at most 32641
 
-  // Pass 1: index per pixel into a row buffer, then one histogram over the raw index values.
-  // The raw histogram gives min and max (first and last non-empty bins) for free.
-  std::vector<std::vector<uint32_t>> partial(kStripes);
+  // Pass 1: biased index per pixel into a row buffer, then one histogram over those values.
+  // The histogram gives min and max (first and last non-empty bins) for free.
+  std::vector<std::vector<uint64_t>> partial(kStripes);
   std::vector<int> stripe_min(kStripes, INT32_MAX), stripe_max(kStripes, INT32_MIN);
   const int hist_step = std::max(1, options.histogram_row_step);
   for_rows(cv::Range(0, kStripes), [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s) {
-      // Four interleaved 16-bit tables: neighbouring pixels often share a value (a uniform road),
-      // and one table would serialise their increments; 16-bit counts keep all four in L1.
-      // They are flushed into 32-bit totals before they can overflow.
-      std::vector<uint16_t> h(4 * static_cast<size_t>(bins), 0);
-      std::vector<uint32_t> totals(bins, 0);
-      uint16_t* h0 = h.data() - w.lo;
-      uint16_t* h1 = h0 + bins;
-      uint16_t* h2 = h1 + bins;
-      uint16_t* h3 = h2 + bins;
-      const auto flush = [&] {
-        for (int i = 0; i < bins; ++i) {
-          totals[i] += static_cast<uint32_t>(h[i]) + h[i + bins] + h[i + 2 * bins] + h[i + 3 * bins];
-          h[i] = h[i + bins] = h[i + 2 * bins] = h[i + 3 * bins] = 0;
-        }
-      };
-      // Rows per flush so that no 16-bit counter (one of four columns) exceeds 65535.
-      const int rows_per_flush = std::max(1, 65535 / ((cols + 3) / 4 + 1));
-      std::vector<int16_t> row(cols + 16);
-      const int y0 = rows * s / kStripes, y1 = rows * (s + 1) / kStripes;
-      int pending = 0;
+      const int y0 = static_cast<int>(int64_t{rows} * s / kStripes);
+      const int y1 = static_cast<int>(int64_t{rows} * (s + 1) / kStripes);
+      if (y0 == y1) continue;
+      SplitHistogram hist(bins);
+      std::vector<uint16_t> row(cols);
       for (int y = y0; y < y1; ++y) {
         index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
-        const int16_t* v = row.data();
         if (y % hist_step != 0) {  // outside the histogram sample: only the exact range
-          int16_t lo = v[0], hi = v[0];
-          for (int x = 1; x < cols; ++x) {
-            lo = std::min(lo, v[x]);
-            hi = std::max(hi, v[x]);
-          }
-          stripe_min[s] = std::min<int>(stripe_min[s], lo);
-          stripe_max[s] = std::max<int>(stripe_max[s], hi);
+          const auto [lo, hi] = std::minmax_element(row.begin(), row.end());
+          stripe_min[s] = std::min<int>(stripe_min[s], *lo);
+          stripe_max[s] = std::max<int>(stripe_max[s], *hi);
           continue;
         }
-        int x = 0;
-        for (; x + 4 <= cols; x += 4) {
-          ++h0[v[x]];
-          ++h1[v[x + 1]];
-          ++h2[v[x + 2]];
-          ++h3[v[x + 3]];
-        }
-        for (; x < cols; ++x) ++h0[v[x]];
-        if (++pending == rows_per_flush) {
-          flush();
-          pending = 0;
-        }
+        hist.add(row.data(), cols);
       }
-      flush();
-      partial[s] = std::move(totals);
+      partial[s] = hist.take();
     }
   }, kStripes);
-  std::vector<uint32_t> raw(bins, 0);
+  std::vector<uint64_t> raw(bins, 0);
   for (const auto& p : partial)
-    for (int i = 0; i < bins; ++i) raw[i] += p[i];
+    for (size_t i = 0; i < p.size(); ++i) raw[i] += p[i];
+  // Row 0 is always in the histogram sample, so at least one bin is filled.
   int first = 0, last = bins - 1;
-  while (first < bins && raw[first] == 0) ++first;
+  while (first < last && raw[first] == 0) ++first;
   while (last > first && raw[last] == 0) --last;
   for (int k = 0; k < kStripes; ++k) {
-    if (stripe_min[k] != INT32_MAX) first = std::min(first, stripe_min[k] - w.lo);
-    if (stripe_max[k] != INT32_MIN) last = std::max(last, stripe_max[k] - w.lo);
+    if (stripe_min[k] != INT32_MAX) first = std::min(first, stripe_min[k]);
+    if (stripe_max[k] != INT32_MIN) last = std::max(last, stripe_max[k]);
   }
-  const int vmin = first + w.lo, vmax = last + w.lo;
-  result.index_min = vmin + (result.quantised_weights ? 0 : f.offset);
-  result.index_max = vmax + (result.quantised_weights ? 0 : f.offset);
   result.timings.push_back({"index+histogram", stage.elapsed_ms()});
   stage.restart();
 
-  // Map every raw value to its 8-bit index exactly as cv::normalize / convertTo would.
-  std::vector<uint8_t> to_u8(last - first + 1);
-  if (options.range == RangeMode::MinMax) {
-    const double range = static_cast<double>(vmax - vmin);
-    const double scale = range > DBL_EPSILON ? 255.0 / range : 0.0;
-    const double shift = -vmin * scale;
-    const float fs = static_cast<float>(scale), fo = static_cast<float>(shift);
-    for (int v = vmin; v <= vmax; ++v) to_u8[v - vmin] = cv::saturate_cast<uint8_t>(static_cast<float>(v) * fs + fo);
+  // Map every index value present to its 8-bit value with the reference's own OpenCV calls
+  // (cv::normalize / convertTo on a float table of the values), so the rounding, FMA or not,
+  // is theirs bit for bit. The float value of a raw index v is what cv::transform computes:
+  // v exactly (integer weights, |v| <= 32640) plus the offset, rounded once to float. An image
+  // shorter than any SIMD vector takes OpenCV's scalar path, so the table then has rows as
+  // long as the image (a strided Mat) to take the same one.
+  const float offset_f = result.quantised_weights ? 0.0f : static_cast<float>(f.offset);
+  const auto as_float = [&](int biased) { return static_cast<float>(biased + w.lo) + offset_f; };
+  const int values = last - first + 1;
+  const int64_t pixels = int64_t{rows} * cols;
+  const int row_len = pixels < 64 ? static_cast<int>(pixels) : std::max(values, 64);
+  const int table_rows = (values + row_len - 1) / row_len;
+  cv::Mat storage(table_rows, row_len + 1, CV_32F, cv::Scalar(as_float(first)));
+  cv::Mat table_f = storage.colRange(0, row_len), table_u8;
+  for (int k = 0; k < values; ++k) table_f.at<float>(k / row_len, k % row_len) = as_float(first + k);
+  if (options.range == RangeMode::MinMax)
+    cv::normalize(table_f, table_u8, 0, 255, cv::NORM_MINMAX, CV_8U);
+  else
+    table_f.convertTo(table_u8, CV_8U);
+  std::vector<uint8_t> to_u8(values);
+  for (int k = 0; k < values; ++k) to_u8[k] = table_u8.at<uint8_t>(k / row_len, k % row_len);
+
+  if (!result.quantised_weights) {
+    result.index_min = as_float(first);
+    result.index_max = as_float(last);
   } else {
-    for (int v = vmin; v <= vmax; ++v) to_u8[v - vmin] = cv::saturate_cast<uint8_t>(v + w.offset);
+    // Back in the factor's units (approximately: the weights were rounded).
+    const double sum = std::abs(f.r) + std::abs(f.g) + std::abs(f.b);
+    const double unit = std::isfinite(sum) ? sum / kMaxWeightSum : 1.0;
+    result.index_min = (first + w.lo) * unit + f.offset;
+    result.index_max = (last + w.lo) * unit + f.offset;
   }
-  for (int v = vmin; v <= vmax; ++v) result.histogram[to_u8[v - vmin]] += raw[v - w.lo];
+  for (int k = 0; k < values; ++k) result.histogram[to_u8[k]] += static_cast<double>(raw[first + k]);
   result.threshold =
       options.threshold.kind == ThresholdKind::Fixed ? options.threshold.fixed_value : otsu_threshold(result.histogram);
-  // The 8-bit index is monotonic in the raw index, so "u8 > T" is "raw > cut" for one cut.
-  int cut = vmin - 1;
-  for (int v = vmin; v <= vmax; ++v)
-    if (to_u8[v - vmin] <= result.threshold) cut = v;
+  // The 8-bit index is monotonic in the raw index, so "u8 > T" is "biased > cut" for one cut.
+  int cut = first - 1;
+  for (int k = 0; k < values; ++k) {
+    require(k == 0 || to_u8[k] >= to_u8[k - 1], "internal error: the 8-bit index table is not monotonic");
+    if (to_u8[k] <= result.threshold) cut = first + k;
+  }
   result.timings.push_back({options.threshold.kind == ThresholdKind::Fixed ? "lut" : "otsu", stage.elapsed_ms()});
   stage.restart();
 
   // Pass 2: index again (cheaper than storing it) and compare.
-  const auto cut16 = static_cast<int16_t>(std::clamp(cut, -32768, 32767));
+  const auto cut16 = static_cast<int16_t>(cut);  // -1 .. 32640
   for_rows(cv::Range(0, rows), [&](const cv::Range& r) {
     for (int y = r.start; y < r.end; ++y) threshold_row(bgr.ptr<uint8_t>(y), cols, w, cut16, result.mask.ptr<uint8_t>(y));
   }, kStripes);
@@ -480,11 +568,11 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   if (options.want_index_image) {
     stage.restart();
     result.index_image.create(rows, cols, CV_8U);
-    std::vector<int16_t> row(cols + 16);
+    std::vector<uint16_t> row(cols);
     for (int y = 0; y < rows; ++y) {
       index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
       uint8_t* out = result.index_image.ptr<uint8_t>(y);
-      for (int x = 0; x < cols; ++x) out[x] = to_u8[row[x] - vmin];
+      for (int x = 0; x < cols; ++x) out[x] = to_u8[row[x] - first];
     }
     result.timings.push_back({"index image", stage.elapsed_ms()});
   }
@@ -492,7 +580,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   int64_t class_pixels = -1;
   if (hist_step == 1) {
     class_pixels = 0;
-    for (int v = std::max(cut + 1, vmin); v <= vmax; ++v) class_pixels += raw[v - w.lo];
+    for (int u = cut + 1; u <= last; ++u) class_pixels += static_cast<int64_t>(raw[u]);
   }
   finish(result, options, stage, total, class_pixels);
   return result;

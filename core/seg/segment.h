@@ -66,9 +66,12 @@ struct SegmentResult {
   cv::Mat index_image;              // CV_8U 8-bit index (reference always, fast only on request)
   std::array<double, 256> histogram{};  // of the 8-bit index (empty for the G>R and G>B rule)
   int threshold = -1;               // on the 8-bit index: class = index > threshold (-1: rule)
-  double index_min = 0, index_max = 0;  // raw index range in this frame (before range handling)
+  double index_min = 0, index_max = 0;  // raw index range in this frame, offset included (before range
+                                        // handling; approximate when the fast path rounded the weights)
   double class_fraction = 0;        // share of mask pixels that are the class
   bool quantised_weights = false;   // fast path only: non-integer weights were rounded (see docs)
+  std::array<int, 3> fast_weights_rgb{};  // fast path: the integer weights of R, G, B it used (the
+                                          // factor itself, or scaled to sum |w| = 128 and rounded)
   std::vector<StageTiming> timings; // per stage, in order
   double total_ms = 0;
 };
@@ -76,8 +79,11 @@ struct SegmentResult {
 // The straightforward OpenCV pipeline. Input CV_8UC3 BGR.
 SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& options);
 
-// The fused fast path (same mask as segment_reference on >= 99.9 % of pixels for integer
-// weights; see docs/segmentation.md). Input CV_8UC3 BGR. Uses up to 2 threads.
+// The fused fast path. For integer weights with sum |w| <= 128 (any offset) it gives the same
+// mask, threshold, histogram and index image as segment_reference, bit for bit; other factors
+// are rounded (min-max) or handed to the reference (clamp), see docs/segmentation.md. Input
+// CV_8UC3 BGR. With options.parallel, rows are split over cv::parallel_for_, i.e. over
+// cv::getNumThreads() threads; without it, it runs in the calling thread only.
 SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options);
 
 // Otsu's threshold on a 256-bin histogram, the same arithmetic as cv::threshold(THRESH_OTSU):

@@ -100,7 +100,7 @@ TEST(Segment, FastEqualsReferenceOnNoise) {
     o.factor = parse_factor(spec);
     const SegmentResult a = segment_reference(img, o), b = segment_fast(img, o);
     EXPECT_EQ(a.threshold, b.threshold) << spec;
-    EXPECT_GE(identical_share(a.mask, b.mask), 0.999) << spec;
+    EXPECT_EQ(identical_share(a.mask, b.mask), 1.0) << spec;  // integer weights: bit-identical
   }
 }
 
@@ -112,7 +112,7 @@ TEST(Segment, FastEqualsReferenceOnAisle) {
   SegmentOptions o;
   const SegmentResult ref = segment_reference(img, o), fast = segment_fast(img, o);
   EXPECT_EQ(ref.threshold, fast.threshold);
-  EXPECT_GE(identical_share(ref.mask, fast.mask), 0.999);
+  EXPECT_EQ(identical_share(ref.mask, fast.mask), 1.0);
   // The fast path counts the class from its histogram; it must match the mask.
   EXPECT_DOUBLE_EQ(fast.class_fraction, cv::countNonZero(fast.mask) / static_cast<double>(fast.mask.total()));
   // A sampled histogram keeps the exact range, so the mask stays (almost) the same.
