@@ -1,4 +1,5 @@
-// `furrow bench [SUITE...] [--list] [--min-time S]`: runs the benchmark suites of tests/bench.
+// `furrow bench [SUITE...] [--list] [--min-time S] [--repetitions N]`: runs the benchmark suites
+// of tests/bench (each case at its stated thread count, median of N repetitions with min/max).
 #include <iostream>
 
 #include "app/cli/command.h"
@@ -13,7 +14,10 @@ void add_bench_command(CLI::App& root, CommandContext& context) {
   auto options = std::make_shared<bench::RunOptions>();
   cmd->add_option("suites", *names, "Suites to run (all when none is given)");
   cmd->add_flag("--list", *list, "List the suites and exit");
-  cmd->add_option("--min-time", options->min_time_s, "Minimum seconds per case")->check(CLI::PositiveNumber);
+  cmd->add_option("--min-time", options->min_time_s, "Minimum seconds per repetition of a case")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--repetitions", options->repetitions, "Repetitions per case; the median and min/max are shown")
+      ->check(CLI::Range(1, 1000));
   cmd->callback([&context, names, list, options] {
     if (*list) {
       for (const bench::Suite& s : bench::all_suites()) std::cout << s.name << "  " << s.description << "\n";

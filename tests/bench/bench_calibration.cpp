@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -53,51 +52,60 @@ Suite calibration_suite() {
     auto in = load();
     std::vector<Case> cases;
     if (in->images.empty()) return cases;  // opencv-doc missing: nothing to time
-    cases.push_back({"opencv_detect_13", true, [in](benchmark::State& st) {
-                       for (auto _ : st)
-                         for (const cv::Mat& img : in->images) {
-                           std::vector<cv::Point2f> c;
-                           if (cv::findChessboardCorners(img, in->board.pattern_size(), c,
-                                                         cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE | cv::CALIB_CB_FAST_CHECK))
-                             cv::cornerSubPix(img, c, {11, 11}, {-1, -1},
-                                              cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
-                           benchmark::DoNotOptimize(c.data());
+    // Each case at 1 thread and at all threads (OpenCV's pool; Furrow's Ceres solve is
+    // single-threaded by design, so it only gains where it calls OpenCV).
+    for (const int threads : thread_counts()) {
+      cases.push_back({"opencv_detect_13", true, [in](benchmark::State& st) {
+                         for (auto _ : st)
+                           for (const cv::Mat& img : in->images) {
+                             std::vector<cv::Point2f> c;
+                             if (cv::findChessboardCorners(img, in->board.pattern_size(), c,
+                                                           cv::CALIB_CB_ADAPTIVE_THRESH | cv::CALIB_CB_NORMALIZE_IMAGE |
+                                                               cv::CALIB_CB_FAST_CHECK))
+                               cv::cornerSubPix(img, c, {11, 11}, {-1, -1},
+                                                cv::TermCriteria(cv::TermCriteria::EPS + cv::TermCriteria::COUNT, 30, 1e-4));
+                             benchmark::DoNotOptimize(c.data());
+                           }
+                       }, threads});
+      cases.push_back({"furrow_detect_13", false, [in](benchmark::State& st) {
+                         for (auto _ : st)
+                           for (const cv::Mat& img : in->images)
+                             benchmark::DoNotOptimize(board::detect_chessboard(img, in->board).corners.data());
+                       }, threads, "opencv_detect_13"});
+      cases.push_back({"opencv_calibrateCamera", true, [in](benchmark::State& st) {
+                         const std::vector<std::vector<cv::Point3f>> object(in->corners.size(), in->board.object_points());
+                         for (auto _ : st) {
+                           cv::Mat K, D;
+                           std::vector<cv::Mat> r, t;
+                           benchmark::DoNotOptimize(cv::calibrateCamera(object, in->corners, in->size, K, D, r, t));
                          }
-                     }});
-    cases.push_back({"furrow_detect_13", false, [in](benchmark::State& st) {
-                       for (auto _ : st)
-                         for (const cv::Mat& img : in->images) benchmark::DoNotOptimize(board::detect_chessboard(img, in->board).corners.data());
-                     }});
-    cases.push_back({"opencv_calibrateCamera", false, [in](benchmark::State& st) {
-                       const std::vector<std::vector<cv::Point3f>> object(in->corners.size(), in->board.object_points());
-                       for (auto _ : st) {
-                         cv::Mat K, D;
-                         std::vector<cv::Mat> r, t;
-                         benchmark::DoNotOptimize(cv::calibrateCamera(object, in->corners, in->size, K, D, r, t));
-                       }
-                     }});
-    cases.push_back({"furrow_calibrate_mono", false, [in](benchmark::State& st) {
-                       for (auto _ : st) benchmark::DoNotOptimize(calib::calibrate_mono(in->board, in->size, in->views).pixel_rms);
-                     }});
+                       }, threads});
+      cases.push_back({"furrow_calibrate_mono", false, [in](benchmark::State& st) {
+                         for (auto _ : st)
+                           benchmark::DoNotOptimize(calib::calibrate_mono(in->board, in->size, in->views).pixel_rms);
+                       }, threads, "opencv_calibrateCamera"});
+    }
     return cases;
   };
   s.summary = [](const std::vector<Measured>& m) {
-    double od = 0, fd = 0, oc = 0, fc = 0;
-    for (const Measured& x : m) {
-      if (x.name == "opencv_detect_13") od = x.ms_per_iteration;
-      if (x.name == "furrow_detect_13") fd = x.ms_per_iteration;
-      if (x.name == "opencv_calibrateCamera") oc = x.ms_per_iteration;
-      if (x.name == "furrow_calibrate_mono") fc = x.ms_per_iteration;
+    std::vector<std::string> lines;
+    for (const int threads : thread_counts()) {
+      const auto ms = [&](const char* name) {
+        const Measured* x = find_case(m, name, threads);
+        return x ? x->ms_per_iteration : 0.0;
+      };
+      lines.push_back(cv::format("%d thread%s: per image opencv detect %.2f ms, furrow detect %.2f ms; "
+                                 "detect_speedup=%.2fx solve_speedup=%.2fx",
+                                 threads, threads == 1 ? "" : "s", ms("opencv_detect_13") / 13, ms("furrow_detect_13") / 13,
+                                 speedup_over_reference(m, "furrow_detect_13", threads),
+                                 speedup_over_reference(m, "furrow_calibrate_mono", threads)));
     }
-    std::ostringstream a, b;
-    a.setf(std::ios::fixed);
-    a.precision(2);
-    a << "per image: opencv detect " << od / 13 << " ms, furrow detect " << fd / 13 << " ms";
-    b.setf(std::ios::fixed);
-    b.precision(2);
-    b << "detect_speedup=" << (fd > 0 ? od / fd : 0) << "x solve_speedup=" << (fc > 0 ? oc / fc : 0)
-      << "x (furrow solve includes covariance, residuals and coverage)";
-    return std::vector<std::string>{a.str(), b.str()};
+    const int all = thread_counts().back();
+    lines.push_back(cv::format("detect_speedup=%.2fx solve_speedup=%.2fx (%d threads each; furrow solve includes "
+                               "covariance, residuals and coverage)",
+                               speedup_over_reference(m, "furrow_detect_13", all),
+                               speedup_over_reference(m, "furrow_calibrate_mono", all), all));
+    return lines;
   };
   return s;
 }

@@ -16,20 +16,22 @@ Suite io_suite() {
     std::filesystem::create_directories(dir);
     auto payload = std::make_shared<std::string>(64 * 1024, 'x');
     std::vector<Case> cases;
+    // Both are one thread by nature (a single file write); stated as such.
     cases.push_back({"ofstream_overwrite", true, [dir, payload](benchmark::State& st) {
                        for (auto _ : st) {
                          std::ofstream f(dir / "plain.json", std::ios::binary | std::ios::trunc);
                          f.write(payload->data(), static_cast<std::streamsize>(payload->size()));
                        }
-                     }});
+                     }, 1});
     cases.push_back({"write_file_atomic", false, [dir, payload](benchmark::State& st) {
                        for (auto _ : st) io::write_file_atomic(dir / "atomic.json", *payload);
-                     }});
+                     }, 1});
     return cases;
   };
   s.summary = [](const std::vector<Measured>& m) {
-    const double ratio = speedup_over_reference(m, "write_file_atomic");
-    return std::vector<std::string>{"atomic_cost=" + std::to_string(ratio > 0 ? 1.0 / ratio : 0.0) + "x"};
+    const double ratio = speedup_over_reference(m, "write_file_atomic", 1);
+    return std::vector<std::string>{"atomic_cost=" + std::to_string(ratio > 0 ? 1.0 / ratio : 0.0) +
+                                    "x (1 thread; ratio of medians)"};
   };
   return s;
 }
