@@ -85,11 +85,33 @@ void check_factor(const Factor& f) {
           "colour factor '" + f.name + "' has a weight or offset that is not a finite number");
 }
 
-// Integer weights for the int16 kernels. Small integer factors are used as they are; any other
-// factor is scaled to sum |w| = 128 (min-max normalisation ignores scale) and apportioned by
-// largest remainder: floor every scaled magnitude, then give the missing units to the largest
-// fractional parts. The sum is then exactly 128 (plain rounding can give 129, and 255 * 129
-// overflows int16) and every weight is within 1 of its scaled value.
+// Largest-remainder apportionment of the magnitudes `mag` (summing to `target`) into integers
+// summing to exactly `target`: floor each, then give the missing units to the largest
+// fractional parts (never to a zero weight). Each result is within 1 of its magnitude.
+std::array<int, 3> apportion(const std::array<double, 3>& mag, int target) {
+  std::array<int, 3> units{};
+  int total = 0;
+  for (int i = 0; i < 3; ++i) {
+    units[i] = std::min(target, static_cast<int>(std::floor(mag[i])));
+    total += units[i];
+  }
+  std::array<int, 3> order{0, 1, 2};
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return mag[a] - units[a] > mag[b] - units[b]; });
+  for (int k = 0; total < target && k < 3; ++k)
+    if (mag[order[k]] > 0) {
+      ++units[order[k]];
+      ++total;
+    }
+  return units;
+}
+
+// Integer weights for the int16 kernels. Small integer factors are used as they are. Any other
+// factor only needs the right direction (min-max normalisation ignores scale), so it becomes the
+// integer vector with sum |w| = k <= 128 whose direction is closest to the factor's: for each k,
+// the magnitudes scaled to sum k are apportioned by largest remainder (sum exactly k, each
+// within 1 of its scaled value; plain rounding of 128 can give 129, and 255 * 129 overflows
+// int16), and the k with the smallest L1 distance between the two unit-sum directions wins
+// (the smallest such k on ties: fewer histogram bins). 1.3,-2.7,0.9 becomes 13,-27,9 exactly.
 IntWeights integer_weights(const Factor& f, bool& quantised) {
   check_factor(f);
   const std::array<double, 3> in{f.r, f.g, f.b};
@@ -101,25 +123,22 @@ IntWeights integer_weights(const Factor& f, bool& quantised) {
     // Divide by the largest magnitude first so that huge or subnormal weights stay finite.
     const double top = std::max({std::abs(in[0]), std::abs(in[1]), std::abs(in[2])});
     require(top > 0, "colour factor '" + f.name + "' has all weights zero");
-    std::array<double, 3> mag{};
+    std::array<double, 3> unit{};  // magnitudes with sum 1
     double sum = 0;
-    for (int i = 0; i < 3; ++i) sum += (mag[i] = std::abs(in[i]) / top);
-    std::array<int, 3> units{};
-    int total = 0;
-    for (int i = 0; i < 3; ++i) {
-      mag[i] *= kMaxWeightSum / sum;
-      units[i] = std::min(kMaxWeightSum, static_cast<int>(std::floor(mag[i])));
-      total += units[i];
-    }
-    std::array<int, 3> order{0, 1, 2};
-    std::stable_sort(order.begin(), order.end(),
-                     [&](int a, int b) { return mag[a] - units[a] > mag[b] - units[b]; });
-    for (int k = 0; total < kMaxWeightSum && k < 3; ++k)
-      if (in[order[k]] != 0) {
-        ++units[order[k]];
-        ++total;
+    for (int i = 0; i < 3; ++i) sum += (unit[i] = std::abs(in[i]) / top);
+    for (double& u : unit) u /= sum;
+    double best_distance = INFINITY;
+    std::array<int, 3> best{};
+    for (int k = 1; k <= kMaxWeightSum; ++k) {
+      const std::array<int, 3> units = apportion({unit[0] * k, unit[1] * k, unit[2] * k}, k);
+      double distance = 0;
+      for (int i = 0; i < 3; ++i) distance += std::abs(static_cast<double>(units[i]) / k - unit[i]);
+      if (distance < best_distance - 1e-12) {
+        best_distance = distance;
+        best = units;
       }
-    for (int i = 0; i < 3; ++i) out[i] = in[i] < 0 ? -units[i] : units[i];
+    }
+    for (int i = 0; i < 3; ++i) out[i] = in[i] < 0 ? -best[i] : best[i];
   }
   IntWeights w;
   w.r = out[0];
@@ -542,7 +561,8 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   } else {
     // Back in the factor's units (approximately: the weights were rounded).
     const double sum = std::abs(f.r) + std::abs(f.g) + std::abs(f.b);
-    const double unit = std::isfinite(sum) ? sum / kMaxWeightSum : 1.0;
+    const int sum_int = std::abs(w.r) + std::abs(w.g) + std::abs(w.b);
+    const double unit = std::isfinite(sum) ? sum / sum_int : 1.0;
     result.index_min = (first + w.lo) * unit + f.offset;
     result.index_max = (last + w.lo) * unit + f.offset;
   }

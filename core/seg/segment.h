@@ -71,7 +71,7 @@ struct SegmentResult {
   double class_fraction = 0;        // share of mask pixels that are the class
   bool quantised_weights = false;   // fast path only: non-integer weights were rounded (see docs)
   std::array<int, 3> fast_weights_rgb{};  // fast path: the integer weights of R, G, B it used (the
-                                          // factor itself, or scaled to sum |w| = 128 and rounded)
+                                          // factor itself, or the closest direction with sum |w| <= 128)
   std::vector<StageTiming> timings; // per stage, in order
   double total_ms = 0;
 };

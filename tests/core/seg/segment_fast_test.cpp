@@ -101,7 +101,7 @@ void expect_identical(const cv::Mat& img, SegmentOptions o, const std::string& w
 }
 
 // Rounded weights (min-max). The fast path must equal the reference pipeline run with the
-// rounded weights it reports, those must be within 1 of the weights scaled to sum |w| = 128,
+// rounded weights it reports, those must be within 1 of the weights scaled to their sum k <= 128,
 // and against the reference with the true weights a mask pixel may differ only where the
 // derived bound allows (docs/segmentation.md, "Rounded weights").
 void expect_within_rounding_bound(const cv::Mat& img, const SegmentOptions& o, const std::string& what) {
@@ -109,16 +109,18 @@ void expect_within_rounding_bound(const cv::Mat& img, const SegmentOptions& o, c
   ASSERT_TRUE(fast.quantised_weights) << what;
   ASSERT_EQ(histogram_total(fast.histogram), static_cast<double>(img.total())) << what;
   const Factor& f = o.factor;
-  const double s = 128.0 / (std::abs(f.r) + std::abs(f.g) + std::abs(f.b));
-  const double scaled[3] = {s * f.r, s * f.g, s * f.b};
   int sum_rounded = 0;
+  for (int v : fast.fast_weights_rgb) sum_rounded += std::abs(v);
+  ASSERT_GE(sum_rounded, 1) << what;
+  ASSERT_LE(sum_rounded, 128) << what;  // 255 * 128 = 32640 fits int16; 129 would not
+  // The rounded weights are the factor scaled to their sum k, each within 1.
+  const double s = sum_rounded / (std::abs(f.r) + std::abs(f.g) + std::abs(f.b));
+  const double scaled[3] = {s * f.r, s * f.g, s * f.b};
   double e[3];
   for (int i = 0; i < 3; ++i) {
     e[i] = fast.fast_weights_rgb[i] - scaled[i];
     ASSERT_LT(std::abs(e[i]), 1.0) << what << ", weight " << i;
-    sum_rounded += std::abs(fast.fast_weights_rgb[i]);
   }
-  ASSERT_LE(sum_rounded, 128) << what;  // 255 * 128 = 32640 fits int16; 129 would not
 
   SegmentOptions rounded = o;
   rounded.factor = linear_factor(fast.fast_weights_rgb[0], fast.fast_weights_rgb[1], fast.fast_weights_rgb[2]);
@@ -219,8 +221,9 @@ TEST(FastPath, HistogramCountsEveryPixelOfTallNarrowImages) {
 }
 
 TEST(FastPath, HalfFactorWithSaturatedOddLastColumns) {
-  // 0.5,0.5,0.5 scaled to sum 128 rounds to 43+43+43 = 129 by plain rounding; 255 * 129 overflows
-  // int16, the scalar tail wrapped to -32641 and the histogram was written before its buffer.
+  // 0.5,0.5,0.5 scaled to sum 128 rounded to 43+43+43 = 129; 255 * 129 overflows int16, the
+  // scalar tail wrapped to -32641 and the histogram was written before its buffer. Its direction
+  // is exactly 1,1,1.
   cv::RNG rng(139);
   for (int width : {19, 35, 51, 67}) {
     cv::Mat img(9, width, CV_8UC3);
@@ -229,8 +232,7 @@ TEST(FastPath, HalfFactorWithSaturatedOddLastColumns) {
     SegmentOptions o;
     o.factor = parse_factor("0.5,0.5,0.5");
     const SegmentResult fast = segment_fast(img, o);
-    EXPECT_EQ(std::abs(fast.fast_weights_rgb[0]) + std::abs(fast.fast_weights_rgb[1]) + std::abs(fast.fast_weights_rgb[2]),
-              128);
+    EXPECT_EQ(fast.fast_weights_rgb, (std::array<int, 3>{1, 1, 1}));
     EXPECT_EQ(histogram_total(fast.histogram), static_cast<double>(img.total()));
     // Saturated pixels have the largest index of the frame: 8-bit 255, above any Otsu threshold.
     EXPECT_EQ(cv::countNonZero(fast.mask.colRange(width - 3, width)), 3 * img.rows) << "width " << width;
@@ -241,12 +243,14 @@ TEST(FastPath, HalfFactorWithSaturatedOddLastColumns) {
 TEST(FastPath, ExtremeAndNonFiniteWeights) {
   const cv::Mat img(5, 21, CV_8UC3, cv::Scalar(10, 200, 30));
   SegmentOptions o;
-  for (const Factor& f : {linear_factor(1e-310, 1e-310, -1e-310), linear_factor(1e300, -1e300, 0.5),
-                          linear_factor(1000, -999, 3)}) {
-    o.factor = f;
-    const SegmentResult r = segment_fast(img, o);
-    EXPECT_EQ(std::abs(r.fast_weights_rgb[0]) + std::abs(r.fast_weights_rgb[1]) + std::abs(r.fast_weights_rgb[2]), 128);
-  }
+  o.factor = linear_factor(1e-310, 1e-310, -1e-310);  // all round to 0: must not become an all-zero factor
+  EXPECT_EQ(segment_fast(img, o).fast_weights_rgb, (std::array<int, 3>{1, 1, -1}));
+  o.factor = linear_factor(1e300, -1e300, 0.5);  // sum |w| overflows nothing
+  EXPECT_EQ(segment_fast(img, o).fast_weights_rgb, (std::array<int, 3>{1, -1, 0}));
+  o.factor = linear_factor(1.3, -2.7, 0.9);  // an exact direction is found
+  EXPECT_EQ(segment_fast(img, o).fast_weights_rgb, (std::array<int, 3>{13, -27, 9}));
+  o.factor = linear_factor(200, -100, 20);  // integers past sum 128: their direction
+  EXPECT_EQ(segment_fast(img, o).fast_weights_rgb, (std::array<int, 3>{10, -5, 1}));
   o.factor = linear_factor(std::numeric_limits<double>::quiet_NaN(), 1, 1);
   EXPECT_THROW(segment_fast(img, o), Error);
   EXPECT_THROW(segment_reference(img, o), Error);
