@@ -496,13 +496,16 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
 
   // Pass 1: biased index per pixel into a row buffer, then one histogram over those values.
   // The histogram gives min and max (first and last non-empty bins) for free.
-  std::vector<std::vector<uint64_t>> partial(kStripes);
-  std::vector<int> stripe_min(kStripes, INT32_MAX), stripe_max(kStripes, INT32_MIN);
+  // Small frames use fewer bands: each band clears and sums its own histogram (up to 32641 bins).
+  const int64_t pixels = int64_t{rows} * cols;
+  const int stripes = static_cast<int>(std::clamp<int64_t>(pixels / 65536, 1, kStripes));
+  std::vector<std::vector<uint64_t>> partial(stripes);
+  std::vector<int> stripe_min(stripes, INT32_MAX), stripe_max(stripes, INT32_MIN);
   const int hist_step = std::max(1, options.histogram_row_step);
-  for_rows(cv::Range(0, kStripes), [&](const cv::Range& r) {
+  for_rows(cv::Range(0, stripes), [&](const cv::Range& r) {
     for (int s = r.start; s < r.end; ++s) {
-      const int y0 = static_cast<int>(int64_t{rows} * s / kStripes);
-      const int y1 = static_cast<int>(int64_t{rows} * (s + 1) / kStripes);
+      const int y0 = static_cast<int>(int64_t{rows} * s / stripes);
+      const int y1 = static_cast<int>(int64_t{rows} * (s + 1) / stripes);
       if (y0 == y1) continue;
       SplitHistogram hist(bins);
       std::vector<uint16_t> row(cols);
@@ -518,7 +521,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
       }
       partial[s] = hist.take();
     }
-  }, kStripes);
+  }, stripes);
   std::vector<uint64_t> raw(bins, 0);
   for (const auto& p : partial)
     for (size_t i = 0; i < p.size(); ++i) raw[i] += p[i];
@@ -526,7 +529,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   int first = 0, last = bins - 1;
   while (first < last && raw[first] == 0) ++first;
   while (last > first && raw[last] == 0) --last;
-  for (int k = 0; k < kStripes; ++k) {
+  for (int k = 0; k < stripes; ++k) {
     if (stripe_min[k] != INT32_MAX) first = std::min(first, stripe_min[k]);
     if (stripe_max[k] != INT32_MIN) last = std::max(last, stripe_max[k]);
   }
@@ -542,7 +545,6 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   const float offset_f = result.quantised_weights ? 0.0f : static_cast<float>(f.offset);
   const auto as_float = [&](int biased) { return static_cast<float>(biased + w.lo) + offset_f; };
   const int values = last - first + 1;
-  const int64_t pixels = int64_t{rows} * cols;
   const int row_len = pixels < 64 ? static_cast<int>(pixels) : std::max(values, 64);
   const int table_rows = (values + row_len - 1) / row_len;
   cv::Mat storage(table_rows, row_len + 1, CV_32F, cv::Scalar(as_float(first)));

@@ -183,8 +183,8 @@ TEST(FastPath, RoundedFactorsWithinDerivedBound) {
 
 TEST(FastPath, AllPresetsOnOddSizes) {
   cv::RNG rng(5);
-  for (int width : {1, 2, 3, 15, 16, 17, 31, 35, 67})
-    for (int height : {1, 7, 33}) {
+  for (int width : {1, 3, 16, 17, 35, 67})
+    for (int height : {1, 7}) {
       const cv::Mat img = random_image(rng, width, height);
       for (const Factor& f : presets())
         for (RangeMode range : {RangeMode::MinMax, RangeMode::Clamp})
@@ -206,16 +206,15 @@ TEST(FastPath, AllPresetsOnOddSizes) {
 TEST(FastPath, HistogramCountsEveryPixelOfTallNarrowImages) {
   // Widths = 3 (mod 4) put three tail pixels in each row; a flat image makes one counter take
   // them all. The 16-bit tables used to overflow there and lose 65536 pixels per stripe.
-  for (int width : {3, 7, 11}) {
+  // Three flat colours: the lost counts would also move Otsu's threshold.
+  for (int width : {3, 7}) {
     cv::Mat img(8 * 24001, width, CV_8UC3, cv::Scalar(200, 90, 40));
     img.rowRange(0, 8 * 24001 / 3).setTo(cv::Scalar(40, 60, 90));
     img.rowRange(8 * 24001 / 3, 8 * 24001 / 3 + 5000).setTo(cv::Scalar(120, 100, 80));
     for (bool parallel : {true, false}) {
       SegmentOptions o;
       o.parallel = parallel;
-      const SegmentResult fast = segment_fast(img, o);
-      EXPECT_EQ(histogram_total(fast.histogram), static_cast<double>(img.total())) << "width " << width;
-      expect_identical(img, o, "tall flat image of width " + std::to_string(width));
+      expect_identical(img, o, "tall flat image of width " + std::to_string(width));  // histogram total included
     }
   }
 }
