@@ -68,6 +68,8 @@ json parse_json_text(std::string_view text, const std::string& file, int max_dep
     return json::parse(text.begin(), text.end());
   } catch (const json::parse_error& e) {
     throw Error(file + " is not valid JSON (" + plain(e.what()) + ")");
+  } catch (const json::exception& e) {  // out_of_range.406: a number beyond double's range (1e999)
+    throw Error(file + " is not valid JSON (" + plain(e.what()) + ")");
   } catch (const std::bad_alloc&) {
     throw Error("out of memory while reading " + file + " (" + std::to_string(text.size()) + " bytes)");
   }

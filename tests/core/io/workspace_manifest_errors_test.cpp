@@ -46,6 +46,13 @@ TEST(WorkspaceManifestErrors, FormatOfTheWrongTypeNamesTheKey) {
   expect_refused("format-number", R"({"format": 1})", "\"format\": \"furrow-workspace\"");
 }
 
+// Found by fuzzing Workspace::decode: nlohmann reports a number overflow as out_of_range, not as
+// parse_error, and it escaped as a raw nlohmann exception.
+TEST(WorkspaceManifestErrors, NumberBeyondDoubleRangeIsInvalidJson) {
+  expect_refused("overflow", R"({"format": "furrow-workspace", "format_version": 1, "datasets": 1e999, "results": []})",
+                 "is not valid JSON (number overflow");
+}
+
 TEST(WorkspaceManifestErrors, NonObjectRootIsNotAManifest) {
   expect_refused("root-array", "[1, 2, 3]", "is not a Furrow workspace manifest");
   expect_refused("root-string", "\"furrow-workspace\"", "is not a Furrow workspace manifest");
