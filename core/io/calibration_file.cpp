@@ -142,6 +142,10 @@ WriteReport write_calibration(const CalibrationRecord& record, Format format, co
 CalibrationRecord decode_calibration(const std::string& text, const std::string& source) {
   size_t first = text.find_first_not_of(" \t\r\n");
   require(first != std::string::npos, "calibration file '" + source + "' is empty");
+  // Every format is text. OpenCV 4.6's in-memory parser reads past the end on embedded NUL bytes
+  // (a SEGV found by fuzzing decode_calibration), so they are refused before any parser sees them.
+  require(text.find('\0') == std::string::npos,
+          "'" + source + "' holds NUL bytes at offset " + std::to_string(text.find('\0')) + ": not a text calibration file");
   CalibrationRecord r;
   bool known = true;
   try {

@@ -114,6 +114,8 @@ SegmentOptions preset_from(const cv::FileStorage& fs, const std::string& where) 
 
 SegmentOptions decode_preset(const std::string& text, const std::string& source) {
   const std::string where = "preset " + source;
+  // OpenCV's in-memory parser reads past the end on embedded NUL bytes; a YAML preset has none.
+  require(text.find('\0') == std::string::npos, where + " holds NUL bytes: not a YAML preset");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);

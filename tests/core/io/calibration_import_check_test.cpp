@@ -221,5 +221,17 @@ TEST(CalibrationImportCheck, HostileStructureNamesTheKey) {
   expect_refused("syntax.json", kJson.substr(0, 80), "is not valid JSON");
 }
 
+// Found by fuzzing decode_calibration: OpenCV 4.6's XML reader crashed (SEGV) on these bytes.
+TEST(CalibrationImportCheck, EmbeddedNulBytesAreRefusedBeforeOpenCvParses) {
+  const char bytes[] = "<?xml version=\0\0\0\0\0\0\0\0\"1oarobchig6<: \"g\x91\x8d\x9a\xfd\0\0iba";
+  const std::string crash(bytes, sizeof bytes - 1);  // the 48 bytes libFuzzer saved
+  try {
+    io::decode_calibration(crash, "crash.xml");
+    ADD_FAILURE() << "accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'crash.xml' holds NUL bytes at offset 14"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace furrow

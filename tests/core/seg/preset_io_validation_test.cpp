@@ -47,6 +47,7 @@ TEST(PresetIoValidation, TheBaseReads) {
   EXPECT_EQ(o.threshold.window_cols, 9);
 }
 
+// The NUL case guards OpenCV 4.6's in-memory parser, which read past the end on such bytes.
 TEST(PresetIoValidation, WrongTypesAndValuesNameTheKey) {
   expect_refused(with(kPreset, "morph_kernel_px: 7", "morph_kernel_px: seven"), "morph_kernel_px must be an integer");
   expect_refused(with(kPreset, "morph_kernel_px: 7", "morph_kernel_px: 0"), "morph_kernel_px is 0, outside 1..255");
@@ -59,6 +60,8 @@ TEST(PresetIoValidation, WrongTypesAndValuesNameTheKey) {
   expect_refused(with(kPreset, "kind: linear", "kind: 3"), "kind must be a string");
   expect_refused("%YAML:1.0\nfoo: [1, 2\n", "is not OpenCV YAML");
   expect_refused("%YAML:1.0\nweights_rgb: [1, 2, 3]\n", "has no furrow_preset key");
+  const char nul[] = "%YAML:1.0\nfurrow_preset: 1\n\0\0";
+  expect_refused(std::string(nul, sizeof nul - 1), "holds NUL bytes");
 }
 
 }  // namespace
