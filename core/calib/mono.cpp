@@ -10,6 +10,7 @@
 
 #include "core/calib/reprojection.h"
 #include "core/calib/solver_detail.h"
+#include "core/calib/uncertainty.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
@@ -104,53 +105,28 @@ void initialise(const board::Chessboard& board, cv::Size size, const std::vector
 
 struct SolveOutcome {
   ceres::Solver::Summary summary;
-  std::array<double, 9> sigma{};  // fx fy cx cy d0..d4
-  bool covariance_ok = false;
+  Uncertainty uncertainty;  // of fx fy cx cy and the free distortion coefficients
 };
 
 SolveOutcome refine(const board::Chessboard& board, const std::vector<View>& views, const std::vector<int>& used,
                     const MonoOptions& options, State& s) {
   const std::vector<cv::Point3f> object = board.object_points();
   ceres::Problem problem;
-  int residual_count = 0;
   for (int i : used) {
     const View& v = views[static_cast<size_t>(i)];
     for (size_t k = 0; k < object.size(); ++k) {
       ceres::LossFunction* loss = options.robust_loss_px > 0 ? new ceres::HuberLoss(options.robust_loss_px) : nullptr;
       problem.AddResidualBlock(CornerResidual::create(options.model, v.image_points[k], object[k]), loss, s.intr, s.dist,
                                s.poses[static_cast<size_t>(i)].data());
-      residual_count += 2;
     }
   }
   detail::set_distortion_manifold(problem, s.dist, options.model, options.estimate_k3);
   SolveOutcome out;
   ceres::Solve(detail::solver_options(options.max_iterations), &problem, &out.summary);
-
-  const int free_dist = 5 - static_cast<int>(detail::fixed_distortion_indices(options.model, options.estimate_k3).size());
-  const int free_params = 4 + free_dist + 6 * static_cast<int>(used.size());
-  const double dof = std::max(1, residual_count - free_params);
-  const double variance = 2.0 * out.summary.final_cost / dof;  // final_cost = 0.5 * sum r^2
-
-  std::vector<std::pair<const double*, const double*>> blocks = {{s.intr, s.intr}, {s.dist, s.dist}};
-  out.sigma.fill(std::numeric_limits<double>::quiet_NaN());
-  // Sparse QR is fast; dense SVD copes with rank deficiency (e.g. all boards fronto-parallel).
-  for (const ceres::CovarianceAlgorithmType algorithm : {ceres::SPARSE_QR, ceres::DENSE_SVD}) {
-    ceres::Covariance::Options copt;
-    copt.algorithm_type = algorithm;
-    if (algorithm == ceres::DENSE_SVD) {
-      copt.min_reciprocal_condition_number = 1e-15;
-      copt.null_space_rank = -1;  // drop directions the data do not constrain instead of failing
-    }
-    ceres::Covariance covariance(copt);
-    if (!covariance.Compute(blocks, &problem)) continue;
-    double ci[16], cd[25];
-    covariance.GetCovarianceBlock(s.intr, s.intr, ci);
-    covariance.GetCovarianceBlock(s.dist, s.dist, cd);
-    for (int i = 0; i < 4; ++i) out.sigma[static_cast<size_t>(i)] = std::sqrt(std::max(0.0, ci[i * 5] * variance));
-    for (int i = 0; i < 5; ++i) out.sigma[static_cast<size_t>(4 + i)] = std::sqrt(std::max(0.0, cd[i * 6] * variance));
-    out.covariance_ok = true;
-    break;
-  }
+  std::vector<double*> poses;
+  for (int i : used) poses.push_back(s.poses[static_cast<size_t>(i)].data());
+  out.uncertainty = estimate_uncertainty(
+      problem, {{s.intr, {"fx", "fy", "cx", "cy"}}, {s.dist, detail::distortion_names(options.model, options.estimate_k3)}}, poses);
   return out;
 }
 
@@ -283,22 +259,24 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
   progress.report(0.9, "residuals and uncertainty");
 
   result.intrinsics = intrinsics_of(s, options.model, image_size);
+  const Uncertainty& u = outcome.uncertainty;
   camera::Intrinsics& sg = result.intrinsics_sigma;
-  sg.model = options.model;
-  sg.width = image_size.width;
-  sg.height = image_size.height;
-  sg.fx = outcome.sigma[0], sg.fy = outcome.sigma[1], sg.cx = outcome.sigma[2], sg.cy = outcome.sigma[3];
-  for (size_t i = 0; i < 5; ++i) sg.dist[i] = outcome.sigma[4 + i];
+  sg = result.intrinsics;
+  sg.fx = u.sigma_of("fx"), sg.fy = u.sigma_of("fy"), sg.cx = u.sigma_of("cx"), sg.cy = u.sigma_of("cy");
+  // The distortion block's tangent coordinates are its free entries in ascending order.
   const std::vector<int> fixed = detail::fixed_distortion_indices(options.model, options.estimate_k3);
-  for (int f : fixed) sg.dist[static_cast<size_t>(f)] = 0;
-  const char* pinhole_names[] = {"k1", "k2", "p1", "p2", "k3"};
-  const char* fisheye_names[] = {"k1", "k2", "k3", "k4", ""};
-  result.parameters = {{"fx", result.intrinsics.fx, sg.fx}, {"fy", result.intrinsics.fy, sg.fy},
-                       {"cx", result.intrinsics.cx, sg.cx},            {"cy", result.intrinsics.cy, sg.cy}};
-  for (int i = 0; i < 5; ++i) {
-    if (std::find(fixed.begin(), fixed.end(), i) != fixed.end()) continue;
-    result.parameters.push_back({options.model == camera::Model::Fisheye ? fisheye_names[i] : pinhole_names[i],
-                                 result.intrinsics.dist[static_cast<size_t>(i)], sg.dist[static_cast<size_t>(i)]});
+  std::vector<size_t> free_index;
+  for (size_t i = 0; i < 5; ++i)
+    if (std::find(fixed.begin(), fixed.end(), static_cast<int>(i)) == fixed.end()) free_index.push_back(i);
+  sg.dist.fill(0.0);
+  for (size_t f = 0; f < free_index.size(); ++f) sg.dist[free_index[f]] = u.sigma.empty() ? NAN : u.sigma[4 + f];
+  result.unobservable = u.unobservable;
+  result.uncertainty_method = u.method;
+  result.parameters.clear();
+  const double values[4] = {result.intrinsics.fx, result.intrinsics.fy, result.intrinsics.cx, result.intrinsics.cy};
+  for (size_t i = 0; i < u.names.size(); ++i) {
+    const double value = i < 4 ? values[i] : result.intrinsics.dist[free_index[i - 4]];
+    result.parameters.push_back({u.names[i], value, u.sigma[i], !u.is_unobservable(u.names[i])});
   }
 
   // Views not in the final solve still get a pose and residuals under the final model, so a
@@ -331,11 +309,12 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
 
   // Warnings a technician can act on.
   auto& w = result.warnings;
-  if (!outcome.covariance_ok) w.push_back("uncertainty could not be computed: the views do not constrain all intrinsics");
+  if (!u.computed) w.push_back("uncertainty could not be computed: the residuals or their derivatives are not finite at the solution");
+  if (!u.unobservable.empty()) w.push_back(unobservable_warning(u.unobservable));
   if (max_tilt < 10.0)
     w.push_back("all boards are nearly fronto-parallel (largest tilt " + decimals(max_tilt, 1) +
                 " deg): focal length and principal point are poorly determined; capture boards tilted 30-45 deg");
-  if (outcome.covariance_ok) {
+  if (u.computed) {
     if (sg.fx > 0.005 * result.intrinsics.fx || sg.fy > 0.005 * result.intrinsics.fy)
       w.push_back("focal length poorly determined: fx +- " + decimals(sg.fx, 2) + " px, fy +- " + decimals(sg.fy, 2) +
                   " px; add tilted views at several distances");

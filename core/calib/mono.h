@@ -41,11 +41,12 @@ struct MonoOptions {
   CoverageOptions coverage;
 };
 
-// One intrinsic with its 1-sigma (from the covariance scaled by the residual variance).
+// One intrinsic with its 1-sigma (see core/calib/uncertainty.h and docs/calibration.md).
 struct Parameter {
   std::string name;  // fx fy cx cy k1 k2 p1 p2 k3 (pinhole) / k1 k2 k3 k4 (fisheye)
   double value = 0;
-  double sigma = 0;  // NaN when the covariance could not be computed
+  double sigma = 0;        // NaN when the covariance could not be computed or the value is unobservable
+  bool observable = true;  // false: the views cannot separate it from the other parameters
 };
 
 struct ViewResult {
@@ -67,6 +68,11 @@ struct MonoResult {
   camera::Intrinsics intrinsics;
   camera::Intrinsics intrinsics_sigma;  // same layout, each field holds the 1-sigma of that value
   std::vector<Parameter> parameters;    // the estimated intrinsics with sigmas, in display order
+  // Parameters the views do not determine (rank-deficient or hopelessly correlated, e.g. fx fy
+  // with every board fronto-parallel); a warning says what to capture. Their sigma is NaN when
+  // they lie in an exact null direction, else the (huge) value the data give.
+  std::vector<std::string> unobservable;
+  std::string uncertainty_method;       // how the covariance was formed (plain or robust loss)
   double pixel_rms = 0;                 // over all corners of the used views (OpenCV's definition)
   int views_used = 0;
   int corners_used = 0;

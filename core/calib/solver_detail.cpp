@@ -19,6 +19,17 @@ std::vector<int> fixed_distortion_indices(camera::Model model, bool estimate_k3)
   return {};
 }
 
+std::vector<std::string> distortion_names(camera::Model model, bool estimate_k3) {
+  const char* pinhole_names[] = {"k1", "k2", "p1", "p2", "k3"};
+  const char* fisheye_names[] = {"k1", "k2", "k3", "k4", ""};
+  const std::vector<int> fixed = fixed_distortion_indices(model, estimate_k3);
+  std::vector<std::string> names;
+  for (int i = 0; i < 5; ++i)
+    if (std::find(fixed.begin(), fixed.end(), i) == fixed.end())
+      names.push_back(model == camera::Model::Fisheye ? fisheye_names[i] : pinhole_names[i]);
+  return names;
+}
+
 void set_distortion_manifold(ceres::Problem& problem, double* dist, camera::Model model, bool estimate_k3) {
   const std::vector<int> fixed = fixed_distortion_indices(model, estimate_k3);
   if (!fixed.empty()) problem.SetManifold(dist, new ceres::SubsetManifold(5, fixed));

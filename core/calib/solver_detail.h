@@ -15,6 +15,8 @@ using Pose = std::array<double, 6>;  // angle-axis (3) + translation (3), camera
 
 // Distortion entries held constant: fisheye has 4 coefficients, pinhole may fix k3.
 std::vector<int> fixed_distortion_indices(camera::Model model, bool estimate_k3);
+// Names of the free distortion coefficients, in the tangent order of the distortion block.
+std::vector<std::string> distortion_names(camera::Model model, bool estimate_k3);
 void set_distortion_manifold(ceres::Problem& problem, double* dist, camera::Model model, bool estimate_k3);
 
 // camera_from_board of one view with the intrinsics held fixed (PnP on undistorted points, then Ceres).

@@ -11,6 +11,7 @@
 
 #include "core/calib/reprojection.h"
 #include "core/calib/solver_detail.h"
+#include "core/calib/uncertainty.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
@@ -170,7 +171,6 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
   to_arrays(ri, rintr, rdist);
   ceres::Problem problem;
   const camera::Model model = options.mono.model;
-  int residuals = 0;
   for (int i : used) {
     const size_t k = static_cast<size_t>(i);
     for (size_t c = 0; c < object.size(); ++c) {
@@ -180,7 +180,6 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
                                left_poses[k].data());
       problem.AddResidualBlock(StereoCornerResidual::create(model, right_points[k][c], object[c]), l2, rintr, rdist,
                                left_poses[k].data(), right_from_left.data());
-      residuals += 4;
     }
   }
   detail::set_distortion_manifold(problem, ldist, model, options.mono.estimate_k3);
@@ -195,58 +194,63 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
   result.left_intrinsics = li;
   result.right_intrinsics = ri;
 
-  // Uncertainty, scaled by the residual variance.
-  const int free_dist = 5 - static_cast<int>(detail::fixed_distortion_indices(model, options.mono.estimate_k3).size());
-  const int free_params = 6 + 6 * static_cast<int>(used.size()) + (options.refine_jointly ? 2 * (4 + free_dist) : 0);
-  const double variance = 2.0 * summary.final_cost / std::max(1, residuals - free_params);
-  result.left_sigma = li;
-  result.right_sigma = ri;
-  for (camera::Intrinsics* s : {&result.left_sigma, &result.right_sigma}) {
-    s->fx = s->fy = s->cx = s->cy = std::numeric_limits<double>::quiet_NaN();
-    s->dist.fill(std::numeric_limits<double>::quiet_NaN());
-  }
-  result.rotation_sigma_rad = result.T_sigma_m = cv::Vec3d(NAN, NAN, NAN);
-  result.baseline_sigma_m = NAN;
+  // Uncertainty: the same policy as the mono solver (core/calib/uncertainty.h), left poses marginalised.
   {
-    ceres::Covariance::Options copt;
-    ceres::Covariance covariance(copt);
-    std::vector<std::pair<const double*, const double*>> blocks = {{right_from_left.data(), right_from_left.data()}};
+    const std::vector<std::string> dist_names = detail::distortion_names(model, options.mono.estimate_k3);
+    auto named = [](const std::string& camera, std::vector<std::string> names) {
+      for (std::string& n : names) n = camera + " " + n;
+      return names;
+    };
+    std::vector<ReportedBlock> reported;
     if (options.refine_jointly)
-      for (const double* b : {static_cast<const double*>(lintr), static_cast<const double*>(ldist),
-                              static_cast<const double*>(rintr), static_cast<const double*>(rdist)})
-        blocks.push_back({b, b});
-    if (covariance.Compute(blocks, &problem)) {
-      double c[36];
-      covariance.GetCovarianceBlock(right_from_left.data(), right_from_left.data(), c);
-      for (int i = 0; i < 3; ++i) {
-        result.rotation_sigma_rad[i] = std::sqrt(std::max(0.0, c[i * 7] * variance));
-        result.T_sigma_m[i] = std::sqrt(std::max(0.0, c[(i + 3) * 7] * variance));
+      reported = {{lintr, named("left", {"fx", "fy", "cx", "cy"})},
+                  {ldist, named("left", dist_names)},
+                  {rintr, named("right", {"fx", "fy", "cx", "cy"})},
+                  {rdist, named("right", dist_names)}};
+    reported.push_back({right_from_left.data(), {"rotation x", "rotation y", "rotation z", "T x", "T y", "T z"}});
+    std::vector<double*> poses;
+    for (int i : used) poses.push_back(left_poses[static_cast<size_t>(i)].data());
+    const Uncertainty u = estimate_uncertainty(problem, reported, poses);
+    result.unobservable = u.unobservable;
+    result.uncertainty_method = u.method;
+    auto fill = [&](const std::string& camera, const camera::Intrinsics& value, const camera::Intrinsics& mono_sigma,
+                    camera::Intrinsics& sigma) {
+      sigma = value;
+      if (!options.refine_jointly) {
+        sigma = mono_sigma;  // intrinsics held at the mono solution: their sigma is the mono one
+        return;
       }
-      const cv::Vec3d t(right_from_left[3], right_from_left[4], right_from_left[5]);
-      double tct = 0;
-      for (int a = 0; a < 3; ++a)
-        for (int b = 0; b < 3; ++b) tct += t[a] * c[(a + 3) * 6 + (b + 3)] * t[b];
-      result.baseline_sigma_m = std::sqrt(std::max(0.0, tct * variance)) / std::max(1e-12, cv::norm(t));
-      if (options.refine_jointly) {
-        auto fill = [&](const double* intr, const double* dist, camera::Intrinsics& s) {
-          double ci[16], cd[25];
-          covariance.GetCovarianceBlock(intr, intr, ci);
-          covariance.GetCovarianceBlock(dist, dist, cd);
-          s.fx = std::sqrt(std::max(0.0, ci[0] * variance));
-          s.fy = std::sqrt(std::max(0.0, ci[5] * variance));
-          s.cx = std::sqrt(std::max(0.0, ci[10] * variance));
-          s.cy = std::sqrt(std::max(0.0, ci[15] * variance));
-          for (size_t i = 0; i < 5; ++i) s.dist[i] = std::sqrt(std::max(0.0, cd[i * 6] * variance));
-        };
-        fill(lintr, ldist, result.left_sigma);
-        fill(rintr, rdist, result.right_sigma);
-      } else {
-        result.left_sigma = result.left.intrinsics_sigma;
-        result.right_sigma = result.right.intrinsics_sigma;
-      }
-    } else {
-      result.warnings.push_back("stereo uncertainty could not be computed: the pairs do not constrain right_from_left");
+      sigma.fx = u.sigma_of(camera + " fx"), sigma.fy = u.sigma_of(camera + " fy");
+      sigma.cx = u.sigma_of(camera + " cx"), sigma.cy = u.sigma_of(camera + " cy");
+      const std::vector<int> fixed = detail::fixed_distortion_indices(model, options.mono.estimate_k3);
+      for (size_t i = 0, f = 0; i < 5; ++i)
+        sigma.dist[i] = std::find(fixed.begin(), fixed.end(), static_cast<int>(i)) != fixed.end()
+                            ? 0.0
+                            : u.sigma_of(camera + " " + dist_names[f++]);
+    };
+    fill("left", li, result.left.intrinsics_sigma, result.left_sigma);
+    fill("right", ri, result.right.intrinsics_sigma, result.right_sigma);
+    // Rotation: the covariance of the angle-axis r, mapped to the small error rotation d with
+    // R_estimated = exp([d]x) R_true (d in the right camera frame) by the left Jacobian of SO(3).
+    const int o = static_cast<int>(u.names.size()) - 6;
+    const cv::Vec3d r(right_from_left[0], right_from_left[1], right_from_left[2]);
+    const double theta = cv::norm(r);
+    const Eigen::Matrix3d K = (Eigen::Matrix3d() << 0, -r[2], r[1], r[2], 0, -r[0], -r[1], r[0], 0).finished();
+    Eigen::Matrix3d Jl = Eigen::Matrix3d::Identity();
+    if (theta > 1e-9) Jl += (1 - std::cos(theta)) / (theta * theta) * K + (theta - std::sin(theta)) / (theta * theta * theta) * K * K;
+    const Eigen::Matrix3d Cd = Jl * u.covariance.block<3, 3>(o, o) * Jl.transpose();
+    const Eigen::Matrix3d Ct = u.covariance.block<3, 3>(o + 3, o + 3);
+    for (int i = 0; i < 3; ++i) {
+      result.rotation_sigma_rad[i] = Cd(i, i) >= 0 ? std::sqrt(Cd(i, i)) : NAN;
+      result.T_sigma_m[i] = Ct(i, i) >= 0 ? std::sqrt(Ct(i, i)) : NAN;
     }
+    const Eigen::Vector3d t(right_from_left[3], right_from_left[4], right_from_left[5]);
+    const Eigen::Vector3d dir = t / std::max(1e-12, t.norm());
+    const double vb = dir.dot(Ct * dir);  // first order: d|T| = T^T dT / |T|
+    result.baseline_sigma_m = vb >= 0 ? std::sqrt(vb) : NAN;
+    if (!u.computed)
+      result.warnings.push_back("stereo uncertainty could not be computed: the residuals or their derivatives are not finite");
+    if (!u.unobservable.empty()) result.warnings.push_back(unobservable_warning(u.unobservable));
   }
 
   result.R = detail::rotation_of(right_from_left);
@@ -286,25 +290,11 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
   result.pairs_used = static_cast<int>(used.size());
   result.pixel_rms = std::sqrt(sum2 / std::max(1, count));
 
-  // Rectification into the left camera's image size.
+  // Rectification into the left camera's image size, each camera's outline at its own size.
   progress.report(0.9, "rectification");
+  result.rectification = rectify_stereo(li, ri, result.R, result.T, options.rectify_alpha);
   Rectification& rect = result.rectification;
-  rect.size = left_size;
-  cv::Mat R1, R2, P1, P2, Q;
-  if (model == camera::Model::Fisheye) {
-    const cv::Mat D1 = distortion_of(li), D2 = distortion_of(ri);
-    cv::fisheye::stereoRectify(K1, D1, K2, D2, left_size, result.R, result.T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
-                               left_size, 0.0, 1.0);
-    rect.valid_left = rect.valid_right = cv::Rect(cv::Point(0, 0), left_size);
-  } else {
-    cv::stereoRectify(K1, distortion_of(li), K2, distortion_of(ri), left_size, result.R, result.T, R1, R2, P1, P2, Q,
-                      cv::CALIB_ZERO_DISPARITY, options.rectify_alpha, left_size, &rect.valid_left, &rect.valid_right);
-  }
-  rect.R1 = cv::Matx33d(R1);
-  rect.R2 = cv::Matx33d(R2);
-  rect.P1 = cv::Matx34d(P1);
-  rect.P2 = cv::Matx34d(P2);
-  rect.Q = cv::Matx44d(Q);
+  const cv::Mat R1(rect.R1), R2(rect.R2), P1(rect.P1), P2(rect.P2);
   double dy2 = 0;
   int dyn = 0;
   for (int i : used) {
@@ -335,6 +325,42 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
   result.total_ms = total.elapsed_ms();
   progress.report(1.0, "done");
   return result;
+}
+
+Rectification rectify_stereo(const camera::Intrinsics& left, const camera::Intrinsics& right, const cv::Matx33d& R,
+                             const cv::Vec3d& T, double alpha) {
+  require(left.width > 0 && left.height > 0 && right.width > 0 && right.height > 0,
+          "stereo rectification needs both image sizes (left " + std::to_string(left.width) + "x" + std::to_string(left.height) +
+              ", right " + std::to_string(right.width) + "x" + std::to_string(right.height) + ")");
+  require(left.model == right.model, "stereo rectification needs both cameras in the same model");
+  Rectification rect;
+  const cv::Size size(left.width, left.height);
+  rect.size = size;
+  // OpenCV's rectifiers take one image size for both cameras and use it for each camera's
+  // outline (which pixels must stay inside, alpha / balance). Resampling the right camera onto
+  // the left pixel grid (K2 scaled by the size ratio; distortion acts on normalised coordinates,
+  // so it is unchanged) gives OpenCV the right camera's own outline. R1 R2 P1 P2 live in the
+  // rectified frame and do not depend on a camera's pixel grid, so the maps use the true K2.
+  const double sx = static_cast<double>(left.width) / right.width, sy = static_cast<double>(left.height) / right.height;
+  const cv::Matx33d K1 = camera_matrix_of(left);
+  const cv::Matx33d K2 = cv::Matx33d(sx, 0, 0, 0, sy, 0, 0, 0, 1) * camera_matrix_of(right);
+  cv::Mat R1, R2, P1, P2, Q;
+  if (left.model == camera::Model::Fisheye) {
+    // balance 0 keeps only valid pixels (largest focal length), 1 keeps the whole image (smallest).
+    const double balance = alpha < 0 ? 0.0 : std::min(alpha, 1.0);
+    cv::fisheye::stereoRectify(K1, distortion_of(left), K2, distortion_of(right), size, R, T, R1, R2, P1, P2, Q,
+                               cv::CALIB_ZERO_DISPARITY, size, balance, 1.0);
+    rect.valid_left = rect.valid_right = cv::Rect(cv::Point(0, 0), size);
+  } else {
+    cv::stereoRectify(K1, distortion_of(left), K2, distortion_of(right), size, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
+                      alpha, size, &rect.valid_left, &rect.valid_right);
+  }
+  rect.R1 = cv::Matx33d(R1);
+  rect.R2 = cv::Matx33d(R2);
+  rect.P1 = cv::Matx34d(P1);
+  rect.P2 = cv::Matx34d(P2);
+  rect.Q = cv::Matx44d(Q);
+  return rect;
 }
 
 RectificationMaps rectification_maps(const StereoResult& s) {

@@ -22,6 +22,7 @@ struct StereoOptions {
   // Refine both cameras' intrinsics together with right_from_left (false: keep the mono intrinsics).
   bool refine_jointly = true;
   // cv::stereoRectify alpha: 0 keeps only valid pixels, 1 keeps all source pixels, -1 OpenCV's default.
+  // Fisheye: the balance of cv::fisheye::stereoRectify (0 = only valid pixels, 1 = all; -1 = 0).
   double rectify_alpha = 0;
   // A pair whose own right_from_left differs more than this from the consensus is re-checked
   // with the right corners in reverse order (OpenCV may number a board from either end), then dropped.
@@ -54,10 +55,16 @@ struct StereoResult {
   camera::Intrinsics left_sigma, right_sigma;            // 1-sigma, same layout
   cv::Matx33d R = cv::Matx33d::eye();  // right_from_left: X_right = R X_left + T (OpenCV's convention)
   cv::Vec3d T;                         // metres
-  cv::Vec3d rotation_sigma_rad;        // 1-sigma of the angle-axis of R
+  // 1-sigma per axis of the error rotation d, R_estimated = exp([d]x) R_true (d in the right
+  // camera frame; for the small errors of a calibration d is the error's angle-axis).
+  cv::Vec3d rotation_sigma_rad;
   cv::Vec3d T_sigma_m;                 // 1-sigma of T
   double baseline_m = 0, baseline_sigma_m = 0;
   double rotation_deg = 0;             // angle of R
+  // Joint-solve parameters the pairs do not determine ("left fx", "right k3", "rotation x",
+  // "T z", ...), with a warning; same policy as MonoResult::unobservable.
+  std::vector<std::string> unobservable;
+  std::string uncertainty_method;
   cv::Matx33d E, F;                    // essential and fundamental matrices (x_right^T F x_left = 0)
   double pixel_rms = 0;                // over all corners of both cameras of the used pairs
   std::vector<StereoPairResult> pairs; // one per input pair
@@ -71,6 +78,12 @@ struct StereoResult {
 StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size, cv::Size right_size,
                               const std::vector<StereoView>& pairs, const StereoOptions& options = {},
                               const Progress& progress = {});
+
+// Rectification of a calibrated pair (X_right = R X_left + T) into the left image size; each
+// camera's outline is taken at its own size (Intrinsics::width/height), so the resolutions may
+// differ. `alpha` as StereoOptions::rectify_alpha. Throws furrow::Error without image sizes.
+Rectification rectify_stereo(const camera::Intrinsics& left, const camera::Intrinsics& right, const cv::Matx33d& R,
+                             const cv::Vec3d& T, double alpha);
 
 // Pixel maps for cv::remap of each camera into the rectified frame (CV_32FC1 each).
 struct RectificationMaps {

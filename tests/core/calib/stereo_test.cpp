@@ -14,47 +14,12 @@ namespace {
 
 const board::Chessboard kBoard{9, 6, 0.04};
 
-camera::Intrinsics right_truth() {
-  camera::Intrinsics in;
-  in.width = 800;
-  in.height = 600;
-  in.fx = 720;
-  in.fy = 719;
-  in.cx = 405;
-  in.cy = 296;
-  in.dist = {-0.15, 0.03, -0.0008, 0.0005, 0};
-  return in;
-}
+camera::Intrinsics right_truth() { return test::truth_right_pinhole(); }
 
-struct SyntheticStereo {
-  std::vector<calib::StereoView> pairs;
-  cv::Matx33d R;
-  cv::Vec3d T;
-};
+using test::SyntheticStereo;
 
 SyntheticStereo make_stereo(unsigned seed, int count, double noise_px) {
-  SyntheticStereo s;
-  cv::Rodrigues(cv::Vec3d(0.01, -0.03, 0.005), s.R);
-  s.T = cv::Vec3d(-0.12, 0.003, 0.002);
-  const camera::Intrinsics L = test::truth_pinhole(), R = right_truth();
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> noise(0, noise_px);
-  while (static_cast<int>(s.pairs.size()) < count) {
-    const test::SyntheticPose pl = test::random_pose(rng, L, kBoard, 40);
-    cv::Matx33d Rl;
-    cv::Rodrigues(pl.rvec, Rl);
-    test::SyntheticPose pr;
-    cv::Rodrigues(s.R * Rl, pr.rvec);
-    pr.tvec = s.R * pl.tvec + s.T;
-    calib::StereoView v;
-    if (!test::project_view(L, kBoard, pl, v.left_points) || !test::project_view(R, kBoard, pr, v.right_points)) continue;
-    for (auto* pts : {&v.left_points, &v.right_points})
-      for (cv::Point2f& p : *pts) p += cv::Point2f(static_cast<float>(noise(rng)), static_cast<float>(noise(rng)));
-    v.left_name = "left" + std::to_string(s.pairs.size());
-    v.right_name = "right" + std::to_string(s.pairs.size());
-    s.pairs.push_back(v);
-  }
-  return s;
+  return test::synthetic_stereo(test::truth_pinhole(), right_truth(), kBoard, seed, count, noise_px);
 }
 
 TEST(StereoCalibration, SyntheticPairWithDifferentResolutionsRecoversRightFromLeft) {

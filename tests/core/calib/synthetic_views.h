@@ -1,6 +1,6 @@
 // Synthetic calibration data for the solver tests: board corners projected through a known
-// camera (the shared templated model) from random tilted poses, plus Gaussian pixel noise.
-// Corners only, no images, so 50-seed statistics stay fast.
+// camera or stereo pair (the shared templated model) from random tilted poses, plus Gaussian
+// pixel noise. Corners only, no images, so 50-seed statistics stay fast.
 #pragma once
 #include <cmath>
 #include <random>
@@ -10,6 +10,7 @@
 
 #include "core/board/chessboard.h"
 #include "core/calib/mono.h"
+#include "core/calib/stereo.h"
 #include "core/camera/camera_model.h"
 
 namespace furrow::test {
@@ -81,6 +82,51 @@ inline std::vector<calib::View> synthetic_views(const camera::Intrinsics& in, co
     views.push_back(v);
   }
   return views;
+}
+
+// The right camera of the synthetic pair: another resolution (800x600) and lens.
+inline camera::Intrinsics truth_right_pinhole() {
+  camera::Intrinsics in;
+  in.width = 800;
+  in.height = 600;
+  in.fx = 720;
+  in.fy = 719;
+  in.cx = 405;
+  in.cy = 296;
+  in.dist = {-0.15, 0.03, -0.0008, 0.0005, 0};
+  return in;
+}
+
+struct SyntheticStereo {
+  std::vector<calib::StereoView> pairs;
+  cv::Matx33d R;  // right_from_left: X_right = R X_left + T
+  cv::Vec3d T;
+};
+
+// `count` pairs of board views seen whole by both cameras, with Gaussian noise per coordinate.
+inline SyntheticStereo synthetic_stereo(const camera::Intrinsics& L, const camera::Intrinsics& R, const board::Chessboard& b,
+                                        unsigned seed, int count, double noise_px, double max_tilt_deg = 40) {
+  SyntheticStereo s;
+  cv::Rodrigues(cv::Vec3d(0.01, -0.03, 0.005), s.R);
+  s.T = cv::Vec3d(-0.12, 0.003, 0.002);
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> noise(0, noise_px);
+  while (static_cast<int>(s.pairs.size()) < count) {
+    const SyntheticPose pl = random_pose(rng, L, b, max_tilt_deg);
+    cv::Matx33d Rl;
+    cv::Rodrigues(pl.rvec, Rl);
+    SyntheticPose pr;
+    cv::Rodrigues(s.R * Rl, pr.rvec);
+    pr.tvec = s.R * pl.tvec + s.T;
+    calib::StereoView v;
+    if (!project_view(L, b, pl, v.left_points) || !project_view(R, b, pr, v.right_points)) continue;
+    for (auto* pts : {&v.left_points, &v.right_points})
+      for (cv::Point2f& p : *pts) p += cv::Point2f(static_cast<float>(noise(rng)), static_cast<float>(noise(rng)));
+    v.left_name = "left" + std::to_string(s.pairs.size());
+    v.right_name = "right" + std::to_string(s.pairs.size());
+    s.pairs.push_back(v);
+  }
+  return s;
 }
 
 }  // namespace furrow::test
