@@ -108,8 +108,8 @@ struct SolveOutcome {
   Uncertainty uncertainty;  // of fx fy cx cy and the free distortion coefficients
 };
 
-SolveOutcome refine(const board::Chessboard& board, const std::vector<View>& views, const std::vector<int>& used,
-                    const MonoOptions& options, State& s) {
+SolveOutcome refine(const board::Chessboard& board, cv::Size image_size, const std::vector<View>& views,
+                    const std::vector<int>& used, const MonoOptions& options, State& s) {
   const std::vector<cv::Point3f> object = board.object_points();
   ceres::Problem problem;
   for (int i : used) {
@@ -125,8 +125,12 @@ SolveOutcome refine(const board::Chessboard& board, const std::vector<View>& vie
   ceres::Solve(detail::solver_options(options.max_iterations), &problem, &out.summary);
   std::vector<double*> poses;
   for (int i : used) poses.push_back(s.poses[static_cast<size_t>(i)].data());
-  out.uncertainty = estimate_uncertainty(
-      problem, {{s.intr, {"fx", "fy", "cx", "cy"}}, {s.dist, detail::distortion_names(options.model, options.estimate_k3)}}, poses);
+  const std::vector<double> effect = corner_pixel_effect(intrinsics_of(s, options.model, image_size), options.estimate_k3);
+  out.uncertainty = estimate_uncertainty(problem,
+                                         {{s.intr, {"fx", "fy", "cx", "cy"}, {effect.begin(), effect.begin() + 4}},
+                                          {s.dist, detail::distortion_names(options.model, options.estimate_k3),
+                                           {effect.begin() + 4, effect.end()}}},
+                                         poses);
   return out;
 }
 
@@ -216,7 +220,7 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
   progress.check();
 
   watch.restart();
-  SolveOutcome outcome = refine(board, views, used, options, s);
+  SolveOutcome outcome = refine(board, image_size, views, used, options, s);
   if (!outcome.summary.IsSolutionUsable() ||
       2.0 * outcome.summary.final_cost > 4.0 * 4.0 * outcome.summary.num_residuals) {  // RMS > ~4 px: bad start
     progress.report(0.05, "initialising (full OpenCV calibration)");
@@ -224,12 +228,12 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
     fallback.poses.resize(views.size());
     initialise(board, image_size, views, used, options, /*full_opencv=*/true, fallback);
     s = fallback;
-    outcome = refine(board, views, used, options, s);
+    outcome = refine(board, image_size, views, used, options, s);
   }
   const int rounds = options.reject_outlier_views ? std::max(0, options.max_rejection_rounds) : 0;
   for (int round = 0;; ++round) {
     progress.report(0.1 + 0.8 * round / (rounds + 1.0), "refining (Ceres)");
-    if (round > 0) outcome = refine(board, views, used, options, s);  // round 0 was solved above
+    if (round > 0) outcome = refine(board, image_size, views, used, options, s);  // round 0 was solved above
     progress.check();
     const camera::Intrinsics in = intrinsics_of(s, options.model, image_size);
     std::vector<double> rms;
@@ -276,7 +280,7 @@ MonoResult calibrate_mono(const board::Chessboard& board, cv::Size image_size, c
   const double values[4] = {result.intrinsics.fx, result.intrinsics.fy, result.intrinsics.cx, result.intrinsics.cy};
   for (size_t i = 0; i < u.names.size(); ++i) {
     const double value = i < 4 ? values[i] : result.intrinsics.dist[free_index[i - 4]];
-    result.parameters.push_back({u.names[i], value, u.sigma[i], !u.is_unobservable(u.names[i])});
+    result.parameters.push_back({u.names[i], value, u.sigma[i], !u.is_unobservable(u.names[i]), u.sigma_inflation[i]});
   }
 
   // Views not in the final solve still get a pose and residuals under the final model, so a

@@ -47,6 +47,9 @@ struct Parameter {
   double value = 0;
   double sigma = 0;        // NaN when the covariance could not be computed or the value is unobservable
   bool observable = true;  // false: the views cannot separate it from the other parameters
+  // sqrt of the variance inflation factor: how many times larger sigma is than if the other
+  // parameters were known (1 = uncorrelated; +inf in an exact null direction).
+  double sigma_inflation = 1;
 };
 
 struct ViewResult {

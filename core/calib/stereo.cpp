@@ -202,11 +202,12 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
       return names;
     };
     std::vector<ReportedBlock> reported;
+    const std::vector<double> le = corner_pixel_effect(li, options.mono.estimate_k3), re = corner_pixel_effect(ri, options.mono.estimate_k3);
     if (options.refine_jointly)
-      reported = {{lintr, named("left", {"fx", "fy", "cx", "cy"})},
-                  {ldist, named("left", dist_names)},
-                  {rintr, named("right", {"fx", "fy", "cx", "cy"})},
-                  {rdist, named("right", dist_names)}};
+      reported = {{lintr, named("left", {"fx", "fy", "cx", "cy"}), {le.begin(), le.begin() + 4}},
+                  {ldist, named("left", dist_names), {le.begin() + 4, le.end()}},
+                  {rintr, named("right", {"fx", "fy", "cx", "cy"}), {re.begin(), re.begin() + 4}},
+                  {rdist, named("right", dist_names), {re.begin() + 4, re.end()}}};
     reported.push_back({right_from_left.data(), {"rotation x", "rotation y", "rotation z", "T x", "T y", "T z"}});
     std::vector<double*> poses;
     for (int i : used) poses.push_back(left_poses[static_cast<size_t>(i)].data());

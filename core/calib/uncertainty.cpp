@@ -8,7 +8,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <array>
 #include <map>
+
+#include <opencv2/core.hpp>
 
 #include <Eigen/QR>
 #include <Eigen/SVD>
@@ -47,6 +50,8 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
             "internal: a reported calibration parameter block is not free in the problem");
     const int size = problem.ParameterBlockTangentSize(b.values);
     require(static_cast<int>(b.names.size()) == size, "internal: parameter names do not match the block size");
+    require(b.pixels_per_unit.empty() || b.pixels_per_unit.size() == b.names.size(),
+            "internal: pixel effects do not match the block size");
     column_of[b.values] = g;
     g += size;
     out.names.insert(out.names.end(), b.names.begin(), b.names.end());
@@ -67,6 +72,9 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
     require(problem.IsParameterBlockConstant(b) || column_of.count(b) || eliminated_index.count(b),
             "internal: a free calibration parameter block is neither reported nor eliminated");
   out.free_parameter_count = g + eliminated_parameters;
+  std::vector<double> pixels_per_unit;
+  for (const ReportedBlock& b : reported)
+    for (size_t i = 0; i < b.names.size(); ++i) pixels_per_unit.push_back(b.pixels_per_unit.empty() ? 0.0 : b.pixels_per_unit[i]);
   out.sigma.assign(static_cast<size_t>(g), kNaN);
   out.sigma_inflation.assign(static_cast<size_t>(g), kNaN);
   out.covariance = Eigen::MatrixXd::Constant(g, g, kNaN);
@@ -137,6 +145,7 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
   // Project each view's pose columns out of its rows: A_g - P (P^T P)^-1 P^T A_g. The reduced
   // A^T A is the Schur complement, i.e. the information of the reported parameters with the
   // poses unknown; the projected rows also give the sandwich's per-residual scores.
+  Eigen::VectorXd leverage = Eigen::VectorXd::Zero(m);  // diagonal of the hat matrix, for the sandwich
   std::vector<std::vector<int>> rows_of(eliminated.size());
   for (int i = 0; i < m; ++i)
     if (row_group[static_cast<size_t>(i)] >= 0) rows_of[static_cast<size_t>(row_group[static_cast<size_t>(i)])].push_back(i);
@@ -149,8 +158,14 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
       Pv.row(static_cast<int>(i)) = P.row(rows[i]).head(size);
       Av.row(static_cast<int>(i)) = A.row(rows[i]);
     }
-    const Eigen::MatrixXd reduced = Av - Pv * Pv.colPivHouseholderQr().solve(Av);
-    for (size_t i = 0; i < rows.size(); ++i) A.row(rows[i]) = reduced.row(static_cast<int>(i));
+    const Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(Pv);
+    const Eigen::MatrixXd reduced = Av - Pv * qr.solve(Av);
+    // Hat-matrix diagonal of the pose columns: squared row norms of an orthonormal basis of Pv.
+    const Eigen::MatrixXd Q = (qr.householderQ() * Eigen::MatrixXd::Identity(Pv.rows(), Pv.cols())).leftCols(qr.rank());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      A.row(rows[i]) = reduced.row(static_cast<int>(i));
+      leverage(rows[i]) = Q.row(static_cast<int>(i)).squaredNorm();
+    }
   }
 
   // Normalise the columns so the singular values compare parameters of different units.
@@ -173,21 +188,30 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
       null_share += V.col(k).cwiseAbs2();
   }
 
-  double ssr = e.squaredNorm();
-  out.residual_variance_px2 = ssr / dof;
+  // Degrees of freedom with the rank actually determined (a null direction fits nothing).
+  int rank = 0;
+  for (int k = 0; k < s.size(); ++k) rank += s(k) > options.rank_tolerance * s_max ? 1 : 0;
+  const int dof_used = m - rank - eliminated_parameters;
+  if (dof_used <= 0) return out;
+  const double ssr = e.squaredNorm();
+  out.residual_variance_px2 = ssr / dof_used;
   Eigen::MatrixXd cov_n;
   if (!robust) {
     out.method = "least squares: s^2 (J^T J)^-1, s^2 = SSR / (2N - p), poses marginalised";
     cov_n = out.residual_variance_px2 * Cn;
   } else {
     out.method = "robust loss: sandwich H^-1 M H^-1, H from the IRLS-weighted Jacobian, M from the weighted residuals";
+    // Residuals shrink by their leverage h (fitted points pull the fit towards them), so each
+    // block's weighted residual is divided by sqrt(1 - mean h) (the "HC2" correction; on
+    // average this is the m / (m - p) of the plain estimate).
+    for (int i = 0; i < m; ++i) leverage(i) += A.row(i) * Cn * A.row(i).transpose();
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(g, g);
     for (size_t b = 0; b + 1 < block_start.size(); ++b) {
       const int r0 = block_start[b], k = block_start[b + 1] - r0;
-      const Eigen::VectorXd u = A.middleRows(r0, k).transpose() * e.segment(r0, k);
+      const double h = std::clamp(leverage.segment(r0, k).mean(), 0.0, 0.99);
+      const Eigen::VectorXd u = A.middleRows(r0, k).transpose() * e.segment(r0, k) / std::sqrt(1 - h);
       M.noalias() += u * u.transpose();
     }
-    M *= static_cast<double>(m) / dof;
     cov_n = Cn * M * Cn;
   }
   out.covariance = scale.cwiseInverse().asDiagonal() * cov_n * scale.cwiseInverse().asDiagonal();
@@ -195,21 +219,56 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
     const bool in_null = std::sqrt(null_share(j)) > kNullShare;
     const double inflation = in_null ? std::numeric_limits<double>::infinity() : std::sqrt(Cn(j, j));
     out.sigma_inflation[static_cast<size_t>(j)] = inflation;
-    if (in_null || !(inflation <= options.max_sigma_inflation)) {
-      out.unobservable.push_back(out.names[static_cast<size_t>(j)]);
-      if (in_null) {
-        out.covariance.row(j).setConstant(kNaN);
-        out.covariance.col(j).setConstant(kNaN);
-      }
+    if (in_null) {
+      out.covariance.row(j).setConstant(kNaN);
+      out.covariance.col(j).setConstant(kNaN);
     }
   }
   for (int j = 0; j < g; ++j) {
     const double var = out.covariance(j, j);
     // A parameter confounded beyond repair keeps its (huge, honest) sigma; only null directions are NaN.
     out.sigma[static_cast<size_t>(j)] = std::isfinite(var) && var >= 0 ? std::sqrt(var) : kNaN;
+    const double effect_px = out.sigma[static_cast<size_t>(j)] * pixels_per_unit[static_cast<size_t>(j)];
+    if (!std::isfinite(out.sigma[static_cast<size_t>(j)]) || !(out.sigma_inflation[static_cast<size_t>(j)] <= options.max_sigma_inflation) ||
+        effect_px > options.max_pixel_effect_px)
+      out.unobservable.push_back(out.names[static_cast<size_t>(j)]);
   }
   out.computed = true;
   return out;
+}
+
+std::vector<double> corner_pixel_effect(const camera::Intrinsics& in, bool estimate_k3) {
+  const double intr[4] = {in.fx, in.fy, in.cx, in.cy};
+  std::vector<int> free_index;
+  for (int i = 0; i < 5; ++i)
+    if (in.model == camera::Model::Pinhole ? (i < 4 || estimate_k3) : i < 4) free_index.push_back(i);
+  std::vector<double> effect(4 + free_index.size(), 0.0);
+  for (const cv::Point2d corner : {cv::Point2d(0, 0), cv::Point2d(in.width - 1, 0), cv::Point2d(0, in.height - 1),
+                                   cv::Point2d(in.width - 1, in.height - 1)}) {
+    // The corner's ray without distortion: a scale, not an exact back-projection (which a badly
+    // determined distortion could not provide).
+    const double ray[3] = {(corner.x - in.cx) / in.fx, (corner.y - in.cy) / in.fy, 1.0};
+    auto pixel_with = [&](const double* intrinsics, const double* dist) {
+      double px[2];
+      camera::project_point(in.model, intrinsics, dist, ray, px);
+      return cv::Point2d(px[0], px[1]);
+    };
+    const cv::Point2d base = pixel_with(intr, in.dist.data());
+    for (int j = 0; j < 4; ++j) {  // the projection is linear in fx fy cx cy
+      double changed[4] = {intr[0], intr[1], intr[2], intr[3]};
+      changed[j] += 1.0;
+      effect[static_cast<size_t>(j)] = std::max(effect[static_cast<size_t>(j)], cv::norm(pixel_with(changed, in.dist.data()) - base));
+    }
+    for (size_t f = 0; f < free_index.size(); ++f) {  // central difference (pinhole: linear in each coefficient)
+      const double h = 1e-4;
+      std::array<double, 5> up = in.dist, down = in.dist;
+      up[static_cast<size_t>(free_index[f])] += h;
+      down[static_cast<size_t>(free_index[f])] -= h;
+      const double d = cv::norm(pixel_with(intr, up.data()) - pixel_with(intr, down.data())) / (2 * h);
+      effect[4 + f] = std::max(effect[4 + f], d);
+    }
+  }
+  return effect;
 }
 
 std::string unobservable_warning(const std::vector<std::string>& names) {
@@ -231,7 +290,7 @@ std::string unobservable_warning(const std::vector<std::string>& names) {
     advice += "; put the board into the image corners and along the edges, or estimate fewer distortion terms (k3 off)";
   if (extrinsic) advice += "; add pairs at several distances and positions seen by both cameras";
   return "not observable from these views: " + list +
-         " (the data cannot separate them from the other parameters; their sigma is not given or not meaningful)" + advice;
+         " (inseparable from other parameters, or pinned only where the board was: sigma NaN or too large to use)" + advice;
 }
 
 }  // namespace furrow::calib

@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <ceres/ceres.h>
 
+#include "core/camera/camera_model.h"
+
 namespace furrow::calib {
 
 struct UncertaintyOptions {
@@ -19,7 +21,11 @@ struct UncertaintyOptions {
   // A parameter whose sigma is inflated more than this by its correlation with the others
   // (sqrt of the variance inflation factor) is reported unobservable although the problem has
   // full rank: the data cannot tell it from a combination of the other parameters.
-  double max_sigma_inflation = 3000;
+  double max_sigma_inflation = 1000;
+  // A parameter whose 1-sigma alone moves the image by more than this many pixels (at the
+  // worst image corner, ReportedBlock::pixels_per_unit) is reported unobservable: the views pin
+  // it only where they have corners (e.g. k3 from boards in the image centre only).
+  double max_pixel_effect_px = 10;
 };
 
 // One parameter block whose uncertainty is reported; `names` has one entry per coordinate of
@@ -27,6 +33,9 @@ struct UncertaintyOptions {
 struct ReportedBlock {
   double* values = nullptr;
   std::vector<std::string> names;
+  // Optional, one per name: pixels the image moves per unit change of the coordinate at the
+  // worst image corner (see corner_pixel_effect); empty = no pixel-effect test (extrinsics).
+  std::vector<double> pixels_per_unit;
 };
 
 struct Uncertainty {
@@ -48,12 +57,17 @@ struct Uncertainty {
 // Covariance of `reported` at the current parameter values of a solved problem. `eliminated`
 // are the nuisance blocks (board poses): each residual block may touch at most one of them.
 // Every non-constant parameter block of the problem must be in one of the two lists.
-//   No loss function:  C = s^2 (J^T J)^-1, s^2 = SSR / (m - p).
+//   No loss function:  C = s^2 (J^T J)^-1, s^2 = SSR / (m - p), p = determined rank + eliminated.
 //   Robust loss:       C = H^-1 M H^-1 (sandwich), H = J^T W J with the IRLS weights
 //                      W = rho'(|r|^2), M = m/(m-p) * sum_b J_b^T (w_b r_b)(w_b r_b)^T J_b.
 // Both use the marginal (Schur complement) over the eliminated blocks.
 Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<ReportedBlock>& reported,
                                  const std::vector<double*>& eliminated, const UncertaintyOptions& options = {});
+
+// Pixels per unit change of fx fy cx cy and the free distortion coefficients (tangent order of
+// the distortion block) at the worst of the four image corners: the scale of
+// UncertaintyOptions::max_pixel_effect_px. Needs the image size in `intrinsics`.
+std::vector<double> corner_pixel_effect(const camera::Intrinsics& intrinsics, bool estimate_k3);
 
 // A warning a technician can act on for the unobservable parameters (empty when there are none).
 std::string unobservable_warning(const std::vector<std::string>& names);

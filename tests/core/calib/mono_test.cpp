@@ -38,22 +38,7 @@ TEST(MonoCalibration, TwentySyntheticViewsRecoverTruth) {
   ASSERT_EQ(r.views[3].residuals.size(), static_cast<size_t>(kBoard.corner_count()));
 }
 
-TEST(MonoCalibration, ThreeSigmaHoldsTrueFocalLengthOverFiftySeeds) {
-  const camera::Intrinsics truth = test::truth_pinhole();
-  int inside = 0, runs = 0, inside_1sigma = 0;
-  for (unsigned seed = 100; seed < 150; ++seed) {
-    const auto views = test::synthetic_views(truth, kBoard, 20, 0.2, seed);
-    calib::MonoOptions o;
-    o.reject_outlier_views = false;
-    const calib::MonoResult r = calib::calibrate_mono(kBoard, {640, 480}, views, o);
-    ++runs;
-    if (std::abs(r.intrinsics.fx - truth.fx) <= 3 * r.intrinsics_sigma.fx) ++inside;
-    if (std::abs(r.intrinsics.fx - truth.fx) <= r.intrinsics_sigma.fx) ++inside_1sigma;
-  }
-  EXPECT_GE(inside, 45) << inside << " of " << runs << " runs held the true fx in fx +- 3 sigma";
-  std::cout << "3-sigma interval held the true fx in " << inside << " of " << runs << " seeds (1-sigma: " << inside_1sigma
-            << ")\n";
-}
+// Coverage of every sigma over 50 seeds: tests/core/calib/uncertainty_test.cpp.
 
 TEST(MonoCalibration, RejectsACorruptedViewAndReportsTheThreshold) {
   const camera::Intrinsics truth = test::truth_pinhole();

@@ -42,9 +42,10 @@ inline bool project_view(const camera::Intrinsics& in, const board::Chessboard& 
 }
 
 // A random pose: board centre 0.3-0.65 m ahead, tilted 30-100 % of max_tilt_deg about a random
-// in-plane axis, rolled a little, corners inside the image.
+// in-plane axis, rolled a little, corners inside the image; the centre lands anywhere in the
+// middle `spread` fraction of the image.
 inline SyntheticPose random_pose(std::mt19937_64& rng, const camera::Intrinsics& in, const board::Chessboard& b,
-                                 double max_tilt_deg) {
+                                 double max_tilt_deg, double spread = 0.7) {
   std::uniform_real_distribution<double> u(0, 1);
   for (int attempt = 0; attempt < 1000; ++attempt) {
     const double tilt = max_tilt_deg * (0.3 + 0.7 * u(rng)) * M_PI / 180;
@@ -55,7 +56,7 @@ inline SyntheticPose random_pose(std::mt19937_64& rng, const camera::Intrinsics&
     cv::Rodrigues(cv::Vec3d(0, 0, roll), Rr);
     const cv::Matx33d R = Rt * Rr;
     const double z = 0.3 + 0.35 * u(rng);
-    const cv::Vec3d centre((u(rng) - 0.5) * 0.7 * z * in.width / in.fx, (u(rng) - 0.5) * 0.7 * z * in.height / in.fy, z);
+    const cv::Vec3d centre((u(rng) - 0.5) * spread * z * in.width / in.fx, (u(rng) - 0.5) * spread * z * in.height / in.fy, z);
     const cv::Vec3d board_centre((b.cols - 1) * b.square_size_m / 2, (b.rows - 1) * b.square_size_m / 2, 0);
     SyntheticPose pose;
     cv::Rodrigues(R, pose.rvec);
@@ -68,12 +69,12 @@ inline SyntheticPose random_pose(std::mt19937_64& rng, const camera::Intrinsics&
 
 inline std::vector<calib::View> synthetic_views(const camera::Intrinsics& in, const board::Chessboard& b, int count,
                                                 double noise_px, unsigned seed, double max_tilt_deg = 45,
-                                                std::vector<SyntheticPose>* poses = nullptr) {
+                                                std::vector<SyntheticPose>* poses = nullptr, double spread = 0.7) {
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> noise(0, noise_px);
   std::vector<calib::View> views;
   for (int i = 0; i < count; ++i) {
-    const SyntheticPose pose = random_pose(rng, in, b, max_tilt_deg);
+    const SyntheticPose pose = random_pose(rng, in, b, max_tilt_deg, spread);
     if (poses) poses->push_back(pose);
     calib::View v;
     v.name = "synthetic" + std::to_string(i);
