@@ -125,7 +125,7 @@ SolveOutcome refine(const board::Chessboard& board, cv::Size image_size, const s
   ceres::Solve(detail::solver_options(options.max_iterations), &problem, &out.summary);
   std::vector<double*> poses;
   for (int i : used) poses.push_back(s.poses[static_cast<size_t>(i)].data());
-  const std::vector<double> effect = corner_pixel_effect(intrinsics_of(s, options.model, image_size), options.estimate_k3);
+  const std::vector<double> effect = corner_effect(intrinsics_of(s, options.model, image_size), options.estimate_k3);
   out.uncertainty = estimate_uncertainty(problem,
                                          {{s.intr, {"fx", "fy", "cx", "cy"}, {effect.begin(), effect.begin() + 4}},
                                           {s.dist, detail::distortion_names(options.model, options.estimate_k3),

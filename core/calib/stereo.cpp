@@ -202,7 +202,7 @@ StereoResult calibrate_stereo(const board::Chessboard& board, cv::Size left_size
       return names;
     };
     std::vector<ReportedBlock> reported;
-    const std::vector<double> le = corner_pixel_effect(li, options.mono.estimate_k3), re = corner_pixel_effect(ri, options.mono.estimate_k3);
+    const std::vector<double> le = corner_effect(li, options.mono.estimate_k3), re = corner_effect(ri, options.mono.estimate_k3);
     if (options.refine_jointly)
       reported = {{lintr, named("left", {"fx", "fy", "cx", "cy"}), {le.begin(), le.begin() + 4}},
                   {ldist, named("left", dist_names), {le.begin() + 4, le.end()}},

@@ -50,7 +50,7 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
             "internal: a reported calibration parameter block is not free in the problem");
     const int size = problem.ParameterBlockTangentSize(b.values);
     require(static_cast<int>(b.names.size()) == size, "internal: parameter names do not match the block size");
-    require(b.pixels_per_unit.empty() || b.pixels_per_unit.size() == b.names.size(),
+    require(b.effect_per_unit.empty() || b.effect_per_unit.size() == b.names.size(),
             "internal: pixel effects do not match the block size");
     column_of[b.values] = g;
     g += size;
@@ -72,9 +72,9 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
     require(problem.IsParameterBlockConstant(b) || column_of.count(b) || eliminated_index.count(b),
             "internal: a free calibration parameter block is neither reported nor eliminated");
   out.free_parameter_count = g + eliminated_parameters;
-  std::vector<double> pixels_per_unit;
+  std::vector<double> effect_per_unit;
   for (const ReportedBlock& b : reported)
-    for (size_t i = 0; i < b.names.size(); ++i) pixels_per_unit.push_back(b.pixels_per_unit.empty() ? 0.0 : b.pixels_per_unit[i]);
+    for (size_t i = 0; i < b.names.size(); ++i) effect_per_unit.push_back(b.effect_per_unit.empty() ? 0.0 : b.effect_per_unit[i]);
   out.sigma.assign(static_cast<size_t>(g), kNaN);
   out.sigma_inflation.assign(static_cast<size_t>(g), kNaN);
   out.covariance = Eigen::MatrixXd::Constant(g, g, kNaN);
@@ -228,16 +228,16 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
     const double var = out.covariance(j, j);
     // A parameter confounded beyond repair keeps its (huge, honest) sigma; only null directions are NaN.
     out.sigma[static_cast<size_t>(j)] = std::isfinite(var) && var >= 0 ? std::sqrt(var) : kNaN;
-    const double effect_px = out.sigma[static_cast<size_t>(j)] * pixels_per_unit[static_cast<size_t>(j)];
+    const double effect = out.sigma[static_cast<size_t>(j)] * effect_per_unit[static_cast<size_t>(j)];
     if (!std::isfinite(out.sigma[static_cast<size_t>(j)]) || !(out.sigma_inflation[static_cast<size_t>(j)] <= options.max_sigma_inflation) ||
-        effect_px > options.max_pixel_effect_px)
+        effect > options.max_corner_effect)
       out.unobservable.push_back(out.names[static_cast<size_t>(j)]);
   }
   out.computed = true;
   return out;
 }
 
-std::vector<double> corner_pixel_effect(const camera::Intrinsics& in, bool estimate_k3) {
+std::vector<double> corner_effect(const camera::Intrinsics& in, bool estimate_k3) {
   const double intr[4] = {in.fx, in.fy, in.cx, in.cy};
   std::vector<int> free_index;
   for (int i = 0; i < 5; ++i)
@@ -268,6 +268,8 @@ std::vector<double> corner_pixel_effect(const camera::Intrinsics& in, bool estim
       effect[4 + f] = std::max(effect[4 + f], d);
     }
   }
+  const double diagonal = std::hypot(in.width, in.height);
+  for (double& v : effect) v /= diagonal;
   return effect;
 }
 

@@ -22,10 +22,11 @@ struct UncertaintyOptions {
   // (sqrt of the variance inflation factor) is reported unobservable although the problem has
   // full rank: the data cannot tell it from a combination of the other parameters.
   double max_sigma_inflation = 1000;
-  // A parameter whose 1-sigma alone moves the image by more than this many pixels (at the
-  // worst image corner, ReportedBlock::pixels_per_unit) is reported unobservable: the views pin
-  // it only where they have corners (e.g. k3 from boards in the image centre only).
-  double max_pixel_effect_px = 10;
+  // A parameter whose 1-sigma alone moves the worst image corner by more than this fraction of
+  // the image diagonal (ReportedBlock::effect_per_unit) is reported unobservable: the views pin
+  // it only where they have corners (e.g. k3 from boards in the image centre only). 0.04 is
+  // 32 px on 640x480; OpenCV's left samples reach 0.019 (k3), boards in the centre 0.08-0.24.
+  double max_corner_effect = 0.04;
 };
 
 // One parameter block whose uncertainty is reported; `names` has one entry per coordinate of
@@ -33,9 +34,9 @@ struct UncertaintyOptions {
 struct ReportedBlock {
   double* values = nullptr;
   std::vector<std::string> names;
-  // Optional, one per name: pixels the image moves per unit change of the coordinate at the
-  // worst image corner (see corner_pixel_effect); empty = no pixel-effect test (extrinsics).
-  std::vector<double> pixels_per_unit;
+  // Optional, one per name: how far the worst image corner moves per unit change of the
+  // coordinate, in image diagonals (see corner_effect); empty = no such test (extrinsics).
+  std::vector<double> effect_per_unit;
 };
 
 struct Uncertainty {
@@ -64,10 +65,10 @@ struct Uncertainty {
 Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<ReportedBlock>& reported,
                                  const std::vector<double*>& eliminated, const UncertaintyOptions& options = {});
 
-// Pixels per unit change of fx fy cx cy and the free distortion coefficients (tangent order of
-// the distortion block) at the worst of the four image corners: the scale of
-// UncertaintyOptions::max_pixel_effect_px. Needs the image size in `intrinsics`.
-std::vector<double> corner_pixel_effect(const camera::Intrinsics& intrinsics, bool estimate_k3);
+// Image-corner movement per unit change of fx fy cx cy and the free distortion coefficients
+// (tangent order of the distortion block), the worst of the four corners, in image diagonals:
+// the scale of UncertaintyOptions::max_corner_effect. Needs the image size in `intrinsics`.
+std::vector<double> corner_effect(const camera::Intrinsics& intrinsics, bool estimate_k3);
 
 // A warning a technician can act on for the unobservable parameters (empty when there are none).
 std::string unobservable_warning(const std::vector<std::string>& names);

@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/board/detect.h"
+#include "core/calib/uncertainty.h"
 #include "tests/core/calib/synthetic_views.h"
 
 namespace furrow {
@@ -130,6 +131,13 @@ TEST(MonoCalibration, OpenCvLeftSamplesMatchPublishedResult) {
   EXPECT_NE(r.views[static_cast<size_t>(r.worst_view)].name.find("left02"), std::string::npos);
   std::cout << "opencv left: worst " << r.views[static_cast<size_t>(r.worst_view)].pixel_rms << " px, rms " << r.pixel_rms << " fx " << r.intrinsics.fx << " +- " << r.intrinsics_sigma.fx
             << " solve " << r.total_ms << " ms\n";
+  const std::vector<double> effect = calib::corner_effect(r.intrinsics, true);
+  for (size_t i = 0; i < r.parameters.size(); ++i) {
+    const calib::Parameter& p = r.parameters[i];
+    std::cout << "  " << p.name << " " << p.value << " +- " << p.sigma << " (sigma inflation " << p.sigma_inflation
+              << ", 1-sigma moves the image corner by " << 100 * p.sigma * effect[i] << " % of the diagonal)\n";
+  }
+  for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
 }
 
 // The sample's fixed 23x23 cornerSubPix window reaches past left02's neighbouring corners; a

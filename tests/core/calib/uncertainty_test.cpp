@@ -65,9 +65,9 @@ TEST(Uncertainty, StereoAndMonoSigmasCoverTheTruthOverFiftySeeds) {
   calib::StereoOptions o;
   o.mono.reject_outlier_views = false;
   for (unsigned seed = 1000; seed < 1050; ++seed) {
-    const test::SyntheticStereo s = test::synthetic_stereo(L, R, kBoard, seed, 10, 0.2);
+    const test::SyntheticStereo s = test::synthetic_stereo(L, R, kBoard, seed, 8, 0.2);
     const calib::StereoResult r = calib::calibrate_stereo(kBoard, {L.width, L.height}, {R.width, R.height}, s.pairs, o);
-    ASSERT_EQ(r.pairs_used, 10);
+    ASSERT_EQ(r.pairs_used, 8);
     EXPECT_TRUE(r.unobservable.empty() && r.left.unobservable.empty() && r.right.unobservable.empty()) << seed;
     mono.add_intrinsics("left", r.left.intrinsics, r.left.intrinsics_sigma, L, true);
     mono.add_intrinsics("right", r.right.intrinsics, r.right.intrinsics_sigma, R, true);
@@ -204,6 +204,7 @@ TEST(Uncertainty, FrontoParallelBoardsReportTheFocalLengthUnobservable) {
   const calib::MonoResult r = calib::calibrate_mono(kBoard, {640, 480}, views);
   EXPECT_TRUE(contains(r.unobservable, "fx"));
   EXPECT_TRUE(contains(r.unobservable, "fy"));
+  std::cout << "fronto-parallel: fx +- " << r.parameters[0].sigma << ", sigma inflation " << r.parameters[0].sigma_inflation << "\n";
   EXPECT_FALSE(contains(r.unobservable, "cx"));
   EXPECT_FALSE(contains(r.unobservable, "cy"));
   for (const calib::Parameter& p : r.parameters) {
@@ -224,6 +225,10 @@ TEST(Uncertainty, BoardsOnlyInTheImageCentreReportK3Unobservable) {
   const auto views = test::synthetic_views(truth, small, 20, 0.2, 41, 45, nullptr, /*spread=*/0.3);
   const calib::MonoResult r = calib::calibrate_mono(small, {640, 480}, views);
   EXPECT_LT(r.coverage.covered_fraction, 0.5);
+  const std::vector<double> effect = calib::corner_effect(r.intrinsics, true);
+  for (size_t i = 0; i < r.parameters.size(); ++i)
+    std::cout << r.parameters[i].name << " +- " << r.parameters[i].sigma << ": moves the image corner by "
+              << 100 * r.parameters[i].sigma * effect[i] << " % of the diagonal, sigma inflation " << r.parameters[i].sigma_inflation << "\n";
   EXPECT_TRUE(contains(r.unobservable, "k3"));
   EXPECT_FALSE(contains(r.unobservable, "fx"));
   EXPECT_FALSE(contains(r.unobservable, "cx"));
@@ -233,6 +238,13 @@ TEST(Uncertainty, BoardsOnlyInTheImageCentreReportK3Unobservable) {
   // The same camera with the board over the whole image: everything observable.
   const calib::MonoResult good = calib::calibrate_mono(kBoard, {640, 480}, test::synthetic_views(truth, kBoard, 20, 0.2, 41));
   EXPECT_TRUE(good.unobservable.empty()) << good.unobservable.front();
+  const std::vector<double> good_effect = calib::corner_effect(good.intrinsics, true);
+  double worst = 0, worst_inflation = 0;
+  for (size_t i = 0; i < good.parameters.size(); ++i)
+    worst = std::max(worst, good.parameters[i].sigma * good_effect[i]),
+    worst_inflation = std::max(worst_inflation, good.parameters[i].sigma_inflation);
+  std::cout << "whole image: largest corner effect " << 100 * worst << " % of the diagonal, largest sigma inflation "
+            << worst_inflation << "\n";
   EXPECT_TRUE(warning_with(good.warnings, "not observable").empty());
 }
 
@@ -260,6 +272,7 @@ TEST(Uncertainty, RobustSigmaAgreesWithPlainSigmaOnCleanData) {
       ratio_sum += ratio, ++ratios;
     }
   }
+  std::cout << "robust / plain sigma on clean data: mean " << ratio_sum / ratios << " over " << ratios << "\n";
   EXPECT_NEAR(ratio_sum / ratios, 1.0, 0.05);
 }
 
