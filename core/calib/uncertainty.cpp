@@ -139,8 +139,6 @@ Uncertainty estimate_uncertainty(ceres::Problem& problem, const std::vector<Repo
   }
   block_start.push_back(row);
   out.residual_count = m;
-  const int dof = m - out.free_parameter_count;
-  if (dof <= 0) return out;
 
   // Project each view's pose columns out of its rows: A_g - P (P^T P)^-1 P^T A_g. The reduced
   // A^T A is the Schur complement, i.e. the information of the reported parameters with the
