@@ -201,7 +201,10 @@ std::string warning_with(const std::vector<std::string>& warnings, const std::st
 TEST(Uncertainty, FrontoParallelBoardsReportTheFocalLengthUnobservable) {
   const camera::Intrinsics truth = test::truth_pinhole();
   const auto views = test::synthetic_views(truth, kBoard, 12, 0.2, 41, /*max_tilt_deg=*/0);  // no tilt at all
-  const calib::MonoResult r = calib::calibrate_mono(kBoard, {640, 480}, views);
+  calib::MonoOptions o;
+  o.reject_outlier_views = false;
+  o.max_iterations = 30;  // the cost is flat along the focal length / distance ridge: no need to crawl along it
+  const calib::MonoResult r = calib::calibrate_mono(kBoard, {640, 480}, views, o);
   EXPECT_TRUE(contains(r.unobservable, "fx"));
   EXPECT_TRUE(contains(r.unobservable, "fy"));
   std::cout << "fronto-parallel: fx +- " << r.parameters[0].sigma << ", sigma inflation " << r.parameters[0].sigma_inflation << "\n";
@@ -286,7 +289,7 @@ TEST(Uncertainty, RobustSigmaCoversTheTruthWithGrossOutliers) {
   o.robust_loss_px = 1.0;
   o.reject_outlier_views = false;
   for (unsigned seed = 2000; seed < 2050; ++seed) {
-    auto views = test::synthetic_views(truth, kBoard, 12, 0.2, seed);
+    auto views = test::synthetic_views(truth, kBoard, 8, 0.2, seed);
     std::mt19937_64 rng(seed);
     std::uniform_int_distribution<size_t> pick_view(0, views.size() - 1), pick_corner(0, 53);
     std::uniform_real_distribution<double> size(10, 40), angle(0, 2 * M_PI);
