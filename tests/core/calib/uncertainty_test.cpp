@@ -16,6 +16,22 @@ namespace {
 
 const board::Chessboard kBoard{9, 6, 0.04};
 
+// Under AddressSanitizer (CI's debug preset builds at -O0) a calibration runs ~30x slower than in
+// release (measured: the 50-seed stereo loop 488 s vs 3.8 s on the shared box), so the sanitizer
+// run exercises the same code on a few seeds and the release run checks the statistics.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitizer = true;
+#else
+constexpr bool kSanitizer = false;
+#endif
+#else
+constexpr bool kSanitizer = false;
+#endif
+constexpr unsigned kSeeds = kSanitizer ? 4 : 50;
+
 // How often |estimate - truth| <= k sigma, per parameter. A non-finite sigma counts as a miss.
 struct Coverage {
   std::vector<std::string> order;
@@ -47,6 +63,7 @@ struct Coverage {
     for (const std::string& n : order) {
       std::cout << label << " " << n << ": 1 sigma " << percent(n, 1) << " %, 3 sigma " << percent(n, 2) << " % of "
                 << counts.at(n)[0] << "\n";
+      if (counts.at(n)[0] < 50) continue;  // too few seeds for a percentage (sanitizer run)
       EXPECT_GE(percent(n, 1), 55.0) << label << " " << n;
       EXPECT_LE(percent(n, 1), 80.0) << label << " " << n;
       EXPECT_GE(percent(n, 2), 97.0) << label << " " << n;
@@ -64,7 +81,7 @@ TEST(Uncertainty, StereoAndMonoSigmasCoverTheTruthOverFiftySeeds) {
   Coverage mono, joint;
   calib::StereoOptions o;
   o.mono.reject_outlier_views = false;
-  for (unsigned seed = 1000; seed < 1050; ++seed) {
+  for (unsigned seed = 1000; seed < 1000 + kSeeds; ++seed) {
     const test::SyntheticStereo s = test::synthetic_stereo(L, R, kBoard, seed, 8, 0.2);
     const calib::StereoResult r = calib::calibrate_stereo(kBoard, {L.width, L.height}, {R.width, R.height}, s.pairs, o);
     ASSERT_EQ(r.pairs_used, 8);
@@ -258,6 +275,7 @@ TEST(Uncertainty, RobustSigmaAgreesWithPlainSigmaOnCleanData) {
   double ratio_sum = 0;
   int ratios = 0;
   for (unsigned seed : {61u, 62u, 63u}) {
+    if (kSanitizer && seed > 61) break;
     const auto views = test::synthetic_views(truth, kBoard, 15, 0.2, seed);
     calib::MonoOptions plain, robust;
     robust.robust_loss_px = 1.0;  // 5 noise sigmas: clean corners stay in the quadratic zone
@@ -288,7 +306,7 @@ TEST(Uncertainty, RobustSigmaCoversTheTruthWithGrossOutliers) {
   calib::MonoOptions o;
   o.robust_loss_px = 1.0;
   o.reject_outlier_views = false;
-  for (unsigned seed = 2000; seed < 2050; ++seed) {
+  for (unsigned seed = 2000; seed < 2000 + kSeeds; ++seed) {
     auto views = test::synthetic_views(truth, kBoard, 8, 0.2, seed);
     std::mt19937_64 rng(seed);
     std::uniform_int_distribution<size_t> pick_view(0, views.size() - 1), pick_corner(0, 53);
