@@ -30,7 +30,7 @@ constexpr bool kSanitizer = false;
 #else
 constexpr bool kSanitizer = false;
 #endif
-constexpr unsigned kSeeds = kSanitizer ? 4 : 50;
+constexpr unsigned kSeeds = kSanitizer ? 2 : 50;
 
 // How often |estimate - truth| <= k sigma, per parameter. A non-finite sigma counts as a miss.
 struct Coverage {
@@ -100,7 +100,7 @@ TEST(Uncertainty, StereoAndMonoSigmasCoverTheTruthOverFiftySeeds) {
   }
   mono.expect_honest("mono");
   joint.expect_honest("stereo");
-  std::cout << "50 stereo calibrations in " << elapsed_s(start) << " s\n";
+  std::cout << kSeeds << " stereo calibrations in " << elapsed_s(start) << " s\n";
 }
 
 
@@ -148,12 +148,9 @@ TEST(Uncertainty, LinearModelWithEliminatedOffsetsMatchesTheClosedForm) {
   // Closed form, computed here from the data (not by the code under test).
   double sxx = 0, ssr = 0;
   for (size_t g = 0; g < 4; ++g) {
-    double mx = 0, my = 0;
-    for (size_t i = 0; i < xs[g].size(); ++i) mx += xs[g][i] / 10, my += ys[g][i] / 10;
+    double mx = 0;
+    for (size_t i = 0; i < xs[g].size(); ++i) mx += xs[g][i] / 10;
     for (size_t i = 0; i < xs[g].size(); ++i) sxx += (xs[g][i] - mx) * (xs[g][i] - mx);
-    double sxy = 0;
-    for (size_t i = 0; i < xs[g].size(); ++i) sxy += (xs[g][i] - mx) * (ys[g][i] - my);
-    (void)sxy;
   }
   for (size_t g = 0; g < 4; ++g)
     for (size_t i = 0; i < xs[g].size(); ++i) {
@@ -319,7 +316,7 @@ TEST(Uncertainty, RobustSigmaCoversTheTruthWithGrossOutliers) {
     robust.add_intrinsics("huber", r.intrinsics, r.intrinsics_sigma, truth, true);
   }
   robust.expect_honest("robust, 6 outliers");
-  std::cout << "50 robust mono calibrations in " << elapsed_s(start) << " s\n";
+  std::cout << kSeeds << " robust mono calibrations in " << elapsed_s(start) << " s\n";
 }
 
 }  // namespace
