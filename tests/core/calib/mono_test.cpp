@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "core/board/detect.h"
+#include "core/calib/uncertainty.h"
 #include "tests/core/calib/synthetic_views.h"
 
 namespace furrow {
@@ -38,22 +39,7 @@ TEST(MonoCalibration, TwentySyntheticViewsRecoverTruth) {
   ASSERT_EQ(r.views[3].residuals.size(), static_cast<size_t>(kBoard.corner_count()));
 }
 
-TEST(MonoCalibration, ThreeSigmaHoldsTrueFocalLengthOverFiftySeeds) {
-  const camera::Intrinsics truth = test::truth_pinhole();
-  int inside = 0, runs = 0, inside_1sigma = 0;
-  for (unsigned seed = 100; seed < 150; ++seed) {
-    const auto views = test::synthetic_views(truth, kBoard, 20, 0.2, seed);
-    calib::MonoOptions o;
-    o.reject_outlier_views = false;
-    const calib::MonoResult r = calib::calibrate_mono(kBoard, {640, 480}, views, o);
-    ++runs;
-    if (std::abs(r.intrinsics.fx - truth.fx) <= 3 * r.intrinsics_sigma.fx) ++inside;
-    if (std::abs(r.intrinsics.fx - truth.fx) <= r.intrinsics_sigma.fx) ++inside_1sigma;
-  }
-  EXPECT_GE(inside, 45) << inside << " of " << runs << " runs held the true fx in fx +- 3 sigma";
-  std::cout << "3-sigma interval held the true fx in " << inside << " of " << runs << " seeds (1-sigma: " << inside_1sigma
-            << ")\n";
-}
+// Coverage of every sigma over 50 seeds: tests/core/calib/uncertainty_test.cpp.
 
 TEST(MonoCalibration, RejectsACorruptedViewAndReportsTheThreshold) {
   const camera::Intrinsics truth = test::truth_pinhole();
@@ -145,6 +131,13 @@ TEST(MonoCalibration, OpenCvLeftSamplesMatchPublishedResult) {
   EXPECT_NE(r.views[static_cast<size_t>(r.worst_view)].name.find("left02"), std::string::npos);
   std::cout << "opencv left: worst " << r.views[static_cast<size_t>(r.worst_view)].pixel_rms << " px, rms " << r.pixel_rms << " fx " << r.intrinsics.fx << " +- " << r.intrinsics_sigma.fx
             << " solve " << r.total_ms << " ms\n";
+  const std::vector<double> effect = calib::corner_effect(r.intrinsics, true);
+  for (size_t i = 0; i < r.parameters.size(); ++i) {
+    const calib::Parameter& p = r.parameters[i];
+    std::cout << "  " << p.name << " " << p.value << " +- " << p.sigma << " (sigma inflation " << p.sigma_inflation
+              << ", 1-sigma moves the image corner by " << 100 * p.sigma * effect[i] << " % of the diagonal)\n";
+  }
+  for (const std::string& w : r.warnings) std::cout << "  warning: " << w << "\n";
 }
 
 // The sample's fixed 23x23 cornerSubPix window reaches past left02's neighbouring corners; a
