@@ -78,17 +78,41 @@ if(FURROW_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-# Installation and the Debian package (cpack -G DEB in the build folder).
+# Installation and the Debian package (cpack -G DEB in the build folder; packaging/README.md).
 include(GNUInstallDirs)
+# Full RELRO, as Debian's hardening flags give (lintian: hardening-no-bindnow); only the link changes.
+target_link_options(furrow PRIVATE LINKER:-z,now)
+# Placeholders until the project has a domain of its own: change these, the changelog's trailer
+# line and the AppStream id (assets/*.metainfo.xml) together.
+set(FURROW_MAINTAINER "Furrow developers <furrow-dev@lists.furrow.invalid>" CACHE STRING "Package maintainer")
+set(FURROW_HOMEPAGE "https://furrow.invalid/" CACHE STRING "Project homepage")
 install(FILES assets/furrow.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applications)
 install(FILES assets/furrow.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
-install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES assets/invalid.furrow.Furrow.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
+install(FILES README.md packaging/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# Man pages (help2man on the built binary) and changelog.Debian.gz are made at install time, so
+# they always describe the binary being packaged.
+install(CODE "set(FURROW_BIN \"$<TARGET_FILE:furrow>\")
+set(FURROW_SOURCE_DIR \"${PROJECT_SOURCE_DIR}\")
+set(FURROW_MANDIR \"${CMAKE_INSTALL_MANDIR}\")
+set(FURROW_DOCDIR \"${CMAKE_INSTALL_DOCDIR}\")")
+install(SCRIPT packaging/install-generated.cmake)
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME furrow)
-set(CPACK_PACKAGE_CONTACT "Furrow developers <furrow@localhost>")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Calibration and segmentation workbench for field-robot vision rigs")
+set(CPACK_PACKAGE_CONTACT "${FURROW_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${FURROW_MAINTAINER}")
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "${FURROW_HOMEPAGE}")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "calibration and segmentation workbench for field-robot vision rigs")
+set(CPACK_PACKAGE_DESCRIPTION_FILE "${PROJECT_SOURCE_DIR}/packaging/description.txt")
+set(CPACK_DEBIAN_PACKAGE_RELEASE 1)   # Debian revision: 0.1.0-1, matching packaging/changelog
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_PACKAGE_DEPENDS "fonts-dejavu-core, fonts-font-awesome")
+# The demo workspace's real chessboard images are opencv-doc's left*/right*.jpg.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "opencv-doc")
+set(CPACK_DEBIAN_PACKAGE_SUGGESTS "xvfb")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
+set(CPACK_STRIP_FILES ON)   # no debug symbols in the package (the release build has none to split off)
 include(CPack)
