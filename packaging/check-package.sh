@@ -13,7 +13,7 @@ start=$SECONDS
 fail() { echo "check-package: FAIL: $*" >&2; exit 1; }
 step() { echo "check-package: [$((SECONDS - start)) s] $*"; }
 
-for tool in help2man lintian appstreamcli dpkg-deb dpkg-shlibdeps identify; do
+for tool in help2man lintian appstreamcli dpkg-deb dpkg-shlibdeps groff /usr/bin/identify; do
   command -v "$tool" >/dev/null || fail "$tool is missing: run packaging/install-deps.sh"
 done
 
@@ -65,8 +65,8 @@ expected=$(( $("$src/packaging/furrow-commands.sh" "$bin" | wc -l) + 1 ))
 pages=$(find "$root/usr/share/man/man1" -name 'furrow*.1.gz' | wc -l)
 [ "$pages" -eq "$expected" ] || fail "$pages man pages for $expected commands"
 for p in "$root"/usr/share/man/man1/*.1.gz; do
-  warnings=$(LC_ALL=C.UTF-8 MANROFFSEQ='' MANWIDTH=80 man --warnings -E UTF-8 -l "$p" 2>&1 >/dev/null) || fail "man cannot render $p"
-  [ -z "$warnings" ] || { echo "$warnings" >&2; fail "man warns on $(basename "$p")"; }
+  warnings=$(zcat "$p" | groff -man -Tutf8 -ww -z 2>&1) || fail "groff cannot render $p"
+  [ -z "$warnings" ] || { echo "$warnings" >&2; fail "groff warns on $(basename "$p")"; }
 done
 step "$pages man pages, copyright, changelog, desktop entry: present"
 
@@ -91,7 +91,7 @@ step "--version: $got"
 
 shot=$tmp/calibration.png
 "$bin" screenshot --panel Calibration --out "$shot" --size 1024x640 >/dev/null || fail "furrow screenshot --panel Calibration"
-sd=$(identify -format '%[fx:standard_deviation]' "$shot") || fail "cannot read the screenshot $shot"
+sd=$(/usr/bin/identify -format '%[fx:standard_deviation]' "$shot") || fail "cannot read the screenshot $shot"
 awk -v s="$sd" 'BEGIN { exit !(s > 0.05) }' || fail "the screenshot is blank (standard deviation $sd <= 0.05)"
 step "headless screenshot: 1024x640, standard deviation $sd"
 

@@ -17,7 +17,7 @@ packages=(
   fonts-dejavu-core fonts-font-awesome
   xvfb xauth imagemagick
   opencv-doc python3-opencv python3-yaml python3-numpy python3-camera-calibration-parsers bc
-  dpkg-dev file help2man lintian appstream man-db
+  dpkg-dev file help2man lintian appstream man-db groff-base
 )
 
 missing=()
