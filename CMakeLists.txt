@@ -90,6 +90,8 @@ install(FILES assets/furrow.desktop DESTINATION ${CMAKE_INSTALL_DATADIR}/applica
 install(FILES assets/furrow.svg DESTINATION ${CMAKE_INSTALL_DATADIR}/icons/hicolor/scalable/apps)
 install(FILES assets/invalid.furrow.Furrow.metainfo.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/metainfo)
 install(FILES README.md packaging/copyright DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The user guide (docs/guide.md, one page per panel with its screenshot; F1 opens the panel's).
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} FILES_MATCHING PATTERN "*.md" PATTERN "*.png")
 # Man pages (help2man on the built binary) and changelog.Debian.gz are made at install time, so
 # they always describe the binary being packaged.
 install(CODE "set(FURROW_BIN \"$<TARGET_FILE:furrow>\")

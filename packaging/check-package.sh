@@ -89,14 +89,23 @@ got=$("$bin" --version)
 [ "$got" = "$want" ] || fail "--version printed '$got', the package is '$want'"
 step "--version: $got"
 
-shot=$tmp/calibration.png
-"$bin" screenshot --panel Calibration --out "$shot" --size 1024x640 >/dev/null || fail "furrow screenshot --panel Calibration"
-sd=$(/usr/bin/identify -format '%[fx:standard_deviation]' "$shot") || fail "cannot read the screenshot $shot"
-awk -v s="$sd" 'BEGIN { exit !(s > 0.05) }' || fail "the screenshot is blank (standard deviation $sd <= 0.05)"
-step "headless screenshot: 1024x640, standard deviation $sd"
-
 data=/usr/share/doc/opencv-doc/examples/data
 [ -f "$data/left01.jpg" ] || fail "opencv-doc is not installed ($data/left01.jpg): apt-get install opencv-doc"
+# A one-dataset workspace of opencv-doc's left images: the Calibration panel detects and solves
+# them before the capture (the demo workspace would also simulate its sets, which takes longer).
+mkdir -p "$tmp/ws"
+{
+  printf '{"format": "furrow-workspace", "format_version": 1, "title": "package check", "results": [],\n'
+  printf ' "datasets": [{"name": "opencv left camera", "kind": "image_set", "meta": {"board": "9x6", "square_size_m": 0.025},\n'
+  printf '  "files": [%s]}]}\n' "$(printf '"%s",' "$data"/left[0-9][0-9].jpg | sed 's/,$//')"
+} > "$tmp/ws/workspace.json"
+shot=$tmp/calibration.png
+"$bin" screenshot --panel Calibration --workspace "$tmp/ws" --out "$shot" --size 1024x640 >"$tmp/shot.txt" 2>&1 \
+  || { cat "$tmp/shot.txt" >&2; fail "furrow screenshot --panel Calibration"; }
+sd=$(/usr/bin/identify -format '%[fx:standard_deviation]' "$shot") || fail "cannot read the screenshot $shot"
+awk -v s="$sd" 'BEGIN { exit !(s > 0.05) }' || fail "the screenshot is blank (standard deviation $sd <= 0.05)"
+step "headless screenshot of the Calibration panel: 1024x640, standard deviation $sd"
+
 "$bin" calibrate mono --board 9x6 --square 0.025 --out "$tmp/left.yaml" "$data"/left[0-9][0-9].jpg >"$tmp/calib.txt" 2>&1 \
   || { cat "$tmp/calib.txt" >&2; fail "furrow calibrate mono on opencv-doc's left images"; }
 # OpenCV's own calibration of these 13 views gives fx about 535 px at about 0.34 px RMS.

@@ -8,6 +8,7 @@
 
 #include "app/panels/panel_registry.h"
 #include "app/shell/demo_workspace.h"
+#include "app/shell/help_pages.h"
 #include "app/shell/icons.h"
 #include "core/util/error.h"
 #include "widgets/file_browser.h"
@@ -216,8 +217,16 @@ void Shell::handle_shortcuts() {
   if (ctrl_pressed('=') || ctrl_pressed(334 /* keypad + */)) set_ui_scale(scale_ * 1.1f);
   if (ctrl_pressed('-') || ctrl_pressed(333 /* keypad - */)) set_ui_scale(scale_ / 1.1f);
   if (ImGui::IsKeyPressed(kKeyF1, false)) {
-    dialog_->kind = Dialog::Kind::Shortcuts;
-    dialog_->just_opened = true;
+    // The user guide's page of the panel in front; the shortcuts when it has none.
+    const Panel* front = active_center_panel();
+    const fs::path page = front ? find_help_page(front->name(), help_page_dirs()) : fs::path();
+    if (!page.empty()) {
+      context_->log.info("help: opening " + page.string());
+      if (!context_->headless) open_with_desktop(page);
+    } else {
+      dialog_->kind = Dialog::Kind::Shortcuts;
+      dialog_->just_opened = true;
+    }
   }
   Panel* active = active_center_panel();
   if (active) {
@@ -269,7 +278,7 @@ void Shell::draw_menu() {
     ImGui::EndMenu();
   }
   if (ImGui::BeginMenu("Help")) {
-    if (ImGui::MenuItem(ICON_QUESTION "  Keyboard shortcuts", "F1")) dialog_->kind = Dialog::Kind::Shortcuts, dialog_->just_opened = true;
+    if (ImGui::MenuItem(ICON_QUESTION "  Keyboard shortcuts")) dialog_->kind = Dialog::Kind::Shortcuts, dialog_->just_opened = true;
     if (ImGui::MenuItem(ICON_INFO "  About Furrow")) dialog_->kind = Dialog::Kind::About, dialog_->just_opened = true;
     ImGui::EndMenu();
   }
@@ -430,6 +439,7 @@ void Shell::draw_dialogs() {
           "Mouse wheel            zoom the image about the cursor\n"
           "F  fit image    1  pixels 1:1    +/-  zoom (image hovered)\n"
           "Ctrl+= / Ctrl+-  larger / smaller text   Ctrl+T  dark/light theme\n"
+          "F1  the user guide's page of the panel in front\n"
           "Drop files or folders on the window to add them to the workspace.");
       if (ImGui::Button("Close") || ImGui::IsKeyPressed(ImGui::GetKeyIndex(ImGuiKey_Escape))) close();
       break;
