@@ -68,7 +68,12 @@ for p in "$root"/usr/share/man/man1/*.1.gz; do
   warnings=$(zcat "$p" | groff -man -Tutf8 -ww -z 2>&1) || fail "groff cannot render $p"
   [ -z "$warnings" ] || { echo "$warnings" >&2; fail "groff warns on $(basename "$p")"; }
 done
-step "$pages man pages, copyright, changelog, desktop entry: present"
+# F1 opens usr/share/doc/furrow/panels/<slug>.md: every panel the binary registers needs its page.
+while IFS= read -r panel; do
+  page=usr/share/doc/furrow/panels/$(tr '[:upper:] ' '[:lower:]-' <<< "$panel").md
+  [ -s "$root/$page" ] || fail "panel '$panel' has no user-guide page $page in the package"
+done < <("$bin" screenshot --list)
+step "$pages man pages, a guide page per panel, copyright, changelog, desktop entry: present"
 
 metainfo=$(find "$root/usr/share/metainfo" -name '*.metainfo.xml' | head -1)
 [ -n "$metainfo" ] || fail "no AppStream metainfo in usr/share/metainfo"
