@@ -34,12 +34,16 @@ page() {  # page NAME SUMMARY INCLUDE_FILE WORDS...
 # furrow.1 lists every subcommand's page under SEE ALSO; each subcommand page points back.
 {
   echo "[SEE ALSO]"
-  for line in "${commands[@]}"; do
-    path=${line%%$'\t'*}
-    echo ".BR furrow-${path// /-} (1)"
+  echo ".nh"   # no hyphenation, no break inside a page name (\%), ragged right
+  echo ".ad l"
+  n=${#commands[@]}
+  for i in "${!commands[@]}"; do
+    path=${commands[$i]%%$'\t'*}
+    sep=","; [ "$i" -eq $((n - 1)) ] && sep=""
+    echo ".BR \\%furrow-${path// /-} (1)$sep"
   done
   echo ".PP"
-  echo "The user guide: /usr/share/doc/furrow/ and the project's docs/ folder."
+  echo "The user guide, a page per panel of the workbench: /usr/share/doc/furrow/guide.md."
 } > "$work/root.h2m"
 printf '[SEE ALSO]\n.BR furrow (1)\n' > "$work/sub.h2m"
 
