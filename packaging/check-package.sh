@@ -68,6 +68,9 @@ for p in "$root"/usr/share/man/man1/*.1.gz; do
   warnings=$(zcat "$p" | groff -man -Tutf8 -ww -z 2>&1) || fail "groff cannot render $p"
   [ -z "$warnings" ] || { echo "$warnings" >&2; fail "groff warns on $(basename "$p")"; }
 done
+# `man furrow` finds the page where the package puts it (MANPATH stands in for the installed /usr/share/man).
+MANPATH="$root/usr/share/man" man -w furrow >/dev/null 2>&1 || fail "man -w furrow finds no page in usr/share/man"
+MANPATH="$root/usr/share/man" man -w furrow-calibrate-mono >/dev/null 2>&1 || fail "man -w furrow-calibrate-mono finds no page"
 # F1 opens usr/share/doc/furrow/panels/<slug>.md: every panel the binary registers needs its page.
 while IFS= read -r panel; do
   page=usr/share/doc/furrow/panels/$(tr '[:upper:] ' '[:lower:]-' <<< "$panel").md

@@ -16,14 +16,16 @@ mkdir -p "$out"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-mapfile -t commands < <("$here/furrow-commands.sh" "$bin")
+mkdir -p "$work/help"
+mapfile -t commands < <("$here/furrow-commands.sh" "$bin" "$work/help")
 
-# help2man runs PROGRAM --help and names the page after PROGRAM, so each subcommand gets a tiny
-# wrapper named furrow-SUB that runs the real binary with argv[0] "furrow" (the usage line then
-# reads "furrow calibrate mono ..." rather than a build path).
-page() {  # page NAME SUMMARY INCLUDE_FILE WORDS...
-  local name=$1 summary=$2 include=$3; shift 3
-  printf '#!/usr/bin/env bash\nexec -a furrow %q %s "$@"\n' "$bin" "$*" > "$work/$name"
+# help2man runs PROGRAM --help and names the page after PROGRAM, so each command gets a tiny
+# wrapper named furrow-SUB that prints the help text furrow-commands.sh kept (read with argv[0]
+# "furrow", so the usage line reads "furrow calibrate mono ..." rather than a build path).
+page() {  # page NAME SUMMARY INCLUDE_FILE
+  local name=$1 summary=$2 include=$3
+  [ -s "$work/help/$name.txt" ] || { echo "make-manpages: no help text for $name" >&2; exit 1; }
+  printf '#!/bin/sh\ncat %q\n' "$work/help/$name.txt" > "$work/$name"
   chmod +x "$work/$name"
   help2man --no-info --no-discard-stderr --section=1 --source="Furrow $version" \
     --version-string="$version" --name="$summary" --include="$include" \
@@ -53,7 +55,6 @@ for line in "${commands[@]}"; do
   summary=${line#*$'\t'}
   # man's NAME line reads best without a capital or a full stop: "furrow-cloud-info - print ...".
   summary="$(tr '[:upper:]' '[:lower:]' <<< "${summary:0:1}")${summary:1}"
-  # shellcheck disable=SC2086  # the words of the path are meant to split
-  page "furrow-${path// /-}" "$summary" "$work/sub.h2m" $path
+  page "furrow-${path// /-}" "$summary" "$work/sub.h2m"
 done
 echo "make-manpages: $((${#commands[@]} + 1)) pages in $out"
