@@ -6,7 +6,11 @@
 #include "core/cloud/cloud_file.h"
 #include "core/cloud/pcd_io.h"
 #include "core/cloud/ply_io.h"
+#include "core/io/calibration_file.h"
+#include "core/io/extrinsic_file.h"
+#include "core/io/workspace.h"
 #include "core/io/yolo_file.h"
+#include "core/seg/preset_io.h"
 #include "core/util/error.h"
 
 namespace furrow::fuzz {
@@ -44,6 +48,24 @@ void yolo(const std::uint8_t* d, std::size_t n) {
   guarded([&] { io::decode_yolo(view(d, n), 1920, 1080, "fuzz.txt"); });
 }
 
+void calibration(const std::uint8_t* d, std::size_t n) {
+  guarded([&] { io::decode_calibration(std::string(view(d, n)), "fuzz.yaml"); });
+}
+void workspace(const std::uint8_t* d, std::size_t n) {
+  guarded([&] { io::Workspace::decode(view(d, n), "/nonexistent/fuzz-workspace"); });
+}
+void preset(const std::uint8_t* d, std::size_t n) {
+  guarded([&] { seg::decode_preset(std::string(view(d, n)), "fuzz-preset.yaml"); });
+}
+void extrinsic(const std::uint8_t* d, std::size_t n) {
+  guarded([&] {
+    const io::ExtrinsicRecord r = io::decode_extrinsic(std::string(view(d, n)), "fuzz-extrinsic");
+    // What was accepted must also be writable and read back (the export path).
+    for (io::ExtrinsicFormat f : {io::ExtrinsicFormat::Yaml, io::ExtrinsicFormat::Tf, io::ExtrinsicFormat::Urdf})
+      io::decode_extrinsic(io::encode_extrinsic(r, f), "round trip");
+  });
+}
+
 }  // namespace
 
 const std::vector<Target>& targets() {
@@ -53,6 +75,10 @@ const std::vector<Target>& targets() {
       {"kitti", kitti},
       {"cloud", cloud_sniff},
       {"yolo", yolo},
+      {"calibration", calibration},
+      {"workspace", workspace},
+      {"preset", preset},
+      {"extrinsic", extrinsic},
   };
   return kTargets;
 }
