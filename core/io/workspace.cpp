@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <map>
 
+#include "core/dataset/formats.h"
 #include "core/io/atomic_file.h"
 #include "core/util/error.h"
 
@@ -33,21 +34,11 @@ const std::map<ResultKind, std::string>& result_names() {
   return names;
 }
 
-std::string lower_ext(const fs::path& p) {
-  std::string e = p.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return e;
-}
-bool is_image(const fs::path& p) {
-  const std::string e = lower_ext(p);
-  return e == ".png" || e == ".jpg" || e == ".jpeg" || e == ".bmp" || e == ".tif" || e == ".tiff" || e == ".pgm" ||
-         e == ".ppm";
-}
-bool is_video(const fs::path& p) {
-  const std::string e = lower_ext(p);
-  return e == ".mp4" || e == ".avi" || e == ".mkv" || e == ".mov" || e == ".webm";
-}
-bool is_cloud(const fs::path& p) { return lower_ext(p) == ".pcd"; }
+// The capture layer's extension lists (core/dataset/formats.h), so a dropped file is accepted
+// exactly when a reader can open it.
+bool is_image(const fs::path& p) { return dataset::is_image_file(p); }
+bool is_video(const fs::path& p) { return dataset::is_video_file(p); }
+bool is_cloud(const fs::path& p) { return dataset::is_cloud_file(p); }
 
 std::string lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

@@ -1,0 +1,69 @@
+// Sequence analysis over a capture: the stability statistics on hand-made series, and over a
+// small rendered aisle whose true lateral offsets are known.
+#include "core/seg/sequence.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+
+#include "core/dataset/image_sets.h"
+#include "core/synth/farm_dataset.h"
+#include "core/util/error.h"
+
+namespace furrow::seg {
+namespace {
+
+namespace fs = std::filesystem;
+const double nan = std::numeric_limits<double>::quiet_NaN();
+
+TEST(Sequence, StabilityStatsSkipFramesWithoutAFloorValue) {
+  SequenceSeries s;
+  s.lateral_m = {0.1, 0.3, nan, 0.2};
+  s.heading_deg = {1.0, 3.0, nan, -1.0};
+  s.ms = {2, 2, 2, 6};
+  s.found = {1, 1, 0, 1};
+  const StabilityStats st = stability_stats(s);
+  EXPECT_EQ(st.frames, 4);
+  EXPECT_EQ(st.found, 3);
+  EXPECT_EQ(st.on_floor, 3);
+  EXPECT_DOUBLE_EQ(st.lateral_mean_m, 0.2);
+  EXPECT_NEAR(st.lateral_std_m, std::sqrt(0.02 / 3), 1e-12);
+  EXPECT_DOUBLE_EQ(st.heading_mean_deg, 1.0);
+  EXPECT_NEAR(st.heading_std_deg, std::sqrt(8.0 / 3), 1e-12);
+  EXPECT_DOUBLE_EQ(st.ms_per_frame, 3.0);
+}
+
+TEST(Sequence, FollowsTheTrueOffsetOfARenderedAisle) {
+  const fs::path d = fs::temp_directory_path() / ("furrow-sequence-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  synth::FarmDatasetOptions o;
+  o.aisle.camera.width = 320;
+  o.aisle.camera.height = 180;
+  o.poses = synth::pair_poses({-0.10, 0.0, 0.12}, {0.0}, 0, 3, 2.0);
+  const synth::FarmDatasetReport rep = synth::write_farm_dataset(d, o);
+  dataset::ImageMaskSet set = dataset::ImageMaskSet::from_folders(d / "images", d / "masks");
+  SequenceOptions so;
+  so.methods = {NavMethod::Triangle, NavMethod::LeastSquares};
+  const SequenceResult r = analyse_sequence(set, rep.truth_path, so, 0, Progress{});
+  ASSERT_EQ(r.frames, 3);
+  ASSERT_EQ(r.series.size(), 2u);
+  ASSERT_EQ(r.true_lateral_m.size(), 3u);
+  EXPECT_EQ(r.name[1], "001");
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GT(r.iou[static_cast<size_t>(i)], 0.7);
+    ASSERT_TRUE(std::isfinite(r.series[0].lateral_m[static_cast<size_t>(i)])) << r.series[0].reason[static_cast<size_t>(i)];
+    EXPECT_NEAR(r.series[0].lateral_m[static_cast<size_t>(i)], r.true_lateral_m[static_cast<size_t>(i)], 0.03) << i;
+  }
+  EXPECT_FALSE(r.camera_source.find("assumed") == 0);  // the camera came from truth.yaml
+  SequenceOptions no_camera = so;
+  no_camera.assume_camera = false;
+  const SequenceResult n = analyse_sequence(set, {}, no_camera, 2, Progress{});
+  EXPECT_EQ(n.frames, 2);
+  EXPECT_TRUE(std::isnan(n.series[0].lateral_m[0]));
+  EXPECT_EQ(n.series[0].found[0], 1);
+  fs::remove_all(d);
+}
+
+}  // namespace
+}  // namespace furrow::seg
