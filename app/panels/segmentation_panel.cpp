@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <map>
 
-#include <opencv2/imgcodecs.hpp>
 
+#include "core/dataset/image_sets.h"
 #include "core/seg/preset_io.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
@@ -106,13 +106,13 @@ int preset_index_of(const seg::Factor& f) {
 }  // namespace
 
 SegmentationPanel::SegmentationPanel()
-    : reader_(std::make_unique<FrameReader>()), view_(std::make_unique<widgets::ImageView>()) {}
+    : reader_(std::make_unique<dataset::AsyncReader>()), view_(std::make_unique<widgets::ImageView>()) {}
 
 SegmentationPanel::~SegmentationPanel() = default;
 
 bool SegmentationPanel::can_open(const io::Workspace& workspace, const io::Dataset& d) const {
   // Only segmentation sets (with masks) and videos: plain image sets stay with the Images panel.
-  return is_segmentation_dataset(workspace, d);
+  return dataset::is_segmentation_dataset(workspace, d);
 }
 
 void SegmentationPanel::set_options(const SegPanelOptions& options) {
@@ -127,8 +127,8 @@ std::string SegmentationPanel::settings_key() const {
          "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg);
 }
 
-SegAnalysisOptions SegmentationPanel::analysis_options() const {
-  SegAnalysisOptions a;
+seg::SequenceOptions SegmentationPanel::analysis_options() const {
+  seg::SequenceOptions a;
   a.segment = options_.segment;
   a.methods = methods_of(options_.lines);
   a.camera_height_m = options_.camera_height_m;
@@ -150,7 +150,7 @@ void SegmentationPanel::open_dataset(AppContext& context, size_t dataset_index) 
   searched_count_ = context.workspace.datasets.size();
   if (dataset_index >= context.workspace.datasets.size()) return;
   dataset_ = dataset_index;
-  const SegSourceSpec spec = make_source_spec(context.workspace, context.workspace.datasets[dataset_index]);
+  const dataset::CaptureSpec spec = dataset::capture_spec(context.workspace, context.workspace.datasets[dataset_index]);
   if (!spec.factor.empty()) {
     try {
       options_.segment.factor = seg::parse_factor(spec.factor);
@@ -162,10 +162,10 @@ void SegmentationPanel::open_dataset(AppContext& context, size_t dataset_index) 
   open_source(context, spec);
 }
 
-void SegmentationPanel::open_source(AppContext& context, const SegSourceSpec& spec) {
+void SegmentationPanel::open_source(AppContext& context, const dataset::CaptureSpec& spec) {
   spec_ = spec;
   true_lines_.clear();
-  for (const TruePose& p : read_true_poses(spec.truth))
+  for (const seg::TruePose& p : seg::read_true_poses(spec.truth))
     if (p.has_line) true_lines_[p.stem] = p.nav_line_px;
   reader_->open(spec);
   current_ = 0;
@@ -177,7 +177,7 @@ void SegmentationPanel::open_source(AppContext& context, const SegSourceSpec& sp
   tune_.reset();
   frame_error_.clear();
   live_max_width_px_ = options_.max_width_px;
-  playing_ = spec.kind == SegSourceSpec::Kind::Camera;
+  playing_ = spec.kind == dataset::CaptureSpec::Kind::Camera;
   view_->clear_image();
   view_->clear_mask();
   view_->clear_layers();
@@ -192,26 +192,26 @@ void SegmentationPanel::request_frame(int index) {
 
 void SegmentationPanel::step(AppContext&, int delta) {
   const int n = reader_->frame_count();
-  if (spec_.kind == SegSourceSpec::Kind::Camera || n <= 0) return;
+  if (spec_.kind == dataset::CaptureSpec::Kind::Camera || n <= 0) return;
   playing_ = false;
   current_ = ((current_ + delta) % n + n) % n;
   request_frame(current_);
 }
 
 void SegmentationPanel::receive_frames(AppContext& context) {
-  std::optional<FrameReader::Frame> f =
+  std::optional<dataset::AsyncReader::Result> f =
       context.headless && reader_->busy() ? reader_->wait(10000) : reader_->poll();
   if (!f) return;
-  if (f->bgr.empty()) {
+  if (f->image.empty()) {
     frame_error_ = f->error;
-    if (!f->error.empty() && spec_.kind != SegSourceSpec::Kind::Camera) context.log.error(f->error);
+    if (!f->error.empty() && spec_.kind != dataset::CaptureSpec::Kind::Camera) context.log.error(f->error);
     playing_ = false;
     return;
   }
   frame_error_ = f->error;  // e.g. a mask of the wrong size: frame shown, no metrics
   if (!f->error.empty()) context.log.warn(f->error);
-  if (spec_.kind != SegSourceSpec::Kind::Camera) current_ = f->index;
-  if (!camera_ || camera_->size != f->bgr.size()) camera_ = camera_model_for(spec_.truth, f->bgr.size());
+  if (spec_.kind != dataset::CaptureSpec::Kind::Camera) current_ = f->index;
+  if (!camera_ || camera_->size != f->image.size()) camera_ = seg::floor_camera_for(spec_.truth, f->image.size());
   frame_ = std::move(f);
   dirty_ = true;
 }
@@ -222,8 +222,8 @@ void SegmentationPanel::recompute(AppContext& context) {
   try {
     // The first call on a new source pays page faults and thread start-up: run it once more so
     // the timings shown are the steady-state ones.
-    if (!analysis_) analyse_frame(frame_->bgr, frame_->truth, analysis_options(), *camera_);
-    FrameAnalysis a = analyse_frame(frame_->bgr, frame_->truth, analysis_options(), *camera_);
+    if (!analysis_) seg::analyse_scaled_frame(frame_->image, frame_->truth, analysis_options(), *camera_);
+    seg::ScaledFrameAnalysis a = seg::analyse_scaled_frame(frame_->image, frame_->truth, analysis_options(), *camera_);
     // Keep the live path within a frame: a slow frame (a 4K camera) halves the preview width.
     // (Three slow frames in a row, so a cold first call or a busy machine does not shrink it.)
     slow_frames_ = a.total_ms > 20.0 ? slow_frames_ + 1 : 0;
@@ -251,7 +251,7 @@ void SegmentationPanel::recompute(AppContext& context) {
 
 void SegmentationPanel::update_overlays() {
   if (!analysis_) return;
-  const FrameAnalysis& a = *analysis_;
+  const seg::ScaledFrameAnalysis& a = *analysis_;
   const ImU32 colour = IM_COL32(int(options_.mask_colour[0] * 255), int(options_.mask_colour[1] * 255),
                                 int(options_.mask_colour[2] * 255), 255);
   view_->set_mask(a.segment.mask, colour, options_.mask_alpha, "mask");
@@ -271,7 +271,7 @@ void SegmentationPanel::update_overlays() {
       const double s = a.scale, dy = l[3] - l[1];
       if (std::abs(dy) > 1e-6) {
         const double k = (l[2] - l[0]) / dy;
-        const double yb = frame_->bgr.rows - 0.5;
+        const double yb = frame_->image.rows - 0.5;
         truth.add_segment({float(l[2] * s), float(l[3] * s)}, {float((l[0] + k * (yb - l[1])) * s), float(yb * s)},
                           IM_COL32(230, 230, 230, 150), 1.0f);
       }
@@ -281,7 +281,7 @@ void SegmentationPanel::update_overlays() {
   lines.clear();
   lines.visible = options_.show_lines;
   const float bottom = static_cast<float>(a.image.rows) - 0.5f;
-  for (const MethodLine& ml : a.lines) {
+  for (const seg::MethodLine& ml : a.lines) {
     const seg::NavLineResult& r = ml.line;
     if (!r.found) continue;
     if (!r.region.empty() && ml.method == a.lines.front().method) {
@@ -309,8 +309,8 @@ void SegmentationPanel::update_overlays() {
 
 void SegmentationPanel::tick_playback() {
   if (!playing_ || reader_->busy()) return;
-  const bool camera = spec_.kind == SegSourceSpec::Kind::Camera;
-  const double fps = camera ? 240.0 : (reader_->video_fps() > 0 ? reader_->video_fps() : options_.playback_fps);
+  const bool camera = spec_.kind == dataset::CaptureSpec::Kind::Camera;
+  const double fps = camera ? 240.0 : (reader_->fps() > 0 ? reader_->fps() : options_.playback_fps);
   if (now_s() - last_advance_s_ < 1.0 / std::max(0.5, fps)) return;
   last_advance_s_ = now_s();
   if (camera) {
@@ -344,7 +344,7 @@ void SegmentationPanel::draw(AppContext& context) {
     view_->clear_layers();
   }
   // Look again whenever datasets come or go (the demo adds its simulated ones in a job).
-  if (spec_.kind == SegSourceSpec::Kind::None && searched_count_ != context.workspace.datasets.size()) {
+  if (spec_.kind == dataset::CaptureSpec::Kind::None && searched_count_ != context.workspace.datasets.size()) {
     searched_count_ = context.workspace.datasets.size();
     open_first_dataset(context);
   }
@@ -371,7 +371,7 @@ void SegmentationPanel::draw(AppContext& context) {
 
 void SegmentationPanel::draw_viewer(AppContext& context, float width, float height) {
   draw_source_bar(context);
-  if (spec_.kind == SegSourceSpec::Kind::None) {
+  if (spec_.kind == dataset::CaptureSpec::Kind::None) {
     ImGui::Spacing();
     ImGui::TextWrapped("No segmentation dataset in this workspace.");
     ImGui::Spacing();
@@ -435,10 +435,10 @@ void SegmentationPanel::draw_viewer(AppContext& context, float width, float heig
 void SegmentationPanel::draw_source_bar(AppContext& context) {
   // Source: a segmentation dataset of the workspace or a camera.
   std::string current = "(none)";
-  if (spec_.kind == SegSourceSpec::Kind::Camera)
+  if (spec_.kind == dataset::CaptureSpec::Kind::Camera)
     current = std::string(ICON_CAMERA "  camera /dev/video") + std::to_string(spec_.camera_index);
   else if (dataset_ && *dataset_ < context.workspace.datasets.size())
-    current = std::string(spec_.kind == SegSourceSpec::Kind::Video ? ICON_VIDEO "  " : ICON_PICTURE "  ") +
+    current = std::string(spec_.kind == dataset::CaptureSpec::Kind::Video ? ICON_VIDEO "  " : ICON_PICTURE "  ") +
               context.workspace.datasets[*dataset_].name;
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted("Source");
@@ -447,10 +447,10 @@ void SegmentationPanel::draw_source_bar(AppContext& context) {
   if (ImGui::BeginCombo("##seg_source", current.c_str())) {
     for (size_t i = 0; i < context.workspace.datasets.size(); ++i) {
       const io::Dataset& d = context.workspace.datasets[i];
-      if (!is_segmentation_dataset(context.workspace, d)) continue;
+      if (!dataset::is_segmentation_dataset(context.workspace, d)) continue;
       const std::string label = std::string(d.kind == io::DatasetKind::Video ? ICON_VIDEO "  " : ICON_PICTURE "  ") +
                                 d.name + "##ds" + std::to_string(i);
-      if (ImGui::Selectable(label.c_str(), dataset_ == i && spec_.kind != SegSourceSpec::Kind::Camera)) open_dataset(context, i);
+      if (ImGui::Selectable(label.c_str(), dataset_ == i && spec_.kind != dataset::CaptureSpec::Kind::Camera)) open_dataset(context, i);
     }
     ImGui::EndCombo();
   }
@@ -466,26 +466,23 @@ void SegmentationPanel::draw_source_bar(AppContext& context) {
   help("V4L2 camera index: /dev/video<index>.");
   ImGui::SameLine();
   if (ImGui::Button("Open camera")) {
-    SegSourceSpec s;
-    s.kind = SegSourceSpec::Kind::Camera;
-    s.camera_index = camera_index_;
     dataset_.reset();
-    open_source(context, s);
+    open_source(context, dataset::camera_spec(camera_index_));
   }
   help("Opens the camera with OpenCV's VideoCapture (V4L2) and segments its frames live.");
-  if (spec_.kind != SegSourceSpec::Kind::None) {
+  if (spec_.kind != dataset::CaptureSpec::Kind::None) {
     ImGui::SameLine();
     std::string info;
-    if (spec_.kind == SegSourceSpec::Kind::Images)
+    if (spec_.kind == dataset::CaptureSpec::Kind::Images)
       info = std::to_string(spec_.images.size()) + " images, " + std::to_string(spec_.masks_found) + " with masks";
-    else if (spec_.kind == SegSourceSpec::Kind::Video)
+    else if (spec_.kind == dataset::CaptureSpec::Kind::Video)
       info = spec_.video.filename().string();
     ImGui::TextDisabled("%s", info.c_str());
   }
 }
 
 void SegmentationPanel::draw_playback_bar(AppContext& context) {
-  const bool camera = spec_.kind == SegSourceSpec::Kind::Camera;
+  const bool camera = spec_.kind == dataset::CaptureSpec::Kind::Camera;
   const int n = reader_->frame_count();
   if (ImGui::Button(ICON_STEP_BACKWARD)) step(context, -1);
   help("Previous frame (PageUp)");
@@ -511,7 +508,7 @@ void SegmentationPanel::draw_playback_bar(AppContext& context) {
       ImGui::TextDisabled("%s", frame_ ? frame_->name.c_str() : "waiting for a frame");
     return;
   }
-  const float right = ui(spec_.kind == SegSourceSpec::Kind::Images ? 190 : 90);
+  const float right = ui(spec_.kind == dataset::CaptureSpec::Kind::Images ? 190 : 90);
   ImGui::SetNextItemWidth(std::max(ui(80), ImGui::GetContentRegionAvail().x - right));
   int shown = current_ + 1;
   const std::string slider_format = "frame %d of " + std::to_string(n);
@@ -524,7 +521,7 @@ void SegmentationPanel::draw_playback_bar(AppContext& context) {
   ImGui::SameLine();
   ImGui::AlignTextToFramePadding();
   ImGui::TextDisabled("%s", frame_ ? frame_->name.c_str() : "");
-  if (spec_.kind == SegSourceSpec::Kind::Images) {
+  if (spec_.kind == dataset::CaptureSpec::Kind::Images) {
     ImGui::SameLine();
     ImGui::SetNextItemWidth(-1);
     ImGui::SliderFloat("##fps", &options_.playback_fps, 1, 60, "%.0f fps");
@@ -537,7 +534,7 @@ void SegmentationPanel::draw_measurements(AppContext&) {
     ImGui::TextDisabled("No frame analysed yet.");
     return;
   }
-  const FrameAnalysis& a = *analysis_;
+  const seg::ScaledFrameAnalysis& a = *analysis_;
   const ImGuiTableFlags flags = ImGuiTableFlags_BordersInnerV | ImGuiTableFlags_SizingStretchProp;
   if (!ImGui::BeginTable("##meas", 3, flags)) return;
   ImGui::TableSetupColumn("nav", ImGuiTableColumnFlags_WidthStretch, 1.25f);
@@ -559,7 +556,7 @@ void SegmentationPanel::draw_measurements(AppContext&) {
     ImGui::TextDisabled("lateral");
     ImGui::TableNextColumn();
     ImGui::TextDisabled("heading");
-    for (const MethodLine& ml : a.lines) {
+    for (const seg::MethodLine& ml : a.lines) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
       const ImVec2 p = ImGui::GetCursorScreenPos();
@@ -637,7 +634,7 @@ void SegmentationPanel::draw_measurements(AppContext&) {
   if (!a.lines.empty()) {
     std::map<std::string, double> nav;  // summed over the methods shown
     std::vector<std::string> order;
-    for (const MethodLine& ml : a.lines)
+    for (const seg::MethodLine& ml : a.lines)
       for (const seg::StageTiming& t : ml.line.timings) {
         if (!nav.count(t.stage)) order.push_back(t.stage);
         nav[t.stage] += t.ms;
@@ -666,13 +663,14 @@ void SegmentationPanel::draw_measurements(AppContext&) {
 }
 
 void SegmentationPanel::start_sequence_job(AppContext& context) {
-  const SegSourceSpec spec = spec_;
-  const SegAnalysisOptions options = analysis_options();
+  const dataset::CaptureSpec spec = spec_;
+  const seg::SequenceOptions options = analysis_options();
   const int generation = context.workspace_generation;
   std::weak_ptr<int> alive = alive_;
   const std::string key = settings_key();
   sequence_job_ = context.jobs.submit("Navigation-line stability", [this, spec, options, generation, alive, key, &context](const Progress& p) {
-    auto result = std::make_shared<SequenceResult>(analyse_sequence(spec, options, 0, p));
+    const std::unique_ptr<dataset::Capture> capture = dataset::open_capture(spec);
+    auto result = std::make_shared<seg::SequenceResult>(seg::analyse_sequence(*capture, spec.truth, options, 0, p));
     return JobRunner::UiContinuation([this, result, generation, alive, key, &context] {
       if (alive.expired() || generation != context.workspace_generation) return;
       sequence_ = std::move(*result);
@@ -684,7 +682,7 @@ void SegmentationPanel::start_sequence_job(AppContext& context) {
 }
 
 void SegmentationPanel::draw_stability(AppContext& context) {
-  const bool camera = spec_.kind == SegSourceSpec::Kind::Camera;
+  const bool camera = spec_.kind == dataset::CaptureSpec::Kind::Camera;
   std::optional<JobInfo> job;
   for (const JobInfo& j : context.jobs.snapshot())
     if (j.id == sequence_job_ && (j.state == JobState::Queued || j.state == JobState::Running)) job = j;
@@ -708,8 +706,19 @@ void SegmentationPanel::draw_stability(AppContext& context) {
     ImGui::TextDisabled(camera ? "A live camera has no fixed sequence." : "Not computed yet for these settings.");
   }
   if (!sequence_) return;
+  // The numbers `furrow navline` prints for the same frames and settings (core/seg/sequence.h).
+  for (const seg::SequenceSeries& s : sequence_->series) {
+    const seg::StabilityStats st = seg::stability_stats(s);
+    if (st.on_floor > 0)
+      ImGui::TextDisabled("%s: line in %d of %d frames; lateral %.4f +- %.4f m, heading %.3f +- %.3f deg",
+                          method_label(s.method), st.found, st.frames, st.lateral_mean_m, st.lateral_std_m,
+                          st.heading_mean_deg, st.heading_std_deg);
+    else
+      ImGui::TextDisabled("%s: line in %d of %d frames; none reaches the floor", method_label(s.method), st.found,
+                          st.frames);
+  }
   std::vector<widgets::PlotSeries> lat, head;
-  for (const SequenceSeries& s : sequence_->series) {
+  for (const seg::SequenceSeries& s : sequence_->series) {
     lat.push_back({method_label(s.method), sequence_->frame, s.lateral_m, method_colour(s.method)});
     head.push_back({method_label(s.method), sequence_->frame, s.heading_deg, method_colour(s.method)});
   }
@@ -745,23 +754,27 @@ void SegmentationPanel::draw_stability(AppContext& context) {
 }
 
 void SegmentationPanel::start_tune_job(AppContext& context) {
-  const SegSourceSpec spec = spec_;
+  const dataset::CaptureSpec spec = spec_;
   seg::TuneOptions options;
   options.base = options_.segment;
   const int generation = context.workspace_generation;
   std::weak_ptr<int> alive = alive_;
   tune_job_ = context.jobs.submit("Auto-tune colour factor", [this, spec, options, generation, alive, &context](const Progress& p) {
+    // Only the frames that have a mask: the others cannot score a factor.
+    std::vector<std::filesystem::path> with_mask, mask_files;
+    for (size_t i = 0; i < spec.images.size() && i < spec.masks.size(); ++i)
+      if (!spec.masks[i].empty()) with_mask.push_back(spec.images[i]), mask_files.push_back(spec.masks[i]);
+    require(!with_mask.empty(), "auto-tune needs images with ground-truth masks (masks/NNN.png beside images/NNN.png)");
+    dataset::MaskSetOptions mo;
+    mo.positive = spec.mask_positive;
+    dataset::ImageMaskSet set(with_mask, mask_files, spec.where, mo);
     std::vector<cv::Mat> images, masks;
-    for (size_t i = 0; i < spec.images.size(); ++i) {
+    for (size_t i = 0; i < with_mask.size(); ++i) {
       p.check();
-      if (spec.masks[i].empty()) continue;
-      cv::Mat img = cv::imread(spec.images[i].string(), cv::IMREAD_COLOR);
-      cv::Mat raw = cv::imread(spec.masks[i].string(), cv::IMREAD_GRAYSCALE);
-      require(!img.empty(), "cannot read image " + spec.images[i].string());
-      require(!raw.empty() && raw.size() == img.size(), "mask " + spec.masks[i].string() + " is missing or of another size than its image");
-      images.push_back(img);
-      masks.push_back(seg::class_mask(raw, spec.mask_positive));
-      p.report(0.2 * static_cast<double>(i + 1) / spec.images.size(), "reading " + spec.images[i].filename().string());
+      dataset::Frame f = set.read(static_cast<std::int64_t>(i));
+      images.push_back(std::move(f.image));
+      masks.push_back(std::move(f.truth));
+      p.report(0.2 * static_cast<double>(i + 1) / static_cast<double>(with_mask.size()), "reading " + with_mask[i].filename().string());
     }
     require(!images.empty(), "auto-tune needs images with ground-truth masks (masks/NNN.png beside images/NNN.png)");
     auto result = std::make_shared<seg::TuneResult>(seg::tune_factor(images, masks, options, p.sub(0.2, 1.0)));
@@ -775,7 +788,7 @@ void SegmentationPanel::start_tune_job(AppContext& context) {
 }
 
 void SegmentationPanel::draw_autotune(AppContext& context) {
-  const bool have_masks = spec_.kind == SegSourceSpec::Kind::Images && spec_.masks_found > 0;
+  const bool have_masks = spec_.kind == dataset::CaptureSpec::Kind::Images && spec_.masks_found > 0;
   std::optional<JobInfo> job;
   for (const JobInfo& j : context.jobs.snapshot())
     if (j.id == tune_job_ && (j.state == JobState::Queued || j.state == JobState::Running)) job = j;
@@ -852,7 +865,7 @@ void SegmentationPanel::draw_histogram() {
     histogram_frame_ = {};
     return;
   }
-  const FrameAnalysis& a = *analysis_;
+  const seg::ScaledFrameAnalysis& a = *analysis_;
   int t = options_.segment.threshold.kind == seg::ThresholdKind::Fixed ? options_.segment.threshold.fixed_value
                                                                         : a.segment.threshold;
   widgets::HistogramOptions ho;

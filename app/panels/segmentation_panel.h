@@ -11,8 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "app/panels/segmentation_analysis.h"
-#include "app/panels/segmentation_source.h"
+#include "core/dataset/async_reader.h"
+#include "core/dataset/workspace_capture.h"
+#include "core/seg/sequence.h"
 #include "app/shell/icons.h"
 #include "app/shell/panel.h"
 #include "core/seg/tune.h"
@@ -56,13 +57,13 @@ class SegmentationPanel : public Panel {
   // For tests and scripting: the options, the last analysis and the histogram geometry.
   const SegPanelOptions& options() const { return options_; }
   void set_options(const SegPanelOptions& options);  // re-runs the fast path on the next frame
-  const FrameAnalysis* analysis() const { return analysis_ ? &*analysis_ : nullptr; }
+  const seg::ScaledFrameAnalysis* analysis() const { return analysis_ ? &*analysis_ : nullptr; }
   int current_frame() const { return current_; }                  // frame asked for (slider)
   int shown_frame() const { return frame_ ? frame_->index : -1; }  // frame decoded and analysed
   const widgets::PlotFrame& histogram_frame() const { return histogram_frame_; }
   widgets::ImageView& view() { return *view_; }
   std::optional<size_t> dataset() const { return dataset_; }
-  const std::optional<SequenceResult>& sequence() const { return sequence_; }
+  const std::optional<seg::SequenceResult>& sequence() const { return sequence_; }
   const std::optional<seg::TuneResult>& tune_result() const { return tune_; }
   // The Stability and Auto-tune buttons: start the background jobs.
   void start_sequence_job(AppContext& context);
@@ -74,13 +75,13 @@ class SegmentationPanel : public Panel {
   void load_preset(AppContext& context, const std::filesystem::path& path);
 
  private:
-  void open_source(AppContext& context, const SegSourceSpec& spec);
+  void open_source(AppContext& context, const dataset::CaptureSpec& spec);
   void request_frame(int index);
   void receive_frames(AppContext& context);
   void recompute(AppContext& context);
   void update_overlays();
   void tick_playback();
-  SegAnalysisOptions analysis_options() const;
+  seg::SequenceOptions analysis_options() const;
   std::string settings_key() const;  // what a sequence result was computed with
   void set_factor_preset(int index);
 
@@ -98,17 +99,17 @@ class SegmentationPanel : public Panel {
   int generation_ = -1;
   size_t searched_count_ = static_cast<size_t>(-1);  // datasets there were when we last looked for one
   std::optional<size_t> dataset_;
-  std::unique_ptr<FrameReader> reader_;
-  SegSourceSpec spec_;
+  std::unique_ptr<dataset::AsyncReader> reader_;
+  dataset::CaptureSpec spec_;
   int camera_index_ = 0;
 
   SegPanelOptions options_;
   bool dirty_ = true;                     // options changed: re-run the fast path
   int current_ = 0;                       // frame shown
   int requested_ = -1;                    // frame asked of the reader
-  std::optional<FrameReader::Frame> frame_;
-  std::optional<CameraModel> camera_;
-  std::optional<FrameAnalysis> analysis_;
+  std::optional<dataset::AsyncReader::Result> frame_;
+  std::optional<seg::FloorCameraModel> camera_;
+  std::optional<seg::ScaledFrameAnalysis> analysis_;
   int live_max_width_px_ = 1920;          // lowered automatically when a frame takes too long
   std::string frame_error_;
 
@@ -124,7 +125,7 @@ class SegmentationPanel : public Panel {
   bool shown_index_ = false;              // the view holds the index image
 
   // Sequence stability.
-  std::optional<SequenceResult> sequence_;
+  std::optional<seg::SequenceResult> sequence_;
   int sequence_job_ = 0;
   std::string sequence_settings_;
   // Auto-tune.
