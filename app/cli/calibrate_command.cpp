@@ -9,6 +9,8 @@
 
 #include "app/cli/command.h"
 #include "core/board/detect.h"
+#include "core/dataset/formats.h"
+#include "core/dataset/image_sets.h"
 #include "core/calib/mono.h"
 #include "core/calib/stereo.h"
 #include "core/io/calibration_file.h"
@@ -65,6 +67,19 @@ void print_intrinsics(std::ostream& out, const std::string& label, const camera:
     out << names[i] << " " << with_sigma(in.dist[static_cast<size_t>(i)], s.dist[static_cast<size_t>(i)], 5) << (i < (fisheye ? 3 : 4) ? ", " : "\n");
 }
 
+// Image arguments as files: a folder stands for all its images, sorted by name (core/dataset).
+std::vector<std::string> expand_images(const std::vector<std::string>& args) {
+  std::vector<std::string> out;
+  for (const std::string& a : args) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(a, ec))
+      for (const std::filesystem::path& p : dataset::list_images(a)) out.push_back(p.string());
+    else
+      out.push_back(a);
+  }
+  return out;
+}
+
 void write_out(const io::CalibrationRecord& record, const std::string& out) {
   const io::WriteReport w = io::write_calibration(record, io::Format::OpenCv, out);
   for (const std::string& n : w.notes) std::cout << "note: " << n << "\n";
@@ -76,7 +91,8 @@ void run_mono(const CalibrateArgs& a) {
   calib::MonoOptions options;
   options.model = parse_model(a.model);
   require(!a.out.empty(), "--out FILE is required");
-  const board::DetectionSet set = board::detect_chessboard_files(a.images, b);
+  const std::vector<std::string> images = expand_images(a.images);
+  const board::DetectionSet set = board::detect_chessboard_files(images, b);
   require_found(set, b, "");
   const std::vector<calib::View> views = calib::views_from_detections(set);
   const calib::MonoResult r = calib::calibrate_mono(b, set.image_size, views, options);
@@ -109,12 +125,15 @@ void run_mono(const CalibrateArgs& a) {
   write_out(io::make_record(r, b), a.out);
 }
 
-void run_stereo(const CalibrateArgs& a) {
+void run_stereo(const CalibrateArgs& args) {
+  CalibrateArgs a = args;
+  a.left = expand_images(args.left);
+  a.right = expand_images(args.right);
   const board::Chessboard b = board::parse_chessboard(a.board, a.square_m);
   require(!a.out.empty(), "--out FILE is required");
   require(!a.left.empty() && !a.right.empty(), "give the images of both cameras: --left IMAGES... --right IMAGES...");
-  require(a.left.size() == a.right.size(), "--left has " + std::to_string(a.left.size()) + " images but --right has " +
-                                               std::to_string(a.right.size()) + ": give one right image per left image, in the same order");
+  const dataset::StereoPairs pairs_in(std::vector<std::filesystem::path>(a.left.begin(), a.left.end()),
+                                      std::vector<std::filesystem::path>(a.right.begin(), a.right.end()), "--left/--right");
   calib::StereoOptions options;
   options.mono.model = parse_model(a.model);
   const board::DetectionSet L = board::detect_chessboard_files(a.left, b), R = board::detect_chessboard_files(a.right, b);
@@ -162,7 +181,7 @@ void add_calibrate_command(CLI::App& root, CommandContext& context) {
   };
   CLI::App* mono = group.add_subcommand("mono", "Calibrate one camera");
   common(mono);
-  mono->add_option("images", args->images, "Chessboard images")->required();
+  mono->add_option("images", args->images, "Chessboard images, or folders of them")->required();
   mono->callback([&context, args] {
     run_mono(*args);
     context.exit_code = 0;

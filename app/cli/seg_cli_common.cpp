@@ -27,22 +27,6 @@ seg::SegmentOptions make_segment_options(const SegArgs& a) {
   return o;
 }
 
-std::vector<std::filesystem::path> list_images(const std::string& dir) {
-  namespace fs = std::filesystem;
-  require(fs::is_directory(dir), "not a folder: " + dir);
-  std::vector<fs::path> out;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    if (!e.is_regular_file()) continue;
-    std::string ext = e.path().extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg" || ext == ".bmp" || ext == ".tif" || ext == ".tiff")
-      out.push_back(e.path());
-  }
-  std::sort(out.begin(), out.end());
-  require(!out.empty(), "no images (png, jpg, bmp, tif) in " + dir);
-  return out;
-}
-
 std::string factor_spec(const seg::Factor& f) {
   if (f.kind == seg::FactorKind::GreenDominant) return "G>R&G>B";
   for (const std::string& name : seg::preset_names())

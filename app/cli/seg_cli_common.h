@@ -1,5 +1,5 @@
 // Options shared by `furrow segment eval` and `furrow navline`: --factor, --threshold, --range,
-// --morphology, --preset; plus listing the images of a folder.
+// --morphology, --preset (captures are read by core/dataset).
 #pragma once
 #include <filesystem>
 #include <string>
@@ -23,9 +23,6 @@ struct SegArgs {
 void add_seg_options(CLI::App& cmd, SegArgs& args);
 // Flags override the preset, the preset overrides the defaults.
 seg::SegmentOptions make_segment_options(const SegArgs& args);
-
-// Image files (png jpg jpeg bmp tif tiff) of a folder, sorted by name; throws when none or no folder.
-std::vector<std::filesystem::path> list_images(const std::string& dir);
 
 // A SPEC without spaces that parse_factor reads back: the preset name or the formula.
 std::string factor_spec(const seg::Factor& factor);

@@ -5,7 +5,6 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <sstream>
 
@@ -13,6 +12,7 @@
 
 #include "app/cli/command.h"
 #include "app/cli/seg_cli_common.h"
+#include "core/dataset/image_sets.h"
 #include "core/io/atomic_file.h"
 #include "core/seg/metrics.h"
 #include "core/seg/preset_io.h"
@@ -31,26 +31,17 @@ struct LabelledSet {
   std::vector<cv::Mat> masks;  // class masks, 255 = class
 };
 
+// Every image of `images_dir` with its mask of `masks_dir`, matched by stem (core/dataset).
 LabelledSet load_labelled(const std::string& images_dir, const std::string& masks_dir, int positive) {
-  const std::vector<fs::path> images = list_images(images_dir);
-  const std::vector<fs::path> masks = list_images(masks_dir);
-  std::map<std::string, fs::path> by_stem;
-  for (const fs::path& m : masks) by_stem[m.stem().string()] = m;
+  dataset::MaskSetOptions o;
+  o.positive = positive;
+  dataset::ImageMaskSet capture = dataset::ImageMaskSet::from_folders(images_dir, masks_dir, o);
   LabelledSet set;
-  for (const fs::path& p : images) {
-    auto it = by_stem.find(p.stem().string());
-    require(it != by_stem.end(), "no mask for image " + p.filename().string() + " in " + masks_dir +
-                                     " (masks are matched by file stem, e.g. images/007.png <-> masks/007.png)");
-    cv::Mat img = cv::imread(p.string(), cv::IMREAD_COLOR);
-    require(!img.empty(), "cannot read image " + p.string());
-    cv::Mat raw = cv::imread(it->second.string(), cv::IMREAD_GRAYSCALE);
-    require(!raw.empty(), "cannot read mask " + it->second.string());
-    require(raw.size() == img.size(), "mask " + it->second.filename().string() + " is " + std::to_string(raw.cols) + "x" +
-                                          std::to_string(raw.rows) + " but its image is " + std::to_string(img.cols) +
-                                          "x" + std::to_string(img.rows));
-    set.image_paths.push_back(p);
-    set.images.push_back(img);
-    set.masks.push_back(seg::class_mask(raw, positive));
+  for (std::int64_t i = 0; i < *capture.size(); ++i) {
+    dataset::Frame f = capture.read(i);
+    set.image_paths.push_back(f.source);
+    set.images.push_back(std::move(f.image));
+    set.masks.push_back(std::move(f.truth));
   }
   return set;
 }

@@ -71,6 +71,13 @@ calib::MonoOptions mono_options_of(const CalibrationSettings& s) {
   return o;
 }
 
+void section_title(const char* icon, const char* text) {
+  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
+  ImGui::Text("%s  %s", icon, text);
+  ImGui::PopStyleColor();
+  ImGui::Separator();
+}
+
 void item_tooltip(const char* text) {
   if (!ImGui::IsItemHovered()) return;
   ImGui::BeginTooltip();

@@ -81,6 +81,9 @@ std::vector<calib::Parameter> parameters_of(const camera::Intrinsics& value, con
 std::string without_folders(const std::string& text);
 // Wrapped text list with an icon per line (warnings, advice); quoted paths shortened.
 void draw_bullets(const std::vector<std::string>& lines, const char* icon, ImU32 colour);
+// A greyed section heading with an icon and a separator under it.
+void section_title(const char* icon, const char* text);
+inline ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
 // A tooltip on the last item (wrapped at a readable width).
 void item_tooltip(const char* text);
 // Text in the monospace font (numbers line up).

@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <opencv2/imgcodecs.hpp>
 
+#include "core/dataset/formats.h"
 #include "core/util/error.h"
 #include "widgets/image_view.h"
 #include "widgets/viewport3d.h"
@@ -20,15 +20,6 @@ constexpr ImU32 kOriginColour = IM_COL32(255, 90, 200, 255);
 constexpr ImU32 kProjectedColour = IM_COL32(255, 200, 60, 255);
 constexpr ImU32 kResidualColour = IM_COL32(255, 80, 70, 255);
 
-ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
-
-void section_title(const char* icon, const char* text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-  ImGui::Text("%s  %s", icon, text);
-  ImGui::PopStyleColor();
-  ImGui::Separator();
-}
-
 // Everything the list row and overlay need to say about one image.
 struct RowLook {
   StatusLook look;
@@ -37,42 +28,30 @@ struct RowLook {
 
 }  // namespace
 
-CalibrationPanel::CalibrationPanel() : image_view_(std::make_unique<widgets::ImageView>()) {}
+CalibrationPanel::CalibrationPanel()
+    : CalibrationPanelBase({"cal", 250, 0.27f, 330, 430, "No chessboard image set in this workspace.",
+                            "Add captures with File > Add files (Ctrl+I); a dataset whose meta names a board "
+                            "(e.g. \"board\": \"9x6\") or whose files are named left*/calib* opens here.",
+                            "Find the chessboard in every image (time-bounded, with a reason per image), then calibrate. Runs as a job.",
+                            "Stop the running detection or solve; the previous result stays."}),
+      image_view_(std::make_unique<widgets::ImageView>()) {}
 CalibrationPanel::~CalibrationPanel() = default;
 
 bool CalibrationPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
   return d.kind == io::DatasetKind::ImageSet && looks_like_calibration_set(d);
 }
 
-void CalibrationPanel::reset_state() {
+void CalibrationPanel::reset_results() {
   detections_.reset();
   result_.reset();
   view_of_image_.clear();
   image_of_view_.clear();
   included_.clear();
-  selected_ = 0;
-  auto_started_ = false;
-  solve_pending_ = false;
-  redetect_pending_ = false;
   result_stale_ = false;
-  last_error_.clear();
-  ++serial_;  // whatever is still running belongs to the old dataset: its continuation is ignored
-  job_id_ = 0;
   image_view_->clear_image();
   image_view_->clear_layers();
   image_info_.clear();
-  scene_dirty_ = scene_reset_ = true;
   chart_drawn_ = false;
-}
-
-void CalibrationPanel::open_dataset(AppContext& context, size_t dataset_index) {
-  generation_ = context.workspace_generation;
-  if (dataset_ == dataset_index) return;
-  reset_state();
-  dataset_ = dataset_index;
-  if (dataset_index < context.workspace.datasets.size())
-    settings_ = settings_from_meta(context.workspace.datasets[dataset_index].meta);
-  select_image(context, 0);
 }
 
 int CalibrationPanel::selected_view() const {
@@ -86,149 +65,116 @@ void CalibrationPanel::set_view_included(size_t view, bool included) {
   solve_pending_ = true;
 }
 
-void CalibrationPanel::select_image(AppContext& context, int image) {
-  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
+void CalibrationPanel::on_selected(AppContext& context) {
   const io::Dataset& d = context.workspace.datasets[*dataset_];
-  if (d.files.empty()) return;
-  selected_ = std::clamp(image, 0, static_cast<int>(d.files.size()) - 1);
-  scroll_to_selected_ = true;
-  loader_.request(context.workspace.resolve(d.files[static_cast<size_t>(selected_)]));
+  loader_.request(context.workspace.resolve(d.files[static_cast<size_t>(selected_)]));  // display only
   rebuild_overlay();
-  scene_dirty_ = true;
 }
 
-void CalibrationPanel::step(AppContext& context, int delta) {
-  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
-  const int n = static_cast<int>(context.workspace.datasets[*dataset_].files.size());
-  if (n == 0) return;
-  select_image(context, ((selected_ + delta) % n + n) % n);
+void CalibrationPanel::on_settings_changed(AppContext& context, const SettingsChange& change) {
+  if (change.board || (change.solver && (detections_ || job_id_ != 0))) result_stale_ = true;
+  CalibrationPanelBase::on_settings_changed(context, change);
 }
 
-void CalibrationPanel::start_detect_and_calibrate(AppContext& context) {
-  if (!dataset_ || job_id_ != 0) return;
-  const io::Dataset& d = context.workspace.datasets[*dataset_];
-  auto_started_ = true;  // also after a failure: never retry every frame
-  redetect_pending_ = false;
-  board::Chessboard board;
-  try {
-    board = board_of(settings_);
-  } catch (const std::exception& e) {
-    last_error_ = e.what();
-    context.log.error(last_error_);
-    return;
+void CalibrationPanel::poll(AppContext& context) {
+  if (auto loaded = loader_.poll()) {
+    if (loaded->image.empty()) {
+      image_view_->clear_image();
+      context.log.error(loaded->error);
+    } else {
+      image_view_->set_image(loaded->image);
+    }
   }
+}
+
+void CalibrationPanel::start_detection(AppContext& context, const board::Chessboard& board) {
+  const io::Dataset& d = context.workspace.datasets[*dataset_];
   std::vector<std::string> paths;
-  for (const std::string& f : d.files) paths.push_back(context.workspace.resolve(f).string());
+  for (const std::filesystem::path& p : capture_spec(context).images) paths.push_back(p.string());
   const calib::MonoOptions options = mono_options_of(settings_);
-  const int serial = ++serial_;
   const int preview_index = selected_;
   AppContext* ctx = &context;
-  last_error_.clear();
-  job_id_ = context.jobs.submit(
-      "Detect + calibrate '" + d.name + "'",
-      [this, ctx, serial, paths, board, options, preview_index](const Progress& progress) -> JobRunner::UiContinuation {
-        // Worker thread: only values captured above; `this` is used in the continuation alone.
-        auto detections = std::make_shared<board::DetectionSet>(
-            board::detect_chessboard_files(paths, board, board::DetectOptions{}, progress.sub(0.0, 0.7)));
-        progress.check();
-        std::shared_ptr<calib::MonoResult> result;
-        std::string error;
-        const std::vector<calib::View> views = calib::views_from_detections(*detections);
-        try {
-          result = std::make_shared<calib::MonoResult>(
-              calib::calibrate_mono(board, detections->image_size, views, options, progress.sub(0.7, 1.0)));
-        } catch (const Cancelled&) {
-          throw;
-        } catch (const Error& e) {
-          error = e.what();  // keep the detections: the list says which images failed and why
-        }
-        cv::Mat preview;
-        if (preview_index >= 0 && static_cast<size_t>(preview_index) < paths.size())
-          preview = cv::imread(paths[static_cast<size_t>(preview_index)], cv::IMREAD_COLOR);
-        return [this, ctx, serial, board, detections, result, error, preview, preview_index] {
-          if (serial != serial_) return;
-          job_id_ = 0;
-          board_ = board;
-          detections_ = detections;
-          result_ = result;
-          view_of_image_.assign(detections->images.size(), -1);
-          image_of_view_.clear();
-          for (size_t i = 0; i < detections->images.size(); ++i)
-            if (detections->images[i].found()) {
-              view_of_image_[i] = static_cast<int>(image_of_view_.size());
-              image_of_view_.push_back(static_cast<int>(i));
-            }
-          included_.assign(image_of_view_.size(), true);
-          result_stale_ = false;
-          if (!error.empty()) {
-            last_error_ = error;
-            ctx->log.error("calibration failed: " + error);
-          } else if (result) {
-            char line[200];
-            std::snprintf(line, sizeof line, "calibrated: %d of %zu views, RMS %.3f px, fx %.2f px", result->views_used,
-                          image_of_view_.size(), result->pixel_rms, result->intrinsics.fx);
-            ctx->log.info(line);
-          }
-          if (!preview.empty() && preview_index == selected_) image_view_->set_image(preview);
-          rebuild_overlay();
-          scene_dirty_ = scene_reset_ = true;
-        };
-      });
+  submit(context, "Detect + calibrate '" + d.name + "'",
+         [this, ctx, paths, board, options, preview_index](const Progress& progress) -> JobRunner::UiContinuation {
+           // Worker thread: only values captured above; `this` is used in the continuation alone.
+           auto detections = std::make_shared<board::DetectionSet>(
+               board::detect_chessboard_files(paths, board, board::DetectOptions{}, progress.sub(0.0, 0.7)));
+           progress.check();
+           std::shared_ptr<calib::MonoResult> result;
+           std::string error;
+           const std::vector<calib::View> views = calib::views_from_detections(*detections);
+           try {
+             result = std::make_shared<calib::MonoResult>(
+                 calib::calibrate_mono(board, detections->image_size, views, options, progress.sub(0.7, 1.0)));
+           } catch (const Cancelled&) {
+             throw;
+           } catch (const Error& e) {
+             error = e.what();  // keep the detections: the list says which images failed and why
+           }
+           cv::Mat preview;
+           if (preview_index >= 0 && static_cast<size_t>(preview_index) < paths.size()) {
+             try {
+               preview = dataset::read_image_bgr(paths[static_cast<size_t>(preview_index)]);
+             } catch (const Error&) {
+               // the detection list already says the image is unreadable
+             }
+           }
+           return [this, ctx, board, detections, result, error, preview, preview_index] {
+             board_ = board;
+             detections_ = detections;
+             result_ = result;
+             view_of_image_.assign(detections->images.size(), -1);
+             image_of_view_.clear();
+             for (size_t i = 0; i < detections->images.size(); ++i)
+               if (detections->images[i].found()) {
+                 view_of_image_[i] = static_cast<int>(image_of_view_.size());
+                 image_of_view_.push_back(static_cast<int>(i));
+               }
+             included_.assign(image_of_view_.size(), true);
+             result_stale_ = false;
+             if (!error.empty()) {
+               last_error_ = error;
+               ctx->log.error("calibration failed: " + error);
+             } else if (result) {
+               char line[200];
+               std::snprintf(line, sizeof line, "calibrated: %d of %zu views, RMS %.3f px, fx %.2f px", result->views_used,
+                             image_of_view_.size(), result->pixel_rms, result->intrinsics.fx);
+               ctx->log.info(line);
+             }
+             if (!preview.empty() && preview_index == selected_) image_view_->set_image(preview);
+             rebuild_overlay();
+             scene_dirty_ = scene_reset_ = true;
+           };
+         });
 }
 
 void CalibrationPanel::start_solve(AppContext& context) {
-  if (!detections_ || job_id_ != 0) return;
-  solve_pending_ = false;
   calib::MonoOptions options = mono_options_of(settings_);
   options.view_mask = included_;
   const int used = static_cast<int>(std::count(included_.begin(), included_.end(), true));
   if (used < 3) {
-    last_error_ = "only " + std::to_string(used) + " views are switched on: calibration needs at least 3";
-    context.log.error(last_error_);
+    fail(context, "only " + std::to_string(used) + " views are switched on: calibration needs at least 3");
     return;
   }
   const std::shared_ptr<const board::DetectionSet> detections = detections_;
   board_.square_size_m = settings_.square_size_m;  // the square scales poses only: no new detection
   const board::Chessboard board = board_;
-  const int serial = ++serial_;
   AppContext* ctx = &context;
-  last_error_.clear();
-  job_id_ = context.jobs.submit(
-      "Re-solve calibration (" + std::to_string(used) + " views)",
-      [this, ctx, serial, detections, board, options](const Progress& progress) -> JobRunner::UiContinuation {
-        auto result = std::make_shared<calib::MonoResult>(calib::calibrate_mono(
-            board, detections->image_size, calib::views_from_detections(*detections), options, progress));
-        return [this, ctx, serial, result] {
-          if (serial != serial_) return;
-          job_id_ = 0;
-          result_ = result;
-          result_stale_ = false;
-          char line[160];
-          std::snprintf(line, sizeof line, "re-solved: %d views, RMS %.3f px, fx %.2f px", result->views_used,
-                        result->pixel_rms, result->intrinsics.fx);
-          ctx->log.info(line);
-          rebuild_overlay();
-          scene_dirty_ = true;
-        };
-      });
-}
-
-void CalibrationPanel::track_job(AppContext& context) {
-  if (job_id_ == 0) return;
-  for (const JobInfo& j : context.jobs.snapshot()) {
-    if (j.id != job_id_) continue;
-    job_progress_ = j.progress;
-    job_stage_ = j.stage;
-    if (j.state == JobState::Failed) {
-      last_error_ = j.error;  // the shell's failure sink has logged it
-      job_id_ = 0;
-    } else if (j.state == JobState::Cancelled) {
-      last_error_ = "cancelled";
-      job_id_ = 0;
-    }
-    return;
-  }
-  job_id_ = 0;  // cleared from the jobs list
+  submit(context, "Re-solve calibration (" + std::to_string(used) + " views)",
+         [this, ctx, detections, board, options](const Progress& progress) -> JobRunner::UiContinuation {
+           auto result = std::make_shared<calib::MonoResult>(calib::calibrate_mono(
+               board, detections->image_size, calib::views_from_detections(*detections), options, progress));
+           return [this, ctx, result] {
+             result_ = result;
+             result_stale_ = false;
+             char line[160];
+             std::snprintf(line, sizeof line, "re-solved: %d views, RMS %.3f px, fx %.2f px", result->views_used,
+                           result->pixel_rms, result->intrinsics.fx);
+             ctx->log.info(line);
+             rebuild_overlay();
+             scene_dirty_ = true;
+           };
+         });
 }
 
 void CalibrationPanel::rebuild_overlay() {
@@ -296,121 +242,41 @@ void CalibrationPanel::rebuild_scene(bool reset_camera) {
   fill_pose_viewport(*viewport_, scene, reset_camera);
 }
 
-void CalibrationPanel::draw(AppContext& context) {
-  if (generation_ != context.workspace_generation) {
-    dataset_.reset();
-    reset_state();
-    generation_ = context.workspace_generation;
-  }
-  if (!dataset_) open_first_dataset(context);
-  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) {
-    ImGui::Spacing();
-    ImGui::TextDisabled("No chessboard image set in this workspace.");
-    ImGui::TextDisabled("Add captures with File > Add files (Ctrl+I); a dataset whose meta names a board "
-                        "(e.g. \"board\": \"9x6\") or whose files are named left*/calib* opens here.");
-    return;
-  }
-  const io::Dataset& d = context.workspace.datasets[*dataset_];
-  track_job(context);
-  // Auto-start only when shown on consecutive frames: a tab bar draws its first tab for one frame
-  // before another tab's selection takes effect, which must not start a calibration.
-  const int frame = ImGui::GetFrameCount();
-  const bool shown_steadily = last_draw_frame_ == frame - 1;
-  last_draw_frame_ = frame;
-  if (job_id_ == 0 && (redetect_pending_ || (!detections_ && !auto_started_ && shown_steadily)))
-    start_detect_and_calibrate(context);
-  if (solve_pending_ && job_id_ == 0 && detections_) start_solve(context);
-  if (auto loaded = loader_.poll()) {
-    if (loaded->image.empty()) {
-      image_view_->clear_image();
-      context.log.error(loaded->error);
-    } else {
-      image_view_->set_image(loaded->image);
-    }
-  }
-
-  const float s = ui_scale();
-  const ImGuiStyle& style = ImGui::GetStyle();
-  draw_toolbar(context, d);
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float left_w = std::round(250 * s);
-  const float right_w = std::round(std::clamp(avail.x * 0.27f, 330 * s, 430 * s));
-  const float center_w = std::max(200.0f, avail.x - left_w - right_w - 2 * style.ItemSpacing.x);
-
-  ImGui::BeginChild("##cal_left", ImVec2(left_w, avail.y), false);
-  {
-    const float editor_h = 10 * ImGui::GetFrameHeightWithSpacing();
-    draw_view_list(context, d, std::max(120.0f, ImGui::GetContentRegionAvail().y - editor_h));
-    section_title(ICON_COGS, "Board and solver");
-    const SettingsChange change = draw_settings_editor(settings_);
-    if (change.board) {
-      // Another board size needs a new detection: stop what runs and start over.
-      if (job_id_ != 0) context.jobs.cancel(job_id_);
-      redetect_pending_ = true;
-      result_stale_ = true;
-    } else if (change.solver && (detections_ || job_id_ != 0)) {
-      solve_pending_ = true;
-      result_stale_ = true;
-    }
-  }
-  ImGui::EndChild();
-  ImGui::SameLine();
-  ImGui::BeginChild("##cal_center", ImVec2(center_w, avail.y), false, ImGuiWindowFlags_NoScrollbar);
-  {
-    const float charts_h = std::round(std::clamp(avail.y * 0.30f, 170 * s, 260 * s));
-    draw_image(context, d, ImVec2(center_w, avail.y - charts_h - style.ItemSpacing.y));
-    draw_charts(context, ImVec2(center_w, charts_h));
-  }
-  ImGui::EndChild();
-  ImGui::SameLine();
-  draw_results(context, d, ImVec2(right_w, avail.y));
+std::string CalibrationPanel::toolbar_info(const io::Dataset& d) const {
+  char text[200];
+  if (detections_)
+    std::snprintf(text, sizeof text, "%zu images, %dx%d px, board %s x %.1f mm", d.files.size(), detections_->image_size.width,
+                  detections_->image_size.height, board_.size_text().c_str(), board_.square_size_m * 1000);
+  else
+    std::snprintf(text, sizeof text, "%zu images", d.files.size());
+  return text;
 }
 
-void CalibrationPanel::draw_toolbar(AppContext& context, const io::Dataset& d) {
-  ImGui::AlignTextToFramePadding();
-  ImGui::Text("%s  %s", ICON_CAMERA, d.name.c_str());
-  ImGui::SameLine();
-  if (detections_)
-    ImGui::TextDisabled("%zu images, %dx%d px, board %s x %.1f mm", d.files.size(), detections_->image_size.width,
-                        detections_->image_size.height, board_.size_text().c_str(), board_.square_size_m * 1000);
-  else
-    ImGui::TextDisabled("%zu images", d.files.size());
-  ImGui::SameLine();
-  ImGui::Dummy(ImVec2(12 * ui_scale(), 0));
-  ImGui::SameLine();
-  const bool busy = job_id_ != 0;
-  ImGui::BeginDisabled(busy);
-  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) start_detect_and_calibrate(context);
-  item_tooltip("Find the chessboard in every image (time-bounded, with a reason per image), then calibrate. Runs as a job.");
+std::string CalibrationPanel::success_text() const {
+  char text[100];
+  std::snprintf(text, sizeof text, "RMS %.3f px over %d views", result_->pixel_rms, result_->views_used);
+  return text;
+}
+
+void CalibrationPanel::draw_extra_buttons(AppContext& context) {
   ImGui::SameLine();
   ImGui::BeginDisabled(!detections_);
   const bool highlight = result_stale_ || solve_pending_;
   if (highlight) ImGui::PushStyleColor(ImGuiCol_Button, ImGui::GetStyleColorVec4(ImGuiCol_ButtonActive));
-  if (ImGui::Button(CAL_ICON_REFRESH "  Re-solve")) start_solve(context);
+  if (ImGui::Button(CAL_ICON_REFRESH "  Re-solve")) request_solve(context);
   if (highlight) ImGui::PopStyleColor();
   ImGui::EndDisabled();
   item_tooltip("Calibrate again from the detected corners with the views switched on in the list and the current "
                "model and loss. Runs as a job.");
-  ImGui::EndDisabled();
-  if (busy) {
-    ImGui::SameLine();
-    ImGui::ProgressBar(static_cast<float>(job_progress_), ImVec2(200 * ui_scale(), 0), job_stage_.empty() ? "queued" : job_stage_.c_str());
-    ImGui::SameLine();
-    if (ImGui::Button(CAL_ICON_STOP "  Cancel")) context.jobs.cancel(job_id_);
-    item_tooltip("Stop the running detection or solve; the previous result stays.");
-  } else if (!last_error_.empty()) {
-    ImGui::SameLine();
-    ImGui::TextColored(ImVec4(0.95f, 0.45f, 0.40f, 1), "%s  %s", ICON_WARNING, last_error_.c_str());
-    item_tooltip(last_error_.c_str());
-  } else if (result_) {
-    ImGui::SameLine();
-    ImGui::TextColored(to_vec4(IM_COL32(110, 200, 90, 255)), "%s  RMS %.3f px over %d views", ICON_CHECK, result_->pixel_rms,
-                       result_->views_used);
-  }
-  ImGui::Spacing();
 }
 
-void CalibrationPanel::draw_view_list(AppContext& context, const io::Dataset& d, float height) {
+void CalibrationPanel::draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) {
+  const float charts_h = std::round(std::clamp(size.y * 0.30f, 170 * ui_scale(), 260 * ui_scale()));
+  draw_image(context, d, ImVec2(size.x, size.y - charts_h - ImGui::GetStyle().ItemSpacing.y));
+  draw_charts(context, ImVec2(size.x, charts_h));
+}
+
+void CalibrationPanel::draw_capture_list(AppContext& context, const io::Dataset& d, float height) {
   const int found = detections_ ? detections_->found_count : 0;
   const int used = result_ ? result_->views_used : 0;
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
@@ -599,30 +465,10 @@ void CalibrationPanel::draw_results(AppContext& context, const io::Dataset& d, I
     ImGui::TextDisabled(job_id_ != 0 ? "Detecting and calibrating..." : "No result yet: press Detect + calibrate.");
     ImGui::Dummy(ImVec2(0, std::max(0.0f, ImGui::GetContentRegionAvail().y - viewport_h - export_h - 2 * ImGui::GetTextLineHeightWithSpacing())));
   }
-  section_title(CAL_ICON_DOWNLOAD, "Export to the workspace folder");
-  draw_export_buttons(result_ != nullptr && job_id_ == 0, [&](ExportFormat f) {
-    submit_mono_export(context, result_, board_, d.name, f);
-  });
+  draw_export_section([&](ExportFormat f) { submit_mono_export(context, result_, board_, d.name, f); }, result_ != nullptr);
   section_title(ICON_CUBE, "Board poses around the camera");
   const float view_h = ImGui::GetContentRegionAvail().y - ImGui::GetTextLineHeightWithSpacing();
-  // VTK starts (about a second under llvmpipe) only once there is something to show, so the first
-  // frames of a fresh panel stay fast.
-  if (!result_) {
-    ImGui::TextDisabled("(after the solve)");
-  } else if (view_h > 60 * s) {
-    if (!viewport_) {
-      widgets::ViewportOptions vo;
-      vo.show_hint = false;
-      viewport_ = std::make_unique<widgets::Viewport3D>(vo);
-      scene_dirty_ = scene_reset_ = true;
-    }
-    if (scene_dirty_) {
-      rebuild_scene(scene_reset_);
-      scene_dirty_ = scene_reset_ = false;
-    }
-    viewport_->draw("##poses", ImVec2(ImGui::GetContentRegionAvail().x, view_h));
-    ImGui::TextDisabled("drag: orbit  wheel: zoom  yellow: selected view, grey: not used");
-  }
+  if (draw_pose_view("##poses", view_h)) ImGui::TextDisabled("drag: orbit  wheel: zoom  yellow: selected view, grey: not used");
   ImGui::EndChild();
 }
 

@@ -8,9 +8,9 @@
 #include <filesystem>
 #include <cmath>
 #include <opencv2/calib3d.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/dataset/image_sets.h"
 #include "core/util/error.h"
 #include "widgets/image_view.h"
 #include "widgets/viewport3d.h"
@@ -22,15 +22,6 @@ namespace {
 constexpr ImU32 kEpipolarColour = IM_COL32(80, 200, 255, 70);
 constexpr ImU32 kCornerColour = IM_COL32(90, 220, 120, 255);
 constexpr ImU32 kCursorColour = IM_COL32(255, 200, 60, 255);
-
-ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
-
-void section_title(const char* icon, const char* text) {
-  ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
-  ImGui::Text("%s  %s", icon, text);
-  ImGui::PopStyleColor();
-  ImGui::Separator();
-}
 
 // Rectified corner positions of one camera (pinhole or fisheye, as the solve used).
 std::vector<cv::Point2f> rectify_points(const std::vector<cv::Point2f>& pts, const camera::Intrinsics& in,
@@ -69,7 +60,12 @@ cv::Vec3d euler_xyz_deg(const cv::Matx33d& R) {
 
 }  // namespace
 
-StereoPanel::StereoPanel() {
+StereoPanel::StereoPanel()
+    : CalibrationPanelBase({"st", 215, 0.25f, 320, 420, "No stereo chessboard pairs in this workspace.",
+                            "Add captures named left*/right* with File > Add files (Ctrl+I): they become a stereo-pair dataset.",
+                            "Detect the board in both images of every pair, calibrate each camera, refine right_from_left jointly "
+                            "and rectify. Runs as a job.",
+                            "Stop the running stereo calibration; the previous result stays."}) {
   // One set of layer toggles above both images (the panel's header) instead of a toolbar each.
   widgets::ImageViewOptions o;
   o.show_toolbar = false;
@@ -87,53 +83,24 @@ bool StereoPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
   return d.kind == io::DatasetKind::StereoPairs && looks_like_calibration_set(d);
 }
 
-void StereoPanel::reset_state() {
+void StereoPanel::reset_results() {
   left_det_.reset();
   right_det_.reset();
   solved_.reset();
   result_ptr_.reset();
   pair_of_image_.clear();
-  selected_ = 0;
-  auto_started_ = false;
-  redetect_pending_ = solve_pending_ = false;
-  last_error_.clear();
-  ++serial_;  // a running job's continuation is ignored
-  job_id_ = 0;
   cursor_ = {};
   shown_image_ = -1;
   left_view_->clear_image();
   right_view_->clear_image();
   left_view_->clear_layers();
   right_view_->clear_layers();
-  scene_dirty_ = scene_reset_ = true;
 }
 
-void StereoPanel::open_dataset(AppContext& context, size_t dataset_index) {
-  generation_ = context.workspace_generation;
-  if (dataset_ == dataset_index) return;
-  reset_state();
-  dataset_ = dataset_index;
-  if (dataset_index < context.workspace.datasets.size())
-    settings_ = settings_from_meta(context.workspace.datasets[dataset_index].meta);
-  select_image(context, 0);
-}
-
-void StereoPanel::step(AppContext& context, int delta) {
-  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
-  const int n = static_cast<int>(context.workspace.datasets[*dataset_].files.size());
-  if (n > 0) select_image(context, ((selected_ + delta) % n + n) % n);
-}
-
-void StereoPanel::select_image(AppContext& context, int image) {
-  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
-  const int n = static_cast<int>(context.workspace.datasets[*dataset_].files.size());
-  if (n == 0) return;
-  selected_ = std::clamp(image, 0, n - 1);
-  scroll_to_selected_ = true;
+void StereoPanel::on_selected(AppContext& context) {
   cursor_ = {};
   request_images(context);
   rebuild_overlays();
-  scene_dirty_ = true;
 }
 
 void StereoPanel::request_images(AppContext& context) {
@@ -141,16 +108,20 @@ void StereoPanel::request_images(AppContext& context) {
   const size_t i = static_cast<size_t>(selected_);
   if (i >= d.files.size() || i >= d.right_files.size()) return;
   if (pending_.valid()) abandoned_.push_back(std::move(pending_));
-  const std::string lp = context.workspace.resolve(d.files[i]).string(), rp = context.workspace.resolve(d.right_files[i]).string();
+  const std::filesystem::path lp = context.workspace.resolve(d.files[i]), rp = context.workspace.resolve(d.right_files[i]);
   std::shared_ptr<const Solved> solved = solved_;
   const int image = selected_;
   // Reading and remapping a pair takes a few ms: off the UI thread like every image decode.
   pending_ = std::async(std::launch::async, [lp, rp, solved, image] {
     Rectified r;
     r.image = image;
-    const cv::Mat l = cv::imread(lp, cv::IMREAD_COLOR), rr = cv::imread(rp, cv::IMREAD_COLOR);
-    if (l.empty() || rr.empty()) {
-      r.error = "cannot read " + (l.empty() ? lp : rp);
+    cv::Mat l, rr;
+    try {
+      dataset::Frame f = dataset::StereoPairs({lp}, {rp}, lp.parent_path().string()).read(0);
+      l = std::move(f.image);
+      rr = std::move(f.right);
+    } catch (const Error& e) {
+      r.error = e.what();
       return r;
     }
     if (solved && !solved->maps.left_x.empty()) {
@@ -164,29 +135,29 @@ void StereoPanel::request_images(AppContext& context) {
   });
 }
 
-void StereoPanel::start(AppContext& context, bool reuse_detections) {
+void StereoPanel::start_detection(AppContext& context, const board::Chessboard& board) { start(context, board, false); }
+
+void StereoPanel::start_solve(AppContext& context) {
+  try {
+    start(context, board_of(settings_), true);
+  } catch (const Error& e) {
+    fail(context, e.what());
+  }
+}
+
+void StereoPanel::start(AppContext& context, const board::Chessboard& board, bool reuse_detections) {
   if (!dataset_ || job_id_ != 0) return;
   const io::Dataset& d = context.workspace.datasets[*dataset_];
-  auto_started_ = true;  // also after a failure: never retry every frame
   redetect_pending_ = solve_pending_ = false;
-  board::Chessboard board;
-  try {
-    board = board_of(settings_);
-  } catch (const std::exception& e) {
-    last_error_ = e.what();
-    context.log.error(last_error_);
-    return;
-  }
-  if (d.right_files.size() != d.files.size()) {
-    last_error_ = "dataset '" + d.name + "' has " + std::to_string(d.files.size()) + " left and " +
-                  std::to_string(d.right_files.size()) + " right images: pairs must match one to one";
-    context.log.error(last_error_);
-    return;
-  }
   std::vector<std::string> lefts, rights;
-  for (size_t i = 0; i < d.files.size(); ++i) {
-    lefts.push_back(context.workspace.resolve(d.files[i]).string());
-    rights.push_back(context.workspace.resolve(d.right_files[i]).string());
+  try {
+    const dataset::CaptureSpec spec = capture_spec(context);
+    const dataset::StereoPairs pairs(spec.images, spec.right, "dataset '" + d.name + "'");  // counts must match
+    for (const std::filesystem::path& p : pairs.left_files()) lefts.push_back(p.string());
+    for (const std::filesystem::path& p : pairs.right_files()) rights.push_back(p.string());
+  } catch (const Error& e) {
+    fail(context, e.what());
+    return;
   }
   calib::StereoOptions options;
   options.mono = mono_options_of(settings_);
@@ -194,12 +165,10 @@ void StereoPanel::start(AppContext& context, bool reuse_detections) {
   std::shared_ptr<const board::DetectionSet> old_left, old_right;
   if (reuse_detections && left_det_ && right_det_ && board_.cols == board.cols && board_.rows == board.rows)
     old_left = left_det_, old_right = right_det_;
-  const int serial = ++serial_;
   AppContext* ctx = &context;
-  last_error_.clear();
-  job_id_ = context.jobs.submit(
+  submit(context,
       std::string(old_left ? "Stereo re-solve '" : "Stereo calibrate '") + d.name + "'",
-      [this, ctx, serial, lefts, rights, board, options, old_left, old_right](const Progress& progress) -> JobRunner::UiContinuation {
+      [this, ctx, lefts, rights, board, options, old_left, old_right](const Progress& progress) -> JobRunner::UiContinuation {
         std::shared_ptr<const board::DetectionSet> L = old_left, R = old_right;
         if (!L || !R) {
           L = std::make_shared<board::DetectionSet>(
@@ -239,9 +208,7 @@ void StereoPanel::start(AppContext& context, bool reuse_detections) {
           error = e.what();
         }
         progress.report(1.0, "done");
-        return [this, ctx, serial, board, L, R, solved, image_of_pair, error] {
-          if (serial != serial_) return;
-          job_id_ = 0;
+        return [this, ctx, board, L, R, solved, image_of_pair, error] {
           board_ = board;
           left_det_ = L;
           right_det_ = R;
@@ -265,21 +232,6 @@ void StereoPanel::start(AppContext& context, bool reuse_detections) {
           scene_dirty_ = scene_reset_ = true;
         };
       });
-}
-
-void StereoPanel::track_job(AppContext& context) {
-  if (job_id_ == 0) return;
-  for (const JobInfo& j : context.jobs.snapshot()) {
-    if (j.id != job_id_) continue;
-    job_progress_ = j.progress;
-    job_stage_ = j.stage;
-    if (j.state == JobState::Failed || j.state == JobState::Cancelled) {
-      last_error_ = j.state == JobState::Failed ? j.error : "cancelled";
-      job_id_ = 0;
-    }
-    return;
-  }
-  job_id_ = 0;
 }
 
 void StereoPanel::rebuild_overlays() {
@@ -382,27 +334,7 @@ void StereoPanel::rebuild_scene(bool reset_camera) {
   fill_pose_viewport(*viewport_, scene, reset_camera);
 }
 
-void StereoPanel::draw(AppContext& context) {
-  if (generation_ != context.workspace_generation) {
-    dataset_.reset();
-    reset_state();
-    generation_ = context.workspace_generation;
-  }
-  if (!dataset_) open_first_dataset(context);
-  if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) {
-    ImGui::Spacing();
-    ImGui::TextDisabled("No stereo chessboard pairs in this workspace.");
-    ImGui::TextDisabled("Add captures named left*/right* with File > Add files (Ctrl+I): they become a stereo-pair dataset.");
-    return;
-  }
-  const io::Dataset& d = context.workspace.datasets[*dataset_];
-  track_job(context);
-  // Auto-start only when shown on consecutive frames (see CalibrationPanel::draw).
-  const int frame = ImGui::GetFrameCount();
-  const bool shown_steadily = last_draw_frame_ == frame - 1;
-  last_draw_frame_ = frame;
-  if (job_id_ == 0 && (redetect_pending_ || (!left_det_ && !auto_started_ && shown_steadily))) start(context, false);
-  if (job_id_ == 0 && solve_pending_) start(context, true);
+void StereoPanel::poll(AppContext& context) {
   for (auto it = abandoned_.begin(); it != abandoned_.end();)
     it = it->wait_for(std::chrono::seconds(0)) == std::future_status::ready ? abandoned_.erase(it) : it + 1;
   if (pending_.valid() && pending_.wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
@@ -415,76 +347,26 @@ void StereoPanel::draw(AppContext& context) {
       shown_image_ = r.image;
     }
   }
-
-  const float s = ui_scale();
-  const ImGuiStyle& style = ImGui::GetStyle();
-  draw_toolbar(context, d);
-  const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float left_w = std::round(215 * s);
-  const float right_w = std::round(std::clamp(avail.x * 0.25f, 320 * s, 420 * s));
-  const float center_w = std::max(200.0f, avail.x - left_w - right_w - 2 * style.ItemSpacing.x);
-
-  ImGui::BeginChild("##st_left", ImVec2(left_w, avail.y), false);
-  {
-    const float editor_h = 10 * ImGui::GetFrameHeightWithSpacing();
-    draw_pair_list(context, d, std::max(120.0f, ImGui::GetContentRegionAvail().y - editor_h));
-    section_title(ICON_COGS, "Board and solver");
-    const SettingsChange change = draw_settings_editor(settings_);
-    if (change.board) {
-      // Another board size needs a new detection: stop what runs and start over.
-      if (job_id_ != 0) context.jobs.cancel(job_id_);
-      redetect_pending_ = true;
-    } else if (change.solver) {
-      solve_pending_ = true;
-    }
-  }
-  ImGui::EndChild();
-  ImGui::SameLine();
-  ImGui::BeginChild("##st_center", ImVec2(center_w, avail.y), false, ImGuiWindowFlags_NoScrollbar);
-  draw_pair_views(context, d, ImVec2(center_w, avail.y));
-  ImGui::EndChild();
-  ImGui::SameLine();
-  draw_results(context, d, ImVec2(right_w, avail.y));
 }
 
-void StereoPanel::draw_toolbar(AppContext& context, const io::Dataset& d) {
-  ImGui::AlignTextToFramePadding();
-  ImGui::Text("%s  %s", CAL_ICON_COLUMNS, d.name.c_str());
-  ImGui::SameLine();
+std::string StereoPanel::toolbar_info(const io::Dataset& d) const {
+  char text[240];
   if (left_det_ && right_det_)
-    ImGui::TextDisabled("%zu pairs, left %dx%d, right %dx%d px, board %s x %.1f mm", d.files.size(), left_det_->image_size.width,
-                        left_det_->image_size.height, right_det_->image_size.width, right_det_->image_size.height,
-                        board_.size_text().c_str(), board_.square_size_m * 1000);
+    std::snprintf(text, sizeof text, "%zu pairs, left %dx%d, right %dx%d px, board %s x %.1f mm", d.files.size(),
+                  left_det_->image_size.width, left_det_->image_size.height, right_det_->image_size.width,
+                  right_det_->image_size.height, board_.size_text().c_str(), board_.square_size_m * 1000);
   else
-    ImGui::TextDisabled("%zu pairs", d.files.size());
-  ImGui::SameLine();
-  ImGui::Dummy(ImVec2(12 * ui_scale(), 0));
-  ImGui::SameLine();
-  const bool busy = job_id_ != 0;
-  ImGui::BeginDisabled(busy);
-  if (ImGui::Button(ICON_CROSSHAIRS "  Detect + calibrate")) start(context, false);
-  ImGui::EndDisabled();
-  item_tooltip("Detect the board in both images of every pair, calibrate each camera, refine right_from_left jointly "
-               "and rectify. Runs as a job.");
-  if (busy) {
-    ImGui::SameLine();
-    ImGui::ProgressBar(static_cast<float>(job_progress_), ImVec2(200 * ui_scale(), 0), job_stage_.empty() ? "queued" : job_stage_.c_str());
-    ImGui::SameLine();
-    if (ImGui::Button(CAL_ICON_STOP "  Cancel")) context.jobs.cancel(job_id_);
-    item_tooltip("Stop the running stereo calibration; the previous result stays.");
-  } else if (!last_error_.empty()) {
-    ImGui::SameLine();
-    ImGui::TextColored(ImVec4(0.95f, 0.45f, 0.40f, 1), "%s  %s", ICON_WARNING, last_error_.c_str());
-    item_tooltip(last_error_.c_str());
-  } else if (solved_) {
-    ImGui::SameLine();
-    ImGui::TextColored(to_vec4(IM_COL32(110, 200, 90, 255)), "%s  RMS %.3f px, baseline %.2f mm", ICON_CHECK,
-                       solved_->result.pixel_rms, solved_->result.baseline_m * 1000);
-  }
-  ImGui::Spacing();
+    std::snprintf(text, sizeof text, "%zu pairs", d.files.size());
+  return text;
 }
 
-void StereoPanel::draw_pair_list(AppContext& context, const io::Dataset& d, float height) {
+std::string StereoPanel::success_text() const {
+  char text[100];
+  std::snprintf(text, sizeof text, "RMS %.3f px, baseline %.2f mm", solved_->result.pixel_rms, solved_->result.baseline_m * 1000);
+  return text;
+}
+
+void StereoPanel::draw_capture_list(AppContext& context, const io::Dataset& d, float height) {
   ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyleColorVec4(ImGuiCol_TextDisabled));
   if (solved_)
     ImGui::Text("%s  Pairs: %zu in both, %d used", ICON_LIST, solved_->result.pairs.size(), solved_->result.pairs_used);
@@ -535,7 +417,7 @@ void StereoPanel::draw_pair_list(AppContext& context, const io::Dataset& d, floa
   ImGui::EndChild();
 }
 
-void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImVec2 size) {
+void StereoPanel::draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) {
   const float s = ui_scale();
   const ImGuiStyle& style = ImGui::GetStyle();
   // Header: the pair, the layer toggles for both images and the epipolar line spacing.
@@ -619,23 +501,7 @@ void StereoPanel::draw_pair_views(AppContext& context, const io::Dataset& d, ImV
   ImGui::BeginGroup();
   ImGui::TextDisabled("%s  Cameras (orange left, violet right)", ICON_CUBE);
   const float view_h = bottom_h - ImGui::GetTextLineHeightWithSpacing();
-  // VTK starts (about a second under llvmpipe) only once there is something to show, so the first
-  // frames of a fresh panel stay fast.
-  if (!solved_) {
-    ImGui::TextDisabled("(after the solve)");
-  } else if (view_h > 60 * s) {
-    if (!viewport_) {
-      widgets::ViewportOptions vo;
-      vo.show_hint = false;
-      viewport_ = std::make_unique<widgets::Viewport3D>(vo);
-      scene_dirty_ = scene_reset_ = true;
-    }
-    if (scene_dirty_) {
-      rebuild_scene(scene_reset_);
-      scene_dirty_ = scene_reset_ = false;
-    }
-    viewport_->draw("##stposes", ImVec2(ImGui::GetContentRegionAvail().x, view_h));
-  }
+  draw_pose_view("##stposes", view_h);
   ImGui::EndGroup();
 }
 
@@ -705,10 +571,8 @@ void StereoPanel::draw_results(AppContext& context, const io::Dataset& d, ImVec2
   } else {
     ImGui::TextDisabled(job_id_ != 0 ? "Detecting and calibrating..." : "No result yet: press Detect + calibrate.");
   }
-  section_title(CAL_ICON_DOWNLOAD, "Export to the workspace folder");
-  draw_export_buttons(result_ptr_ != nullptr && job_id_ == 0, [&](ExportFormat f) {
-    submit_stereo_export(context, result_ptr_, board_, d.name, f);
-  });
+  draw_export_section([&](ExportFormat f) { submit_stereo_export(context, result_ptr_, board_, d.name, f); },
+                      result_ptr_ != nullptr);
   ImGui::EndChild();
 }
 

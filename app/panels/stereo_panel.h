@@ -11,9 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "app/panels/calibration_common.h"
+#include "app/panels/calibration_base.h"
 #include "app/shell/icons.h"
-#include "app/shell/panel.h"
 #include "widgets/plots.h"
 
 namespace furrow::widgets {
@@ -23,16 +22,13 @@ class Viewport3D;
 
 namespace furrow::app {
 
-class StereoPanel : public Panel {
+class StereoPanel : public CalibrationPanelBase {
  public:
   StereoPanel();
   ~StereoPanel() override;
   std::string name() const override { return "Stereo"; }
   const char* icon() const override { return CAL_ICON_COLUMNS; }
   bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
-  void open_dataset(AppContext& context, size_t dataset_index) override;
-  void step(AppContext& context, int delta) override;
-  void draw(AppContext& context) override;
 
   // What the solve produced, in the panel's terms (UI thread).
   struct Solved {
@@ -51,10 +47,7 @@ class StereoPanel : public Panel {
     double depth_m = 0;           // Z = f b / d
   };
   const Solved* solved() const { return solved_.get(); }
-  int selected_image() const { return selected_; }
   const CursorCorner& cursor_corner() const { return cursor_; }
-  bool busy() const { return job_id_ != 0; }
-  const std::string& last_error() const { return last_error_; }
   // The rectified left/right image views (screen <-> image mapping for tests).
   const widgets::ImageView& left_image_view() const { return *left_view_; }
   const widgets::ImageView& right_image_view() const { return *right_view_; }
@@ -65,37 +58,29 @@ class StereoPanel : public Panel {
     cv::Mat left, right;
     std::string error;
   };
-  void select_image(AppContext& context, int image);
+  void reset_results() override;
+  void on_selected(AppContext& context) override;
+  bool has_detections() const override { return left_det_ && right_det_; }
+  bool has_result() const override { return solved_ != nullptr; }
+  void start_detection(AppContext& context, const board::Chessboard& board) override;
+  void start_solve(AppContext& context) override;
+  std::string toolbar_info(const io::Dataset& d) const override;
+  std::string success_text() const override;
+  void draw_capture_list(AppContext& context, const io::Dataset& d, float height) override;
+  void draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) override;
+  void draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) override;
+  void rebuild_scene(bool reset_camera) override;
+  void poll(AppContext& context) override;
+  void start(AppContext& context, const board::Chessboard& board, bool reuse_detections);
   void request_images(AppContext& context);
-  void start(AppContext& context, bool reuse_detections);
-  void track_job(AppContext& context);
   void rebuild_overlays();
   void update_cursor(const cv::Point2d& image_pt, bool on_left);
-  void rebuild_scene(bool reset_camera);
-  void draw_toolbar(AppContext& context, const io::Dataset& d);
-  void draw_pair_list(AppContext& context, const io::Dataset& d, float height);
-  void draw_pair_views(AppContext& context, const io::Dataset& d, ImVec2 size);
-  void draw_results(AppContext& context, const io::Dataset& d, ImVec2 size);
-  void reset_state();
 
-  int generation_ = -1;
-  std::optional<size_t> dataset_;
-  CalibrationSettings settings_;
   board::Chessboard board_;
   std::shared_ptr<const board::DetectionSet> left_det_, right_det_;
   std::shared_ptr<const Solved> solved_;
   std::shared_ptr<const calib::StereoResult> result_ptr_;  // aliases solved_->result, for export jobs
   std::vector<int> pair_of_image_;  // image index -> index into result.pairs, -1 when not in both
-  int selected_ = 0;
-  bool scroll_to_selected_ = false;
-  int job_id_ = 0;
-  int serial_ = 0;
-  bool auto_started_ = false;
-  int last_draw_frame_ = -10;     // ImGui frame of the last draw()
-  bool redetect_pending_ = false;  // the board size changed
-  bool solve_pending_ = false;     // the solver settings changed
-  std::string last_error_, job_stage_;
-  double job_progress_ = 0;
   CursorCorner cursor_;
   float epipolar_step_px_ = 32;
   std::future<Rectified> pending_;
@@ -103,8 +88,6 @@ class StereoPanel : public Panel {
   int shown_image_ = -1;
   bool shown_rectified_ = false;
   std::unique_ptr<widgets::ImageView> left_view_, right_view_;
-  std::unique_ptr<widgets::Viewport3D> viewport_;
-  bool scene_dirty_ = true, scene_reset_ = true;
 };
 
 }  // namespace furrow::app
