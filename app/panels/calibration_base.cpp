@@ -15,6 +15,10 @@ namespace furrow::app {
 CalibrationPanelBase::CalibrationPanelBase(Layout layout) : layout_(std::move(layout)) {}
 CalibrationPanelBase::~CalibrationPanelBase() = default;
 
+bool CalibrationPanelBase::can_open(const io::Workspace&, const io::Dataset& d) const {
+  return d.kind == layout_.kind && looks_like_calibration_set(d);
+}
+
 void CalibrationPanelBase::reset_state() {
   selected_ = 0;
   auto_started_ = false;

@@ -25,6 +25,9 @@ class CalibrationPanelBase : public Panel {
  public:
   // Sizes at UI scale 1 and the texts that differ between the panels.
   struct Layout {
+    std::string name;             // the panel's name ("Calibration")
+    const char* icon = "";        // its Font Awesome glyph
+    io::DatasetKind kind = io::DatasetKind::ImageSet;  // the datasets it opens (when they look like chessboard captures)
     std::string id;               // ImGui id prefix of the columns ("cal", "st")
     float left_w = 250;           // capture list and settings column
     float right_fraction = 0.27f, right_min = 330, right_max = 430;  // results column
@@ -35,6 +38,9 @@ class CalibrationPanelBase : public Panel {
   };
 
   ~CalibrationPanelBase() override;
+  std::string name() const override { return layout_.name; }
+  const char* icon() const override { return layout_.icon; }
+  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
   void draw(AppContext& context) override;

@@ -29,17 +29,14 @@ struct RowLook {
 }  // namespace
 
 CalibrationPanel::CalibrationPanel()
-    : CalibrationPanelBase({"cal", 250, 0.27f, 330, 430, "No chessboard image set in this workspace.",
+    : CalibrationPanelBase({"Calibration", ICON_CAMERA, io::DatasetKind::ImageSet, "cal", 250, 0.27f, 330, 430,
+                            "No chessboard image set in this workspace.",
                             "Add captures with File > Add files (Ctrl+I); a dataset whose meta names a board "
                             "(e.g. \"board\": \"9x6\") or whose files are named left*/calib* opens here.",
                             "Find the chessboard in every image (time-bounded, with a reason per image), then calibrate. Runs as a job.",
                             "Stop the running detection or solve; the previous result stays."}),
       image_view_(std::make_unique<widgets::ImageView>()) {}
 CalibrationPanel::~CalibrationPanel() = default;
-
-bool CalibrationPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
-  return d.kind == io::DatasetKind::ImageSet && looks_like_calibration_set(d);
-}
 
 void CalibrationPanel::reset_results() {
   detections_.reset();

@@ -16,8 +16,7 @@
 
 namespace furrow::widgets {
 class ImageView;
-class Viewport3D;
-}  // namespace furrow::widgets
+}
 
 namespace furrow::app {
 
@@ -25,9 +24,6 @@ class CalibrationPanel : public CalibrationPanelBase {
  public:
   CalibrationPanel();
   ~CalibrationPanel() override;
-  std::string name() const override { return "Calibration"; }
-  const char* icon() const override { return ICON_CAMERA; }
-  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
 
   // ---- state, for tests and scripting (UI thread) ----
   const board::DetectionSet* detections() const { return detections_.get(); }

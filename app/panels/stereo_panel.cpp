@@ -61,7 +61,8 @@ cv::Vec3d euler_xyz_deg(const cv::Matx33d& R) {
 }  // namespace
 
 StereoPanel::StereoPanel()
-    : CalibrationPanelBase({"st", 215, 0.25f, 320, 420, "No stereo chessboard pairs in this workspace.",
+    : CalibrationPanelBase({"Stereo", CAL_ICON_COLUMNS, io::DatasetKind::StereoPairs, "st", 215, 0.25f, 320, 420,
+                            "No stereo chessboard pairs in this workspace.",
                             "Add captures named left*/right* with File > Add files (Ctrl+I): they become a stereo-pair dataset.",
                             "Detect the board in both images of every pair, calibrate each camera, refine right_from_left jointly "
                             "and rectify. Runs as a job.",
@@ -77,10 +78,6 @@ StereoPanel::StereoPanel()
 StereoPanel::~StereoPanel() {
   // std::future from std::async blocks in its destructor; the reads are short.
   if (pending_.valid()) pending_.wait();
-}
-
-bool StereoPanel::can_open(const io::Workspace&, const io::Dataset& d) const {
-  return d.kind == io::DatasetKind::StereoPairs && looks_like_calibration_set(d);
 }
 
 void StereoPanel::reset_results() {

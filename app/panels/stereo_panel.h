@@ -17,8 +17,7 @@
 
 namespace furrow::widgets {
 class ImageView;
-class Viewport3D;
-}  // namespace furrow::widgets
+}
 
 namespace furrow::app {
 
@@ -26,9 +25,6 @@ class StereoPanel : public CalibrationPanelBase {
  public:
   StereoPanel();
   ~StereoPanel() override;
-  std::string name() const override { return "Stereo"; }
-  const char* icon() const override { return CAL_ICON_COLUMNS; }
-  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
 
   // What the solve produced, in the panel's terms (UI thread).
   struct Solved {
