@@ -469,7 +469,7 @@ void SegmentationPanel::draw_source_bar(AppContext& context) {
     dataset_.reset();
     open_source(context, dataset::camera_spec(camera_index_));
   }
-  help("Opens the camera with OpenCV's VideoCapture (V4L2) and segments its frames live.");
+  help("Opens the camera through V4L2 (core/dataset) and segments its frames live.");
   if (spec_.kind != dataset::CaptureSpec::Kind::None) {
     ImGui::SameLine();
     std::string info;
