@@ -8,7 +8,9 @@ namespace furrow::dataset {
 
 namespace {
 int count_of(const CaptureSpec& s) {
-  if (s.kind == CaptureSpec::Kind::Images || s.kind == CaptureSpec::Kind::StereoPairs) return static_cast<int>(s.images.size());
+  if (s.kind == CaptureSpec::Kind::Images || s.kind == CaptureSpec::Kind::StereoPairs ||
+      s.kind == CaptureSpec::Kind::ImageCloudPairs)
+    return static_cast<int>(s.images.size());
   if (s.kind == CaptureSpec::Kind::CloudFrames) return static_cast<int>(s.clouds.size());
   return -1;
 }

@@ -112,6 +112,21 @@ CaptureSpec capture_spec(const io::Workspace& workspace, const io::Dataset& d) {
     case io::DatasetKind::ImageSet: {
       s.kind = CaptureSpec::Kind::Images;
       for (const std::string& f : d.files) s.images.push_back(workspace.resolve(f));
+      if (const fs::path clouds_dir = meta_path(workspace, d, "clouds"); !clouds_dir.empty()) {
+        // Camera-LiDAR captures: one scan per image, matched by stem (a missing one stays empty
+        // and ImageCloudPairs names it when opened).
+        s.kind = CaptureSpec::Kind::ImageCloudPairs;
+        std::map<std::string, fs::path> by_stem;
+        std::error_code ec;
+        if (fs::is_directory(clouds_dir, ec))
+          for (const auto& e : fs::directory_iterator(clouds_dir, ec))
+            if (e.is_regular_file(ec) && is_cloud_file(e.path())) by_stem[e.path().stem().string()] = e.path();
+        for (const fs::path& image : s.images) {
+          auto it = by_stem.find(image.stem().string());
+          s.clouds.push_back(it == by_stem.end() ? clouds_dir / (image.stem().string() + ".pcd") : it->second);
+        }
+        return s;
+      }
       const fs::path masks_dir = find_masks_dir(workspace, d);
       if (!masks_dir.empty()) {
         s.masks = match_masks_by_stem(s.images, masks_dir);
@@ -139,6 +154,7 @@ std::unique_ptr<Capture> open_capture(const CaptureSpec& s) {
       return std::make_unique<VideoFile>(s.video);
     case CaptureSpec::Kind::Camera: return std::make_unique<Camera>(s.camera_index);
     case CaptureSpec::Kind::CloudFrames: return std::make_unique<CloudFrames>(s.clouds, s.where);
+    case CaptureSpec::Kind::ImageCloudPairs: return std::make_unique<ImageCloudPairs>(s.images, s.clouds, s.where);
   }
   throw Error("unknown capture kind");
 }

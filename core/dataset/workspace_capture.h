@@ -14,11 +14,11 @@ namespace furrow::dataset {
 
 // What a dataset holds, resolved. Plain data: copied to reader threads and jobs.
 struct CaptureSpec {
-  enum class Kind { None, Images, StereoPairs, Video, Camera, CloudFrames } kind = Kind::None;
+  enum class Kind { None, Images, StereoPairs, Video, Camera, CloudFrames, ImageCloudPairs } kind = Kind::None;
   std::vector<std::filesystem::path> images;  // Images: the frames in order; StereoPairs: the left images
   std::vector<std::filesystem::path> right;   // StereoPairs: right[i] pairs with images[i]
   std::vector<std::filesystem::path> masks;   // Images: ground truth per frame (empty path = none); empty = no masks
-  std::vector<std::filesystem::path> clouds;  // CloudFrames
+  std::vector<std::filesystem::path> clouds;  // CloudFrames; ImageCloudPairs: clouds[i] was taken with images[i]
   std::filesystem::path video;                // Video: the file
   int camera_index = 0;                       // Camera: /dev/video<index>
   std::filesystem::path truth;                // synth truth.yaml (camera model, true poses); may be empty
@@ -33,7 +33,8 @@ struct CaptureSpec {
 std::filesystem::path find_masks_dir(const io::Workspace& workspace, const io::Dataset& dataset);
 // True for image sets and mask sets that come with masks, and for videos.
 bool is_segmentation_dataset(const io::Workspace& workspace, const io::Dataset& dataset);
-// Resolves the dataset's files, masks (matched by stem) and truth file. Never throws for a
+// Resolves the dataset's files, masks (matched by stem) and truth file. An image set whose meta
+// names a "clouds" folder becomes image + cloud pairs (matched by stem). Never throws for a
 // dataset whose files are missing: opening the capture says what is wrong.
 CaptureSpec capture_spec(const io::Workspace& workspace, const io::Dataset& dataset);
 // A live camera as a spec.

@@ -244,6 +244,30 @@ TEST(WorkspaceCapture, ImageSetWithMasksBesideItOpensAsImagesWithTruth) {
   EXPECT_EQ(cv::countNonZero(capture->read(1).truth), 12);
 }
 
+TEST(WorkspaceCapture, ImageSetWithACloudsFolderOpensAsImageCloudPairs) {
+  const fs::path d = fresh_dir("ws-clouds");
+  write_image(d / "rig/images/000.png", 8, 6, 3);
+  write_image(d / "rig/images/001.png", 8, 6, 4);
+  furrow::cloud::PointCloud c;
+  c.points.resize(2);
+  furrow::cloud::write_pcd(d / "rig/clouds/000.pcd", c);
+  furrow::io::Workspace w = furrow::io::Workspace::create(d);
+  furrow::io::Dataset ds;
+  ds.name = "rig";
+  ds.files = {"rig/images/000.png", "rig/images/001.png"};
+  ds.meta = {{"clouds", "rig/clouds"}};
+  w.add_dataset(ds);
+  const CaptureSpec spec = capture_spec(w, w.datasets[0]);
+  ASSERT_EQ(spec.kind, CaptureSpec::Kind::ImageCloudPairs);
+  auto capture = open_capture(spec);
+  const Frame f = capture->read(0);
+  EXPECT_EQ(f.image.at<cv::Vec3b>(0, 0)[0], 3);
+  ASSERT_TRUE(f.cloud.has_value());
+  EXPECT_EQ(f.cloud->size(), 2u);
+  const std::string m = message_of([&] { capture->read(1); });
+  EXPECT_NE(m.find("001.pcd"), std::string::npos) << m;
+}
+
 TEST(AsyncReader, DeliversTheRequestedFrameOrTheError) {
   const fs::path d = fresh_dir("async");
   write_image(d / "000.png", 8, 6, 5);
