@@ -86,6 +86,11 @@ std::string AsyncReader::status() const {
   return status_;
 }
 
+std::int64_t AsyncReader::prefetched_index() const {
+  std::lock_guard lock(mutex_);
+  return prefetched_index_;
+}
+
 void AsyncReader::run() {
   std::unique_lock lock(mutex_);
   for (;;) {
@@ -111,6 +116,8 @@ void AsyncReader::run() {
         }
       }
       lock.lock();
+      prefetched_.reset();
+      prefetched_index_ = -1;
       capture_ = std::move(capture);
       frame_count_ = count;
       fps_ = fps;
@@ -127,7 +134,9 @@ void AsyncReader::run() {
       const std::string status = status_;
       lock.unlock();
       std::optional<Result> r;
-      if (capture) {
+      if (prefetched_ && prefetched_->index == index) {
+        r = std::move(prefetched_);
+      } else if (capture) {
         r.emplace();
         try {
           static_cast<Frame&>(*r) = capture->read(index);
@@ -140,8 +149,31 @@ void AsyncReader::run() {
         r->index = index;
         r->error = status;
       }
+      prefetched_.reset();
       lock.lock();
+      prefetched_index_ = -1;
       if (!reopen_ && r) ready_ = std::move(r);
+      // Read ahead while nobody waits: the requested frame is out, so busy() says false meanwhile.
+      const bool ahead = capture && capture->kind() != CaptureKind::Camera && !reopen_ && !stopping_ && !pending_index_ &&
+                         (frame_count_ < 0 || index + 1 < frame_count_);
+      if (ahead) {
+        working_ = false;
+        done_.notify_all();
+        lock.unlock();
+        Result next;
+        try {
+          static_cast<Frame&>(next) = capture->read(index + 1);
+        } catch (const std::exception& e) {
+          next.error = e.what();
+        }
+        next.index = index + 1;
+        lock.lock();
+        if (!reopen_) {
+          prefetched_ = std::move(next);
+          prefetched_index_ = index + 1;
+        }
+        continue;
+      }
     }
     working_ = false;
     done_.notify_all();

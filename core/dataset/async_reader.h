@@ -1,6 +1,8 @@
 // Reads a capture on its own thread so a UI never waits for a PNG decode, a video seek or a
 // camera grab: the capture is opened there (a video or camera open can take a while) and the
-// latest request wins, so scrubbing a frame slider does not queue up stale decodes.
+// latest request wins, so scrubbing a frame slider does not queue up stale decodes. While no one
+// waits it reads the frame after the last one asked for (not from a camera), so playback finds
+// its next frame decoded.
 #pragma once
 #include <condition_variable>
 #include <memory>
@@ -40,6 +42,7 @@ class AsyncReader {
   int frame_count() const;
   double fps() const;           // the video's or camera's frame rate (0 = unknown)
   std::string status() const;   // why the source did not open, or "opening..."; empty when fine
+  std::int64_t prefetched_index() const;  // the frame read ahead, or -1
   const CaptureSpec& spec() const { return spec_; }
 
  private:
@@ -58,7 +61,9 @@ class AsyncReader {
   int frame_count_ = -1;
   double fps_ = 0;
   std::string status_;
+  std::int64_t prefetched_index_ = -1;
   std::unique_ptr<Capture> capture_;  // reader thread only
+  std::optional<Result> prefetched_;  // reader thread only: the frame after the last request
 };
 
 }  // namespace furrow::dataset

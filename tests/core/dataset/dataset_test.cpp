@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
+#include <thread>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -288,12 +290,37 @@ TEST(AsyncReader, DeliversTheRequestedFrameOrTheError) {
   f = reader.wait(5000);
   ASSERT_TRUE(f.has_value());
   EXPECT_NE(f->error.find("002.png"), std::string::npos) << f->error;
-  reader.open(camera_spec(98));
+  reader.open(camera_spec(98));  // a new source drops what was read ahead
   reader.request(0);
   f = reader.wait(5000);
   ASSERT_TRUE(f.has_value());
   EXPECT_NE(f->error.find("/dev/video98"), std::string::npos) << f->error;
   EXPECT_NE(reader.status().find("/dev/video98"), std::string::npos);
+}
+
+TEST(AsyncReader, ReadsTheNextFrameAheadForPlayback) {
+  const fs::path d = fresh_dir("prefetch");
+  for (int i = 0; i < 3; ++i) write_image(d / ("00" + std::to_string(i) + ".png"), 8, 6, 10 + i);
+  CaptureSpec spec;
+  spec.kind = CaptureSpec::Kind::Images;
+  spec.images = list_images(d);
+  AsyncReader reader;
+  reader.open(spec);
+  reader.request(0);
+  ASSERT_TRUE(reader.wait(5000).has_value());
+  for (int k = 0; k < 500 && reader.prefetched_index() != 1; ++k) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_EQ(reader.prefetched_index(), 1);
+  fs::remove(d / "001.png");  // frame 1 now comes only from the read-ahead
+  reader.request(1);
+  auto f = reader.wait(5000);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_TRUE(f->error.empty()) << f->error;
+  EXPECT_EQ(f->index, 1);
+  EXPECT_EQ(f->image.at<cv::Vec3b>(0, 0)[0], 11);
+  reader.request(0);  // a jump back reads again
+  f = reader.wait(5000);
+  ASSERT_TRUE(f.has_value());
+  EXPECT_EQ(f->image.at<cv::Vec3b>(0, 0)[0], 10);
 }
 
 }  // namespace
