@@ -208,8 +208,7 @@ void SegmentationPanel::receive_frames(AppContext& context) {
     playing_ = false;
     return;
   }
-  frame_error_ = f->error;  // e.g. a mask of the wrong size: frame shown, no metrics
-  if (!f->error.empty()) context.log.warn(f->error);
+  frame_error_.clear();  // a frame with an image read cleanly (a bad mask fails the whole frame, naming the mask)
   if (spec_.kind != dataset::CaptureSpec::Kind::Camera) current_ = f->index;
   if (!camera_ || camera_->size != f->image.size()) camera_ = seg::floor_camera_for(spec_.truth, f->image.size());
   frame_ = std::move(f);
