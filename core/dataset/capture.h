@@ -46,5 +46,11 @@ class Capture {
 
 // Throws furrow::Error("frame N is out of range ...") unless 0 <= index < size.
 void check_index(std::int64_t index, std::int64_t size, const std::string& what);
+// For captures of two file lists paired by order (stereo, image + cloud): throws when there is no
+// pair or the counts differ, e.g. "13 left images but 12 right images in <where>: ...".
+void check_paired(size_t first, size_t second, const std::string& first_what, const std::string& second_what,
+                  const std::string& where);
+// A frame about to be read from `file`: index, name (the stem) and source filled in.
+Frame file_frame(std::int64_t index, const std::filesystem::path& file);
 
 }  // namespace furrow::dataset

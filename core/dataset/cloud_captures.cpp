@@ -30,10 +30,7 @@ CloudFrames CloudFrames::from_folder(const fs::path& dir) { return CloudFrames(l
 Frame CloudFrames::read(std::int64_t index) {
   check_index(index, static_cast<std::int64_t>(files_.size()), where_);
   const fs::path& p = files_[static_cast<size_t>(index)];
-  Frame f;
-  f.index = index;
-  f.name = p.stem().string();
-  f.source = p;
+  Frame f = file_frame(index, p);
   f.cloud = read_cloud(p);
   return f;
 }
@@ -42,9 +39,7 @@ std::string CloudFrames::describe() const { return std::to_string(files_.size())
 
 ImageCloudPairs::ImageCloudPairs(std::vector<fs::path> images, std::vector<fs::path> clouds, const std::string& where)
     : images_(std::move(images)), clouds_(std::move(clouds)), where_(where) {
-  require(!images_.empty(), empty_folder_message("image + cloud pairs", where_));
-  require(images_.size() == clouds_.size(), std::to_string(images_.size()) + " images but " + std::to_string(clouds_.size()) +
-                                                " point clouds in " + where_ + ": give one cloud per image, in the same order");
+  check_paired(images_.size(), clouds_.size(), "images", "point clouds", where_);
   for (const fs::path& f : clouds_)
     require(is_cloud_file(f), unreadable_message("point cloud", f) + " (expected .pcd, .ply or .bin)");
 }
@@ -66,10 +61,7 @@ ImageCloudPairs ImageCloudPairs::from_folders(const fs::path& images_dir, const 
 Frame ImageCloudPairs::read(std::int64_t index) {
   check_index(index, static_cast<std::int64_t>(images_.size()), where_);
   const size_t i = static_cast<size_t>(index);
-  Frame f;
-  f.index = index;
-  f.name = images_[i].stem().string();
-  f.source = images_[i];
+  Frame f = file_frame(index, images_[i]);
   f.image = read_image_bgr(images_[i]);
   f.cloud = read_cloud(clouds_[i]);
   return f;

@@ -29,6 +29,21 @@ void check_index(std::int64_t index, std::int64_t size, const std::string& what)
                                           std::to_string(size) + " frames");
 }
 
+void check_paired(size_t first, size_t second, const std::string& first_what, const std::string& second_what,
+                  const std::string& where) {
+  require(first > 0, empty_folder_message(first_what + " and " + second_what, where));
+  require(first == second, std::to_string(first) + " " + first_what + " but " + std::to_string(second) + " " + second_what +
+                               " in " + where + ": they pair up by order, so give as many of each");
+}
+
+Frame file_frame(std::int64_t index, const fs::path& file) {
+  Frame f;
+  f.index = index;
+  f.name = file.stem().string();
+  f.source = file;
+  return f;
+}
+
 // ---- ImageSet ----
 
 ImageSet::ImageSet(std::vector<fs::path> files, const std::string& where, ImageSetOptions options)
@@ -43,10 +58,7 @@ ImageSet ImageSet::from_folder(const fs::path& dir, ImageSetOptions options) {
 Frame ImageSet::read(std::int64_t index) {
   check_index(index, static_cast<std::int64_t>(files_.size()), where_);
   const fs::path& p = files_[static_cast<size_t>(index)];
-  Frame f;
-  f.index = index;
-  f.name = p.stem().string();
-  f.source = p;
+  Frame f = file_frame(index, p);
   f.image = read_image_bgr(p);
   if (options_.same_size) {
     if (first_size_.empty()) first_size_ = index == 0 ? f.image.size() : read_image_bgr(files_.front()).size();
@@ -62,18 +74,13 @@ std::string ImageSet::describe() const { return std::to_string(files_.size()) + 
 
 StereoPairs::StereoPairs(std::vector<fs::path> left, std::vector<fs::path> right, const std::string& where)
     : left_(std::move(left)), right_(std::move(right)), where_(where) {
-  require(!left_.empty(), empty_folder_message("stereo pairs", where_));
-  require(left_.size() == right_.size(), std::to_string(left_.size()) + " left images but " + std::to_string(right_.size()) +
-                                             " right images in " + where_ + ": give one right image per left image, in the same order");
+  check_paired(left_.size(), right_.size(), "left images", "right images", where_);
 }
 
 Frame StereoPairs::read(std::int64_t index) {
   check_index(index, static_cast<std::int64_t>(left_.size()), where_);
   const size_t i = static_cast<size_t>(index);
-  Frame f;
-  f.index = index;
-  f.name = left_[i].stem().string();
-  f.source = left_[i];
+  Frame f = file_frame(index, left_[i]);
   f.right_source = right_[i];
   f.image = read_image_bgr(left_[i]);
   f.right = read_image_bgr(right_[i]);
@@ -132,10 +139,7 @@ size_t ImageMaskSet::masks_found() const {
 Frame ImageMaskSet::read(std::int64_t index) {
   check_index(index, static_cast<std::int64_t>(images_.size()), where_);
   const size_t i = static_cast<size_t>(index);
-  Frame f;
-  f.index = index;
-  f.name = images_[i].stem().string();
-  f.source = images_[i];
+  Frame f = file_frame(index, images_[i]);
   f.image = read_image_bgr(images_[i]);
   if (!masks_[i].empty()) {
     const cv::Mat raw = read_image_gray(masks_[i], "mask");
