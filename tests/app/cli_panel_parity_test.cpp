@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 #include "app/panels/calibration_panel.h"
@@ -204,9 +205,13 @@ class CalibrationParity : public CliPanelParity {
     if (!fs::exists(kSamples / "left01.jpg")) GTEST_SKIP() << "opencv-doc is not installed";
     CliPanelParity::SetUp();
   }
+  void TearDown() override {
+    bench_.reset();  // the workbench writes its settings into dir_ as it closes
+    CliPanelParity::TearDown();
+  }
   std::vector<fs::path> copy_samples(const std::string& side) {
     std::vector<fs::path> out;
-    for (int i = 1; i <= 14; ++i) {
+    for (int i = 1; i <= 14 && out.size() < 8; ++i) {  // 8 views: enough for a solve, quick under ASan
       char name[32];
       std::snprintf(name, sizeof name, "%s%02d.jpg", side.c_str(), i);
       if (!fs::exists(kSamples / name)) continue;
@@ -230,30 +235,36 @@ class CalibrationParity : public CliPanelParity {
       bench.render(3);
     } while (bench.shell().context().jobs.active_count() > 0 && ++rounds < 4);
   }
+  // Saves a workspace listing `d` (board 9x6, 25 mm) and opens it headless with `panel` in front,
+  // its calibration job done.
+  template <class P>
+  P* open_in(furrow::io::Workspace& w, furrow::io::Dataset d, const std::string& panel) {
+    d.meta = {{"board", "9x6"}, {"square_size_m", 0.025}};
+    w.add_dataset(d);
+    w.save();
+    bench_ = std::make_unique<HeadlessWorkbench>(1400, 900, settings_);
+    EXPECT_TRUE(bench_->shell().open_workspace(w.root()));
+    bench_->shell().focus(panel);
+    settle(*bench_);
+    return dynamic_cast<P*>(bench_->shell().find_panel(panel));
+  }
+  std::unique_ptr<HeadlessWorkbench> bench_;
   inline static const fs::path kSamples = "/usr/share/doc/opencv-doc/examples/data";
 };
 
 TEST_F(CalibrationParity, CalibrateMonoGivesTheCalibrationPanelsIntrinsics) {
   const std::vector<fs::path> files = copy_samples("left");
-  ASSERT_GE(files.size(), 10u);
+  ASSERT_EQ(files.size(), 8u);
   furrow::io::Workspace w = furrow::io::Workspace::create(dir_ / "ws");
   furrow::io::Dataset d;
   d.name = "left camera";
   for (const fs::path& f : files) d.files.push_back(w.relative(f));
-  d.meta = {{"board", "9x6"}, {"square_size_m", 0.025}};
-  w.add_dataset(d);
-  w.save();
-
   const fs::path out = dir_ / "mono.yaml";
   const CliRun r = run_furrow("calibrate mono --board 9x6 --square 0.025 --out '" + out.string() + "'" + joined(files));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const furrow::io::CalibrationRecord cli = furrow::io::read_calibration(out);
 
-  HeadlessWorkbench bench(1400, 900, settings_);
-  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "ws"));
-  bench.shell().focus("Calibration");
-  settle(bench);
-  auto* panel = dynamic_cast<furrow::app::CalibrationPanel*>(bench.shell().find_panel("Calibration"));
+  auto* panel = open_in<furrow::app::CalibrationPanel>(w, d, "Calibration");
   ASSERT_NE(panel, nullptr);
   ASSERT_NE(panel->result(), nullptr) << panel->last_error();
   const furrow::calib::MonoResult& p = *panel->result();
@@ -271,27 +282,19 @@ TEST_F(CalibrationParity, CalibrateMonoGivesTheCalibrationPanelsIntrinsics) {
 TEST_F(CalibrationParity, CalibrateStereoGivesTheStereoPanelsExtrinsics) {
   const std::vector<fs::path> lefts = copy_samples("left"), rights = copy_samples("right");
   ASSERT_EQ(lefts.size(), rights.size());
-  ASSERT_GE(lefts.size(), 10u);
+  ASSERT_EQ(lefts.size(), 8u);
   furrow::io::Workspace w = furrow::io::Workspace::create(dir_ / "ws");
   furrow::io::Dataset d;
   d.name = "stereo rig";
   d.kind = furrow::io::DatasetKind::StereoPairs;
   for (size_t i = 0; i < lefts.size(); ++i) d.files.push_back(w.relative(lefts[i])), d.right_files.push_back(w.relative(rights[i]));
-  d.meta = {{"board", "9x6"}, {"square_size_m", 0.025}};
-  w.add_dataset(d);
-  w.save();
-
   const fs::path out = dir_ / "stereo.yaml";
   const CliRun r = run_furrow("calibrate stereo --board 9x6 --square 0.025 --out '" + out.string() + "' --left" + joined(lefts) +
                               " --right" + joined(rights));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const furrow::io::CalibrationRecord cli = furrow::io::read_calibration(out);
 
-  HeadlessWorkbench bench(1400, 900, settings_);
-  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "ws"));
-  bench.shell().focus("Stereo");
-  settle(bench);
-  auto* panel = dynamic_cast<furrow::app::StereoPanel*>(bench.shell().find_panel("Stereo"));
+  auto* panel = open_in<furrow::app::StereoPanel>(w, d, "Stereo");
   ASSERT_NE(panel, nullptr);
   ASSERT_NE(panel->solved(), nullptr) << panel->last_error();
   const furrow::calib::StereoResult& p = panel->solved()->result;
