@@ -3,7 +3,7 @@
 #include <map>
 #include <system_error>
 
-#include "core/cloud/pcd_io.h"
+#include "core/cloud/cloud_file.h"
 #include "core/dataset/formats.h"
 #include "core/util/error.h"
 
@@ -15,14 +15,14 @@ namespace {
 cloud::PointCloud read_cloud(const fs::path& file) {
   std::error_code ec;
   require(fs::is_regular_file(file, ec), unreadable_message("point cloud", file) + " (no such file)");
-  return cloud::read_pcd(file);
+  return cloud::read_cloud(file).cloud;
 }
 }  // namespace
 
 CloudFrames::CloudFrames(std::vector<fs::path> files, const std::string& where) : files_(std::move(files)), where_(where) {
   require(!files_.empty(), empty_folder_message("point clouds", where_));
   for (const fs::path& f : files_)
-    require(is_cloud_file(f), unreadable_message("point cloud", f) + " (expected .pcd, .ply or .bin)");
+    require(is_cloud_file(f), unreadable_message("point cloud", f) + " (expected one of: " + cloud_extensions_text() + ")");
 }
 
 CloudFrames CloudFrames::from_folder(const fs::path& dir) { return CloudFrames(list_clouds(dir), dir.string()); }
@@ -41,7 +41,7 @@ ImageCloudPairs::ImageCloudPairs(std::vector<fs::path> images, std::vector<fs::p
     : images_(std::move(images)), clouds_(std::move(clouds)), where_(where) {
   check_paired(images_.size(), clouds_.size(), "images", "point clouds", where_);
   for (const fs::path& f : clouds_)
-    require(is_cloud_file(f), unreadable_message("point cloud", f) + " (expected .pcd, .ply or .bin)");
+    require(is_cloud_file(f), unreadable_message("point cloud", f) + " (expected one of: " + cloud_extensions_text() + ")");
 }
 
 ImageCloudPairs ImageCloudPairs::from_folders(const fs::path& images_dir, const fs::path& clouds_dir) {

@@ -1,6 +1,7 @@
 // Captures with point clouds: cloud frames (one scan per file) and image + cloud pairs (one
 // camera image and one LiDAR scan per pose, for camera-LiDAR calibration). Clouds are read by
-// core/cloud's reader (furrow::cloud::read_pcd), which checks every file against its bytes.
+// core/cloud's reader (furrow::cloud::read_cloud: PCD, PLY, KITTI .bin), which checks every
+// file against its bytes.
 #pragma once
 #include <filesystem>
 #include <vector>

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "core/cloud/cloud_file.h"
 #include "core/util/error.h"
 
 namespace furrow::dataset {
@@ -49,10 +50,8 @@ const std::vector<std::string>& video_extensions() {
   static const std::vector<std::string> list = {".mp4", ".avi", ".mkv", ".mov", ".webm"};
   return list;
 }
-const std::vector<std::string>& cloud_extensions() {
-  static const std::vector<std::string> list = {".pcd", ".ply", ".bin"};
-  return list;
-}
+// The cloud readers own their list: what they can read is what counts as a cloud.
+std::vector<std::string> cloud_extensions() { return cloud::cloud_extensions(); }
 
 std::string lower_extension(const fs::path& p) {
   std::string e = p.extension().string();
@@ -61,12 +60,13 @@ std::string lower_extension(const fs::path& p) {
 }
 bool is_image_file(const fs::path& p) { return listed(image_extensions(), p); }
 bool is_video_file(const fs::path& p) { return listed(video_extensions(), p); }
-bool is_cloud_file(const fs::path& p) { return listed(cloud_extensions(), p); }
+bool is_cloud_file(const fs::path& p) { return cloud::is_cloud_file(p); }
 std::string image_extensions_text() { return joined(image_extensions()); }
+std::string cloud_extensions_text() { return joined(cloud_extensions()); }
 
 std::vector<fs::path> list_images(const fs::path& dir) { return list_matching(dir, is_image_file, "images", image_extensions_text()); }
 std::vector<fs::path> list_clouds(const fs::path& dir) {
-  return list_matching(dir, is_cloud_file, "point clouds", joined(cloud_extensions()));
+  return list_matching(dir, is_cloud_file, "point clouds", cloud_extensions_text());
 }
 
 std::string unreadable_message(const std::string& what, const fs::path& file) {

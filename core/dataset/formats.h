@@ -13,7 +13,7 @@ namespace furrow::dataset {
 // Lower-case, with the dot: ".png". These are the lists; everything else asks them.
 const std::vector<std::string>& image_extensions();  // .png .jpg .jpeg .bmp .tif .tiff .pgm .ppm
 const std::vector<std::string>& video_extensions();  // .mp4 .avi .mkv .mov .webm
-const std::vector<std::string>& cloud_extensions();  // .pcd .ply .bin
+std::vector<std::string> cloud_extensions();         // .pcd .ply .bin: core/cloud's list (cloud::cloud_extensions)
 
 std::string lower_extension(const std::filesystem::path& p);
 bool is_image_file(const std::filesystem::path& p);
@@ -21,6 +21,7 @@ bool is_video_file(const std::filesystem::path& p);
 bool is_cloud_file(const std::filesystem::path& p);
 // "png, jpg, jpeg, ..." for messages.
 std::string image_extensions_text();
+std::string cloud_extensions_text();
 
 // Image files of `dir`, sorted by name. Throws furrow::Error when `dir` is no folder or has no image.
 std::vector<std::filesystem::path> list_images(const std::filesystem::path& dir);

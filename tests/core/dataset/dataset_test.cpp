@@ -10,6 +10,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 
+#include "core/cloud/cloud_file.h"
 #include "core/cloud/pcd_io.h"
 #include "core/dataset/async_reader.h"
 #include "core/dataset/cloud_captures.h"
@@ -193,6 +194,13 @@ TEST(CloudCaptures, CloudFramesAndImageCloudPairsReadThroughTheCloudReader) {
   write_image(d / "images/001.png", 8, 6, 9);
   const std::string m = message_of([&] { ImageCloudPairs::from_folders(d / "images", d / "clouds"); });
   EXPECT_NE(m.find("no point cloud for image 001.png"), std::string::npos) << m;
+  // PLY and KITTI .bin frames through the same reader.
+  furrow::cloud::write_cloud(d / "more/a.ply", c);
+  furrow::cloud::write_cloud(d / "more/b.bin", c);
+  CloudFrames more = CloudFrames::from_folder(d / "more");
+  ASSERT_EQ(more.size(), std::optional<std::int64_t>(2));
+  EXPECT_FLOAT_EQ(more.read(0).cloud->points[2].x, 4.5f);
+  EXPECT_FLOAT_EQ(more.read(1).cloud->points[2].x, 4.5f);
   const std::string empty = message_of([&] { CloudFrames::from_folder(d / "images"); });
   EXPECT_NE(empty.find("no point clouds"), std::string::npos) << empty;
 }
