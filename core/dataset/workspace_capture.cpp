@@ -112,9 +112,14 @@ CaptureSpec capture_spec(const io::Workspace& workspace, const io::Dataset& d) {
     case io::DatasetKind::ImageSet: {
       s.kind = CaptureSpec::Kind::Images;
       for (const std::string& f : d.files) s.images.push_back(workspace.resolve(f));
+      if (const fs::path masks_dir = find_masks_dir(workspace, d); !masks_dir.empty()) {
+        s.masks = match_masks_by_stem(s.images, masks_dir);
+        for (const fs::path& m : s.masks) s.masks_found += m.empty() ? 0 : 1;
+        return s;
+      }
       if (const fs::path clouds_dir = meta_path(workspace, d, "clouds"); !clouds_dir.empty()) {
-        // Camera-LiDAR captures: one scan per image, matched by stem (a missing one stays empty
-        // and ImageCloudPairs names it when opened).
+        // Camera-LiDAR captures: one scan per image, matched by stem (a missing one keeps the
+        // expected name, and ImageCloudPairs names it when it is read).
         s.kind = CaptureSpec::Kind::ImageCloudPairs;
         std::map<std::string, fs::path> by_stem;
         std::error_code ec;
@@ -125,12 +130,6 @@ CaptureSpec capture_spec(const io::Workspace& workspace, const io::Dataset& d) {
           auto it = by_stem.find(image.stem().string());
           s.clouds.push_back(it == by_stem.end() ? clouds_dir / (image.stem().string() + ".pcd") : it->second);
         }
-        return s;
-      }
-      const fs::path masks_dir = find_masks_dir(workspace, d);
-      if (!masks_dir.empty()) {
-        s.masks = match_masks_by_stem(s.images, masks_dir);
-        for (const fs::path& m : s.masks) s.masks_found += m.empty() ? 0 : 1;
       }
       return s;
     }

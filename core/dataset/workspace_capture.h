@@ -33,8 +33,8 @@ struct CaptureSpec {
 std::filesystem::path find_masks_dir(const io::Workspace& workspace, const io::Dataset& dataset);
 // True for image sets and mask sets that come with masks, and for videos.
 bool is_segmentation_dataset(const io::Workspace& workspace, const io::Dataset& dataset);
-// Resolves the dataset's files, masks (matched by stem) and truth file. An image set whose meta
-// names a "clouds" folder becomes image + cloud pairs (matched by stem). Never throws for a
+// Resolves the dataset's files, masks (matched by stem) and truth file. An image set without
+// masks whose meta names a "clouds" folder becomes image + cloud pairs (matched by stem). Never throws for a
 // dataset whose files are missing: opening the capture says what is wrong.
 CaptureSpec capture_spec(const io::Workspace& workspace, const io::Dataset& dataset);
 // A live camera as a spec.
