@@ -9,6 +9,7 @@
 #include "app/panels/panel_registry.h"
 #include "app/shell/demo_workspace.h"
 #include "app/shell/icons.h"
+#include "core/dataset/formats.h"
 #include "core/util/error.h"
 #include "widgets/file_browser.h"
 
@@ -405,7 +406,7 @@ void Shell::draw_dialogs() {
     dialog_->browser.options().pick_directory = dialog_->kind != Dialog::Kind::AddFiles;
     dialog_->browser.options().extensions.clear();
     if (dialog_->kind == Dialog::Kind::AddFiles)
-      dialog_->browser.options().extensions = {".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".pcd", ".mp4", ".avi", ".mkv"};
+      dialog_->browser.options().extensions = dataset::capture_extensions();  // what Workspace::add_files accepts
     dialog_->browser.set_directory(fs::current_path());
     dialog_->just_opened = false;
   }

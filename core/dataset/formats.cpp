@@ -53,6 +53,13 @@ const std::vector<std::string>& video_extensions() {
 // The cloud readers own their list: what they can read is what counts as a cloud.
 std::vector<std::string> cloud_extensions() { return cloud::cloud_extensions(); }
 
+std::vector<std::string> capture_extensions() {
+  std::vector<std::string> all = image_extensions();
+  for (const std::string& e : video_extensions()) all.push_back(e);
+  for (const std::string& e : cloud_extensions()) all.push_back(e);
+  return all;
+}
+
 std::string lower_extension(const fs::path& p) {
   std::string e = p.extension().string();
   std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });

@@ -15,6 +15,9 @@ const std::vector<std::string>& image_extensions();  // .png .jpg .jpeg .bmp .ti
 const std::vector<std::string>& video_extensions();  // .mp4 .avi .mkv .mov .webm
 std::vector<std::string> cloud_extensions();         // .pcd .ply .bin: core/cloud's list (cloud::cloud_extensions)
 
+// Every extension a capture can be read from (images, videos, clouds): what a file picker offers.
+std::vector<std::string> capture_extensions();
+
 std::string lower_extension(const std::filesystem::path& p);
 bool is_image_file(const std::filesystem::path& p);
 bool is_video_file(const std::filesystem::path& p);
