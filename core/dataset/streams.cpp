@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include "core/dataset/formats.h"
 #include "core/util/error.h"
@@ -24,7 +25,11 @@ void to_bgr(cv::Mat& m) {
 VideoFile::VideoFile(const fs::path& file) : file_(file), video_(std::make_unique<cv::VideoCapture>()) {
   std::error_code ec;
   require(fs::is_regular_file(file, ec), unreadable_message("video", file) + " (no such file)");
-  require(video_->open(file.string()), unreadable_message("video", file) + " (OpenCV VideoCapture cannot decode it: unknown format?)");
+  // FFmpeg reads every container of video_extensions(). Letting OpenCV probe all its backends on
+  // a file FFmpeg refuses only adds GStreamer's device scan (and its leaks) to the same answer.
+  const int backend = cv::videoio_registry::hasBackend(cv::CAP_FFMPEG) ? cv::CAP_FFMPEG : cv::CAP_ANY;
+  require(video_->open(file.string(), backend),
+          unreadable_message("video", file) + " (OpenCV VideoCapture cannot decode it: unknown format?)");
   const double count = video_->get(cv::CAP_PROP_FRAME_COUNT);
   count_ = std::isfinite(count) && count > 0 && count < 1e12 ? static_cast<std::int64_t>(count) : 0;
   const double fps = video_->get(cv::CAP_PROP_FPS);
