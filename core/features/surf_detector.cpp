@@ -179,7 +179,10 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
                 for (int dx = -1; dx <= 1; ++dx) {
                   const float w = rowp[ls][dy][(j + dx) * ratio[ls]];
                   n[ls][dy][dx + 1] = w;
-                  if ((ls != 1 || dx != 0 || dy != 1) && w >= v) {
+                  // Ties go to the first in scan order, so a two-sample plateau (a blob
+                  // centred between samples) still yields one maximum.
+                  const bool after = ls > 1 || (ls == 1 && (dy > 1 || (dy == 1 && dx > 0)));
+                  if ((ls != 1 || dx != 0 || dy != 1) && (after ? w > v : w >= v)) {
                     is_max = false;
                     break;
                   }

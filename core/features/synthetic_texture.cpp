@@ -24,15 +24,18 @@ cv::Mat make_textured_image(cv::Size size, uint64_t seed) {
     const double cx = rng.uniform(0.0, static_cast<double>(size.width));
     const double cy = rng.uniform(0.0, static_cast<double>(size.height));
     const double amp = (rng.uniform(0, 2) ? 1.0 : -1.0) * rng.uniform(40.0, 110.0);
-    const double ex = rng.uniform(0.6, 1.0);  // mildly elongated
-    const int r = static_cast<int>(std::ceil(3 * sigma));
+    const double ex = rng.uniform(0.35, 1.0);  // elongated along a random axis, so orientation is defined
+    const double axis = rng.uniform(0.0, CV_PI);
+    const double ca = std::cos(axis), sa = std::sin(axis);
+    const int r = static_cast<int>(std::ceil(3 * sigma / ex));
     const int x0 = std::max(0, static_cast<int>(cx) - r), x1 = std::min(size.width - 1, static_cast<int>(cx) + r);
     const int y0 = std::max(0, static_cast<int>(cy) - r), y1 = std::min(size.height - 1, static_cast<int>(cy) + r);
     const double inv = 1.0 / (2 * sigma * sigma);
     for (int y = y0; y <= y1; ++y) {
       float* row = acc.ptr<float>(y);
       for (int x = x0; x <= x1; ++x) {
-        const double dx = (x - cx) * ex, dy = y - cy;
+        const double u = x - cx, v = y - cy;
+        const double dx = (u * ca + v * sa) * ex, dy = -u * sa + v * ca;
         row[x] += static_cast<float>(amp * std::exp(-(dx * dx + dy * dy) * inv));
       }
     }

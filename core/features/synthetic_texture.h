@@ -7,7 +7,7 @@
 
 namespace furrow::features {
 
-// Grey 8-bit image of Gaussian blobs (dark and bright, sigma 1.5..14 px) and soft edges on
+// Grey 8-bit image of Gaussian blobs (dark and bright, sigma 1.5..14 px) on
 // band-limited noise; the same seed gives the same image.
 cv::Mat make_textured_image(cv::Size size, uint64_t seed);
 
