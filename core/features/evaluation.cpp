@@ -68,15 +68,21 @@ RepeatabilityReport evaluate_homography_pair(const FeatureSet& first, const Feat
                                              cv::Size size1, cv::Size size2, const RepeatabilityOptions& o) {
   require(o.max_overlap_error > 0 && o.max_overlap_error < 1, "repeatability: overlap error bound must be in (0, 1)");
   const cv::Matx33d Hinv = H.inv();
+  // As in Mikolajczyk's evaluation code, a keypoint counts only when its whole region lies inside
+  // its own image and, mapped through H, inside the other one.
+  auto region_inside = [&](const Keypoint& k, const cv::Matx33d& to_other, cv::Size own, cv::Size other) {
+    const double r = o.region_scale * k.size;
+    const cv::Point2d p(k.x, k.y);
+    if (!inside(p + cv::Point2d(-r, -r), own) || !inside(p + cv::Point2d(r, r), own)) return false;
+    const cv::Point2d q = apply(to_other, p);
+    const double rq = r * std::sqrt(std::abs(cv::determinant(jacobian(to_other, p))));
+    return inside(q + cv::Point2d(-rq, -rq), other) && inside(q + cv::Point2d(rq, rq), other);
+  };
   std::vector<int> a_idx, b_idx;
-  for (int i = 0; i < static_cast<int>(first.keypoints.size()); ++i) {
-    const Keypoint& k = first.keypoints[i];
-    if (inside(apply(H, {k.x, k.y}), size2)) a_idx.push_back(i);
-  }
-  for (int i = 0; i < static_cast<int>(second.keypoints.size()); ++i) {
-    const Keypoint& k = second.keypoints[i];
-    if (inside(apply(Hinv, {k.x, k.y}), size1)) b_idx.push_back(i);
-  }
+  for (int i = 0; i < static_cast<int>(first.keypoints.size()); ++i)
+    if (region_inside(first.keypoints[i], H, size1, size2)) a_idx.push_back(i);
+  for (int i = 0; i < static_cast<int>(second.keypoints.size()); ++i)
+    if (region_inside(second.keypoints[i], Hinv, size2, size1)) b_idx.push_back(i);
   RepeatabilityReport rep;
   rep.first_in_common = static_cast<int>(a_idx.size());
   rep.second_in_common = static_cast<int>(b_idx.size());

@@ -15,7 +15,7 @@ struct RepeatabilityOptions {
 };
 
 struct RepeatabilityReport {
-  int first_in_common = 0, second_in_common = 0;  // keypoints whose centre maps into the other image
+  int first_in_common = 0, second_in_common = 0;  // keypoints whose region lies inside both images
   int correspondences = 0;                         // one-to-one, overlap error below the bound
   double repeatability = 0;                        // correspondences / min(first, second in common)
   int correct_matches = 0;                         // nearest-descriptor matches that are correspondences

@@ -253,8 +253,27 @@ RansacReport ransac(const std::vector<cv::Point2d>& l, const std::vector<cv::Poi
         cv::Matx33d M;
         double offset = 0;
         if (!drawn || !problem.fit(sample, M, offset)) continue;
-        const int count = problem.classify(M, offset, nullptr);
+        int count = problem.classify(M, offset, nullptr);
         if (count > best) {
+          // Local optimisation (Chum et al. 2003): re-fit the new best on its inliers, so the
+          // inlier ratio that drives eq. 22 is not held down by the noise of a minimal sample.
+          if (o.refine && count > n) {
+            std::vector<uint8_t> mask(l.size(), 0);
+            problem.classify(M, offset, &mask);
+            std::vector<int> in;
+            for (int i = 0; i < N; ++i)
+              if (mask[static_cast<size_t>(i)]) in.push_back(i);
+            cv::Matx33d M2;
+            double offset2 = 0;
+            if (problem.fit(in, M2, offset2)) {
+              const int count2 = problem.classify(M2, offset2, nullptr);
+              if (count2 > count) {
+                count = count2;
+                M = M2;
+                offset = offset2;
+              }
+            }
+          }
           best = count;
           best_model = M;
           best_offset = offset;

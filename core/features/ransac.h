@@ -29,7 +29,7 @@ struct RansacOptions {
   // offset of the rectification (one-point samples), itself within +-row_tolerance_px.
   double row_tolerance_px = 2.0;
   double max_disparity_px = 0;
-  bool refine = true;            // re-fit on all inliers of the best sample, then re-classify
+  bool refine = true;            // re-fit each new best on its inliers (LO-RANSAC) and the final model
 };
 
 struct RansacReport {
@@ -42,7 +42,7 @@ struct RansacReport {
   int sample_size = 0;                     // n of eq. 21-22: 4, 8 or 1
   int iterations = 0;                      // samples drawn; -1 when OpenCV (MAGSAC) does not say
   int best_found_at = 0;                   // iteration of the best sample
-  double sampled_inlier_ratio = 0;         // w of the best sample: what stopped the adaptive loop
+  double sampled_inlier_ratio = 0;         // w of the best (locally re-fitted) sample: what stopped the loop
   long long predicted_iterations = 0;      // eq. 22 at the final inlier ratio
   double ms = 0;
 };
