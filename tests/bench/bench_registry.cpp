@@ -6,12 +6,14 @@ namespace furrow::bench {
 Suite io_suite();
 Suite calibration_suite();
 Suite segmentation_suite();
+Suite features_suite();
 
 std::vector<Suite> all_suites() {
   std::vector<Suite> suites;
   suites.push_back(io_suite());
   suites.push_back(calibration_suite());
   suites.push_back(segmentation_suite());
+  suites.push_back(features_suite());
   return suites;
 }
 
