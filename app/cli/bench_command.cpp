@@ -14,6 +14,12 @@ void add_bench_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("suites", *names, "Suites to run (all when none is given)");
   cmd->add_flag("--list", *list, "List the suites and exit");
   cmd->add_option("--min-time", options->min_time_s, "Minimum seconds per case")->check(CLI::PositiveNumber);
+  // Suite names may equal other commands (`furrow bench features`); CLI11 would switch to the
+  // sibling command, so once `bench` is parsing its siblings are disabled.
+  cmd->preparse_callback([&root, cmd](size_t) {
+    for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; }))
+      if (sub != cmd) sub->disabled();
+  });
   cmd->callback([&context, names, list, options] {
     if (*list) {
       for (const bench::Suite& s : bench::all_suites()) std::cout << s.name << "  " << s.description << "\n";
