@@ -48,9 +48,9 @@ void run_cell(const Cell& cell) {
     EXPECT_GT(r.matching_score, 0.0);
     rep[k] = r.repeatability;
   }
-  // Issue 11 asks for SURF >= 0.9x SIFT. Measured on these cells: 0.74/0.86, 0.64/0.89 and
-  // 0.74/0.93 (0.72-0.87x), so that criterion is not met yet (docs/features.md, "Repeatability");
-  // this bound guards the level reached against regressions.
+  // Issue 11 asks for SURF >= 0.9x SIFT. Measured on these cells: 0.782/0.856, 0.650/0.887 and
+  // 0.798/0.930 (0.91x, 0.73x, 0.86x), so that criterion is met only on the first
+  // (docs/features.md, "Repeatability"); this bound guards the level reached against regressions.
   EXPECT_GE(rep[0], 0.7 * rep[1]) << "SURF repeatability " << rep[0] << " vs SIFT " << rep[1];
 }
 
