@@ -68,7 +68,10 @@ MatchResult match_features(const FeatureSet& left, const FeatureSet& right, cons
     }
     for (const auto& m : knn) {
       if (m.empty()) continue;
-      if (o.ratio < 1 && m.size() >= 2 && !(m[0].distance < o.ratio * m[1].distance)) continue;
+      if (o.ratio < 1 && ri.size() >= 2) {
+        // FLANN's LSH may return one neighbour only; without a second the test cannot pass.
+        if (m.size() < 2 || !(m[0].distance < o.ratio * m[1].distance)) continue;
+      }
       if (o.cross_check && reverse_best[static_cast<size_t>(m[0].trainIdx)] != m[0].queryIdx) continue;
       result.matches.push_back({li[static_cast<size_t>(m[0].queryIdx)], ri[static_cast<size_t>(m[0].trainIdx)], m[0].distance});
     }

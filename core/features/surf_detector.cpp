@@ -2,6 +2,7 @@
 // non-maximum suppression per octave, quadratic interpolation in x, y and scale.
 #include <algorithm>
 #include <array>
+#include <string>
 #include <cmath>
 
 #include <opencv2/core/utility.hpp>
@@ -171,6 +172,9 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
     }
     octave_layers.push_back(idx);
   }
+  require(!octave_layers.empty(), "SURF: the image (" + std::to_string(W) + "x" + std::to_string(H) +
+                                      ") is smaller than the first octave needs (" +
+                                      std::to_string(surf_filter_side(0, 3) + 2 * o.initial_step_px) + " pixels each way)");
   for (Layer& layer : layers) compute_layer(ii, layer, o.parallel);
   rep.hessian_ms = clock.elapsed_ms();
   clock.restart();

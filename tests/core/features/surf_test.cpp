@@ -104,6 +104,7 @@ TEST(Surf, MaskRestrictsDetectionAndStrongestN) {
   SurfOptions bad;
   bad.mask = cv::Mat(10, 10, CV_8U);
   EXPECT_THROW(surf_detect_and_describe(img, bad), Error);
+  EXPECT_THROW(surf_detect_and_describe(cv::Mat(20, 20, CV_8U, cv::Scalar(0)), SurfOptions{}), Error);
 }
 
 TEST(Surf, ThreadedAndSingleThreadedAgree) {
