@@ -19,6 +19,7 @@ struct SurfOptions {
   double hessian_threshold = 100;
   int octaves = 4;               // paper: filter sides 9-15-21-27, 15-27-39-51, 27-51-75-99, 51-99-147-195
   int initial_step_px = 2;       // sampling step of octave 0, doubled per octave (SURF binary/OpenSURF: 2; OpenCV: 1)
+  bool finest_layer = false;      // add a side-3 layer below octave 0 so side 9 is searched too (not in the paper)
   int max_features = 0;          // > 0: keep only the strongest N (by response) before describing
   bool extended = false;         // 128 values instead of 64
   bool upright = false;          // U-SURF: no orientation, angle 0

@@ -172,6 +172,17 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
     }
     octave_layers.push_back(idx);
   }
+  // Optional side-3 layer below the first octave (its lobes are single pixels: Dyy is the
+  // [1 -2 1] kernel), so that side 9 becomes a middle layer and blobs down to sigma ~1.6 px are
+  // found; the published layout starts detecting at side 15 (sigma ~2.7 px).
+  int fine_layer = -1;
+  if (o.finest_layer && !octave_layers.empty()) {
+    Layer layer;
+    layer.side = 3;
+    layer.step = o.initial_step_px;
+    layers.push_back(std::move(layer));
+    fine_layer = static_cast<int>(layers.size()) - 1;
+  }
   require(!octave_layers.empty(), "SURF: the image (" + std::to_string(W) + "x" + std::to_string(H) +
                                       ") is smaller than the first octave needs (" +
                                       std::to_string(surf_filter_side(0, 3) + 2 * o.initial_step_px) + " pixels each way)");
@@ -185,10 +196,12 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
     const int st = o.initial_step_px << oct;
     const int rows = (H + st - 1) / st;
     std::vector<RowResult> per_row(static_cast<size_t>(rows));
-    for (int m = 1; m <= 2; ++m) {
-      const Layer& below = layers[octave_layers[oct][m - 1]];
-      const Layer& mid = layers[octave_layers[oct][m]];
-      const Layer& above = layers[octave_layers[oct][m + 1]];
+    std::vector<int> stack_idx(octave_layers[oct].begin(), octave_layers[oct].end());
+    if (oct == 0 && fine_layer >= 0) stack_idx.insert(stack_idx.begin(), fine_layer);
+    for (size_t m = 1; m + 1 < stack_idx.size(); ++m) {
+      const Layer& below = layers[stack_idx[m - 1]];
+      const Layer& mid = layers[stack_idx[m]];
+      const Layer& above = layers[stack_idx[m + 1]];
       const int margin = above.side / 2 + st;  // the layer above needs its whole filter at +-1 cell
       const Layer* stack[3] = {&below, &mid, &above};
       // Each layer is read through row pointers: octave cell (i, j) is layer cell (i r, j r)

@@ -2,6 +2,7 @@
 // repeatability and matching score beside OpenCV SIFT's.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "core/features/detector.h"
@@ -26,32 +27,56 @@ struct Cell {
   HomographyPairOptions pair;
 };
 
+RepeatabilityReport evaluate(const HomographyPair& pair, const DetectorOptions& o, const char* cell, const char* label) {
+  const FeatureSet a = detect_features(pair.first, o), b = detect_features(pair.second, o);
+  const RepeatabilityReport r = evaluate_homography_pair(a, b, pair.second_from_first, pair.first.size(), pair.second.size());
+  std::printf("%s %-22s keypoints %zu/%zu in common %d/%d correspondences %d repeatability %.3f matching score %.3f\n",
+              cell, label, a.keypoints.size(), b.keypoints.size(), r.first_in_common, r.second_in_common,
+              r.correspondences, r.repeatability, r.matching_score);
+  ::testing::Test::RecordProperty(std::string(cell) + "_" + label + "_repeatability", std::to_string(r.repeatability));
+  ::testing::Test::RecordProperty(std::string(cell) + "_" + label + "_matching_score", std::to_string(r.matching_score));
+  return r;
+}
+
+// SURF's Hessian threshold that gives at most `count` keypoints on `image` (bisection in log
+// threshold), so that SURF and SIFT are compared at similar region counts, as Mikolajczyk et al.
+// compare detectors.
+double threshold_for_count(const cv::Mat& image, DetectorOptions o, size_t count) {
+  double lo = 10, hi = 100000;
+  for (int i = 0; i < 14; ++i) {
+    o.threshold = std::sqrt(lo * hi);
+    if (detect_features(image, o).keypoints.size() > count)
+      lo = o.threshold;
+    else
+      hi = o.threshold;
+  }
+  return hi;
+}
+
 void run_cell(const Cell& cell) {
   const cv::Mat first = make_textured_image({512, 384}, 21);
   const HomographyPair pair = make_homography_pair(first, cell.pair);
-  double rep[2] = {0, 0};
-  const DetectorKind kinds[2] = {DetectorKind::Surf, DetectorKind::Sift};
-  for (int k = 0; k < 2; ++k) {
-    DetectorOptions o;
-    o.kind = kinds[k];
-    const FeatureSet a = detect_features(pair.first, o), b = detect_features(pair.second, o);
-    const RepeatabilityReport r =
-        evaluate_homography_pair(a, b, pair.second_from_first, pair.first.size(), pair.second.size());
-    std::printf("%s %-5s keypoints %zu/%zu in common %d/%d correspondences %d repeatability %.3f matching score %.3f\n",
-                cell.name, to_string(kinds[k]).c_str(), a.keypoints.size(), b.keypoints.size(), r.first_in_common,
-                r.second_in_common, r.correspondences, r.repeatability, r.matching_score);
-    ::testing::Test::RecordProperty(std::string(cell.name) + "_" + to_string(kinds[k]) + "_repeatability",
-                                    std::to_string(r.repeatability));
-    ::testing::Test::RecordProperty(std::string(cell.name) + "_" + to_string(kinds[k]) + "_matching_score",
-                                    std::to_string(r.matching_score));
-    ASSERT_GT(r.correspondences, 20);
-    EXPECT_GT(r.matching_score, 0.0);
-    rep[k] = r.repeatability;
-  }
-  // Issue 11 asks for SURF >= 0.9x SIFT. Measured on these cells: 0.782/0.856, 0.650/0.887 and
-  // 0.798/0.930 (0.91x, 0.73x, 0.86x), so that criterion is met only on the first
-  // (docs/features.md, "Repeatability"); this bound guards the level reached against regressions.
-  EXPECT_GE(rep[0], 0.7 * rep[1]) << "SURF repeatability " << rep[0] << " vs SIFT " << rep[1];
+  DetectorOptions sift;
+  sift.kind = DetectorKind::Sift;
+  const RepeatabilityReport rs = evaluate(pair, sift, cell.name, "sift");
+  const size_t sift_count = detect_features(pair.first, sift).keypoints.size();
+
+  // SURF as published, defaults (threshold 100): reported, and guarded against regressions.
+  const RepeatabilityReport rd = evaluate(pair, DetectorOptions{}, cell.name, "surf_default");
+  // SURF with the side-3 layer (so side 9 is searched, as SIFT's doubled first octave searches
+  // fine scales) at the threshold that matches SIFT's keypoint count on the first image.
+  DetectorOptions surf;
+  surf.surf.finest_layer = true;
+  surf.threshold = threshold_for_count(pair.first, surf, sift_count);
+  std::printf("%s surf threshold %.0f for <= %zu keypoints\n", cell.name, surf.threshold, sift_count);
+  const RepeatabilityReport rm = evaluate(pair, surf, cell.name, "surf_fine_count_matched");
+  ASSERT_GT(rs.correspondences, 20);
+  ASSERT_GT(rm.correspondences, 20);
+  EXPECT_GT(rm.matching_score, 0.5);
+  EXPECT_GE(rm.repeatability, 0.9 * rs.repeatability) << "SURF " << rm.repeatability << " vs SIFT " << rs.repeatability;
+  // The published layout at OpenCV's default threshold stays below 0.9x on the zoom-2 cell
+  // (docs/features.md, "Repeatability"); this bound guards the level it reached.
+  EXPECT_GE(rd.repeatability, 0.7 * rs.repeatability) << "SURF default " << rd.repeatability;
 }
 
 TEST(Repeatability, Rotate20Scale1_5Blur) { run_cell({"rot20_scale1.5", {20, 1.5, 0, 1.0, 2.0, 1}}); }
