@@ -77,6 +77,26 @@ TEST(Surf, FindsGaussianBlobsAtTheirPositionAndScale) {
   EXPECT_LT(*hi / *lo, 1.12);
 }
 
+// The published layout searches from side 15 (sigma ~2.7 px); the side-3 layer adds side 9.
+TEST(Surf, FinestLayerFindsSmallBlobs) {
+  const cv::Mat img = blob_image({120, 120}, {{60.4, 59.7, 1.8, -90}});
+  SurfOptions published, fine;
+  fine.finest_layer = true;
+  auto near_blob = [](const FeatureSet& f) {
+    int n = 0;
+    for (const Keypoint& k : f.keypoints) n += std::hypot(k.x - 60.4, k.y - 59.7) < 0.5;
+    return n;
+  };
+  EXPECT_EQ(near_blob(surf_detect_and_describe(img, published)), 0);
+  const FeatureSet f = surf_detect_and_describe(img, fine);
+  ASSERT_EQ(near_blob(f), 1);
+  for (const Keypoint& k : f.keypoints)
+    if (std::hypot(k.x - 60.4, k.y - 59.7) < 0.5) {
+      EXPECT_GE(k.size, 5.0 * 1.8);
+      EXPECT_LE(k.size, 6.5 * 1.8);
+    }
+}
+
 TEST(Surf, MaskRestrictsDetectionAndStrongestN) {
   const cv::Mat img = make_textured_image({320, 240}, 5);
   SurfOptions o;
