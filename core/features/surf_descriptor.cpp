@@ -15,11 +15,18 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 // Haar responses of side `h` (even) centred on pixel (cx, cy); false when the wavelet leaves the image.
+// Both wavelets read the same 3x3 grid of integral-table corners (9 loads instead of 16).
 bool haar(const IntegralImage& ii, int cx, int cy, int h, float& dx, float& dy) {
   const int r = h / 2;
   if (!ii.contains(cx - r, cy - r, h, h)) return false;
-  dx = static_cast<float>(ii.box(cx, cy - r, r, h) - ii.box(cx - r, cy - r, r, h));
-  dy = static_cast<float>(ii.box(cx - r, cy, h, r) - ii.box(cx - r, cy - r, h, r));
+  const int64_t stride = ii.stride();
+  const int64_t* t = ii.data() + static_cast<int64_t>(cy - r) * stride + (cx - r);
+  const int64_t* m = t + r * stride;
+  const int64_t* b = m + r * stride;
+  const int64_t tl = t[0], tm = t[r], tr = t[h], ml = m[0], mr = m[h], bl = b[0], bm = b[r], br = b[h];
+  // right half - left half; bottom half - top half
+  dx = static_cast<float>((br - tr - bm + tm) - (bm - tm - bl + tl));
+  dy = static_cast<float>((br - mr - bl + ml) - (mr - tr - ml + tl));
   return true;
 }
 
