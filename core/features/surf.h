@@ -28,7 +28,8 @@ struct SurfOptions {
 };
 
 struct SurfReport {
-  double integral_ms = 0, hessian_ms = 0, extrema_ms = 0, orientation_ms = 0, descriptor_ms = 0;
+  double integral_ms = 0, hessian_ms = 0, extrema_ms = 0;
+  double descriptor_ms = 0;     // orientation and descriptor (one pass)
   int candidates = 0;            // 3x3x3 maxima above threshold, before interpolation
   int rejected_interpolation = 0;
   int rejected_mask = 0;

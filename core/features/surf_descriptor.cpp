@@ -143,38 +143,33 @@ cv::Mat surf_describe(const IntegralImage& ii, std::vector<Keypoint>& keypoints,
   for (const Keypoint& kp : keypoints)
     require(std::isfinite(kp.x) && std::isfinite(kp.y) && std::isfinite(kp.size) && kp.size > 0,
             "SURF: a keypoint has a non-finite position or a size <= 0");
-  auto orient = [&](int a, int b) {
+  // Orientation and descriptor in one pass (one barrier); rows of dropped keypoints are removed after.
+  cv::Mat all(n, dims, CV_32F);
+  auto body = [&](int a, int b) {
     for (int i = a; i < b; ++i) {
-      if (o.upright) continue;
-      if (!orientation(ii, keypoints[i], weights, angles[i])) keep[i] = 0;
+      if (!o.upright && !orientation(ii, keypoints[i], weights, angles[i])) {
+        keep[i] = 0;
+        continue;
+      }
+      describe_one(ii, keypoints[i], weights, angles[i], o.extended, all.ptr<float>(i));
     }
   };
   if (o.parallel)
-    cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) { orient(r.start, r.end); });
+    cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) { body(r.start, r.end); });
   else
-    orient(0, n);
+    body(0, n);
   std::vector<Keypoint> kept;
-  std::vector<double> kept_angles;
   kept.reserve(keypoints.size());
+  cv::Mat desc(static_cast<int>(std::count(keep.begin(), keep.end(), 1)), dims, CV_32F);
   for (int i = 0; i < n; ++i)
     if (keep[i]) {
       Keypoint kp = keypoints[i];
       kp.angle_deg = static_cast<float>(angles[i] * 180.0 / kPi);
       if (kp.angle_deg >= 360.0f) kp.angle_deg -= 360.0f;
+      all.row(i).copyTo(desc.row(static_cast<int>(kept.size())));
       kept.push_back(kp);
-      kept_angles.push_back(angles[i]);
     }
   keypoints.swap(kept);
-  if (report) report->orientation_ms = clock.elapsed_ms();
-  clock.restart();
-  cv::Mat desc(static_cast<int>(keypoints.size()), dims, CV_32F);
-  auto body = [&](int a, int b) {
-    for (int i = a; i < b; ++i) describe_one(ii, keypoints[i], weights, kept_angles[i], o.extended, desc.ptr<float>(i));
-  };
-  if (o.parallel)
-    cv::parallel_for_(cv::Range(0, desc.rows), [&](const cv::Range& r) { body(r.start, r.end); });
-  else
-    body(0, desc.rows);
   if (report) report->descriptor_ms = clock.elapsed_ms();
   return desc;
 }

@@ -35,6 +35,10 @@ struct Layer {
   int8_t sign_at(int x, int y) const { return sign[static_cast<size_t>(y / step) * cols + x / step]; }
 };
 
+// Rows per work item: all layers (and all octaves' searches) go through one cv::parallel_for_
+// each, so a loaded machine pays two barriers per image rather than one per layer.
+constexpr int kChunkRows = 8;
+
 template <class Body>
 void run_rows(int count, bool parallel, const Body& body) {
   if (count <= 0) return;
@@ -45,14 +49,18 @@ void run_rows(int count, bool parallel, const Body& body) {
   }
 }
 
-void compute_layer(const IntegralImage& ii, Layer& layer, bool parallel) {
+void allocate_layer(const IntegralImage& ii, Layer& layer) {
+  layer.cols = (ii.width() + layer.step - 1) / layer.step;
+  layer.rows = (ii.height() + layer.step - 1) / layer.step;
+  layer.det.assign(static_cast<size_t>(layer.cols) * layer.rows, 0.0f);
+  layer.sign.assign(layer.det.size(), 0);
+}
+
+// Rows r0 <= i < r1 of an allocated layer.
+void compute_layer_rows(const IntegralImage& ii, Layer& layer, int r0, int r1) {
   const int W = ii.width(), H = ii.height(), s = layer.side, st = layer.step;
   const int l = s / 3, half = s / 2;
   const int64_t stride = ii.stride();
-  layer.cols = (W + st - 1) / st;
-  layer.rows = (H + st - 1) / st;
-  layer.det.assign(static_cast<size_t>(layer.cols) * layer.rows, 0.0f);
-  layer.sign.assign(layer.det.size(), 0);
   // Dyy: a (2l-1) x 3l box minus 3x its middle l-high lobe; Dxx is its transpose; Dxy four l x l boxes.
   const Box yy_all(-(l - 1), -half, 2 * l - 1, s, stride), yy_mid(-(l - 1), -(l / 2), 2 * l - 1, l, stride);
   const Box xx_all(-half, -(l - 1), s, 2 * l - 1, stride), xx_mid(-(l / 2), -(l - 1), l, 2 * l - 1, stride);
@@ -60,7 +68,7 @@ void compute_layer(const IntegralImage& ii, Layer& layer, bool parallel) {
   const float inv_area = 1.0f / static_cast<float>(s * s);
   const float scale = static_cast<float>(kSurfResponseScale);
   const int x_first = (half + st - 1) / st, x_last = (W - 1 - half) / st;
-  run_rows(layer.rows, parallel, [&](int r0, int r1) {
+  {
     for (int i = r0; i < r1; ++i) {
       const int y = i * st;
       if (y < half || y > H - 1 - half) continue;
@@ -76,7 +84,7 @@ void compute_layer(const IntegralImage& ii, Layer& layer, bool parallel) {
         sign[j] = (dxx + dyy) > 0 ? 1 : -1;
       }
     }
-  });
+  }
 }
 
 // Solves A x = b for a symmetric 3x3 system; false when (near) singular.
@@ -186,18 +194,46 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
   require(!octave_layers.empty(), "SURF: the image (" + std::to_string(W) + "x" + std::to_string(H) +
                                       ") is smaller than the first octave needs (" +
                                       std::to_string(surf_filter_side(0, 3) + 2 * o.initial_step_px) + " pixels each way)");
-  for (Layer& layer : layers) compute_layer(ii, layer, o.parallel);
+  std::vector<std::array<int, 2>> layer_items;  // layer, first row
+  for (size_t li = 0; li < layers.size(); ++li) {
+    allocate_layer(ii, layers[li]);
+    for (int r = 0; r < layers[li].rows; r += kChunkRows) layer_items.push_back({static_cast<int>(li), r});
+  }
+  run_rows(static_cast<int>(layer_items.size()), o.parallel, [&](int a, int b) {
+    for (int k = a; k < b; ++k) {
+      Layer& layer = layers[static_cast<size_t>(layer_items[k][0])];
+      compute_layer_rows(ii, layer, layer_items[k][1], std::min(layer.rows, layer_items[k][1] + kChunkRows));
+    }
+  });
   rep.hessian_ms = clock.elapsed_ms();
   clock.restart();
 
   const float threshold = static_cast<float>(o.hessian_threshold);
   std::vector<Keypoint> all;
+  struct OctaveSearch {
+    int st = 0, rows = 0;
+    std::vector<int> stack_idx;
+    std::vector<RowResult> per_row;
+  };
+  std::vector<OctaveSearch> searches(octave_layers.size());
+  std::vector<std::array<int, 2>> row_items;  // octave, first row
   for (size_t oct = 0; oct < octave_layers.size(); ++oct) {
-    const int st = o.initial_step_px << oct;
-    const int rows = (H + st - 1) / st;
-    std::vector<RowResult> per_row(static_cast<size_t>(rows));
-    std::vector<int> stack_idx(octave_layers[oct].begin(), octave_layers[oct].end());
-    if (oct == 0 && fine_layer >= 0) stack_idx.insert(stack_idx.begin(), fine_layer);
+    OctaveSearch& se = searches[oct];
+    se.st = o.initial_step_px << oct;
+    se.rows = (H + se.st - 1) / se.st;
+    se.per_row.resize(static_cast<size_t>(se.rows));
+    se.stack_idx.assign(octave_layers[oct].begin(), octave_layers[oct].end());
+    if (oct == 0 && fine_layer >= 0) se.stack_idx.insert(se.stack_idx.begin(), fine_layer);
+    for (int r = 0; r < se.rows; r += kChunkRows) row_items.push_back({static_cast<int>(oct), r});
+  }
+  run_rows(static_cast<int>(row_items.size()), o.parallel, [&](int item_a, int item_b) {
+  for (int item = item_a; item < item_b; ++item) {
+    const size_t oct = static_cast<size_t>(row_items[item][0]);
+    OctaveSearch& se = searches[oct];
+    const int st = se.st;
+    const std::vector<int>& stack_idx = se.stack_idx;
+    std::vector<RowResult>& per_row = se.per_row;
+    const int r0 = row_items[item][1], r1 = std::min(se.rows, r0 + kChunkRows);
     for (size_t m = 1; m + 1 < stack_idx.size(); ++m) {
       const Layer& below = layers[stack_idx[m - 1]];
       const Layer& mid = layers[stack_idx[m]];
@@ -207,7 +243,7 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
       // Each layer is read through row pointers: octave cell (i, j) is layer cell (i r, j r)
       // with r = st / layer step (1 or 2 for a layer shared with the octave below).
       const int ratio[3] = {st / below.step, st / mid.step, st / above.step};
-      run_rows(rows, o.parallel, [&](int r0, int r1) {
+      {
         for (int i = r0; i < r1; ++i) {
           const int y = i * st;
           if (y < margin || y > H - 1 - margin) continue;
@@ -272,15 +308,17 @@ std::vector<Keypoint> surf_detect(const IntegralImage& ii, const SurfOptions& o,
             out.keypoints.push_back(kp);
           }
         }
-      });
+      }
     }
-    for (RowResult& r : per_row) {
+  }
+  });
+  for (OctaveSearch& se : searches)
+    for (RowResult& r : se.per_row) {
       rep.candidates += r.candidates;
       rep.rejected_interpolation += r.rejected_interpolation;
       rep.rejected_mask += r.rejected_mask;
       all.insert(all.end(), r.keypoints.begin(), r.keypoints.end());
     }
-  }
   std::sort(all.begin(), all.end(), keypoint_before);
   drop_cross_octave_duplicates(all, W, H);
   if (o.max_features > 0 && all.size() > static_cast<size_t>(o.max_features))
