@@ -43,7 +43,7 @@ RepeatabilityReport evaluate(const HomographyPair& pair, const DetectorOptions& 
 // compare detectors.
 double threshold_for_count(const cv::Mat& image, DetectorOptions o, size_t count) {
   double lo = 10, hi = 100000;
-  for (int i = 0; i < 14; ++i) {
+  for (int i = 0; i < 10; ++i) {
     o.threshold = std::sqrt(lo * hi);
     if (detect_features(image, o).keypoints.size() > count)
       lo = o.threshold;
