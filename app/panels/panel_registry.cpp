@@ -1,6 +1,7 @@
 #include "app/panels/panel_registry.h"
 
 #include "app/panels/calibration_panel.h"
+#include "app/panels/camera_lidar_panel.h"
 #include "app/panels/cloud_panel.h"
 #include "app/panels/images_panel.h"
 #include "app/panels/jobs_panel.h"
@@ -15,6 +16,7 @@ std::vector<std::unique_ptr<Panel>> make_panels() {
   std::vector<std::unique_ptr<Panel>> panels;
   panels.push_back(std::make_unique<WorkspacePanel>());
   // Specialised panels come before Images: each claims only the datasets it is made for.
+  panels.push_back(std::make_unique<CameraLidarPanel>());  // before Calibration: it claims image + cloud pairs
   panels.push_back(std::make_unique<CalibrationPanel>());
   panels.push_back(std::make_unique<StereoPanel>());
   panels.push_back(std::make_unique<SegmentationPanel>());

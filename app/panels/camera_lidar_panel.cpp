@@ -1,0 +1,461 @@
+// Camera-LiDAR panel; see camera_lidar_panel.h.
+#include "app/panels/camera_lidar_panel.h"
+
+#include <imgui.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app/shell/icons.h"
+#include "core/cloud/fusion.h"
+#include "core/dataset/cloud_captures.h"
+#include "core/io/calibration_file.h"
+#include "core/io/yolo_file.h"
+#include "core/util/error.h"
+#include "widgets/image_view.h"
+#include "widgets/param_edit.h"
+#include "widgets/viewport3d.h"
+
+namespace furrow::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// A file named in the dataset's meta (relative to the workspace), else empty.
+fs::path meta_file(const io::Workspace& w, const io::Dataset& d, const char* key) {
+  if (!d.meta.is_object() || !d.meta.contains(key) || !d.meta[key].is_string()) return {};
+  return w.resolve(d.meta[key].get<std::string>());
+}
+
+// Euler angles (deg) of R = Rz(yaw) Ry(pitch) Rx(roll).
+Eigen::Vector3d roll_pitch_yaw_deg(const Eigen::Matrix3d& r) {
+  const double sy = std::hypot(r(0, 0), r(1, 0));
+  return Eigen::Vector3d(std::atan2(r(2, 1), r(2, 2)), std::atan2(-r(2, 0), sy), std::atan2(r(1, 0), r(0, 0))) * kRadToDeg;
+}
+
+std::string slug(const std::string& text) {
+  std::string s;
+  for (const char c : text) s += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(static_cast<unsigned char>(c))) : '_';
+  return s.empty() ? "dataset" : s;
+}
+
+const char* extension_of(io::ExtrinsicFormat f) {
+  switch (f) {
+    case io::ExtrinsicFormat::Yaml: return ".yaml";
+    case io::ExtrinsicFormat::Json: return ".json";
+    case io::ExtrinsicFormat::Tf: return "_tf.txt";
+    case io::ExtrinsicFormat::Urdf: return ".urdf";
+  }
+  return ".yaml";
+}
+
+cv::Vec3b bgr_of(ImU32 c) {
+  return {static_cast<uchar>((c >> IM_COL32_B_SHIFT) & 0xff), static_cast<uchar>((c >> IM_COL32_G_SHIFT) & 0xff),
+          static_cast<uchar>((c >> IM_COL32_R_SHIFT) & 0xff)};
+}
+
+}  // namespace
+
+CameraLidarPanel::CameraLidarPanel()
+    : CalibrationPanelBase({"Camera-LiDAR", ICON_BULLSEYE, io::DatasetKind::ImageSet, "cl", 230, 0.25f, 320, 400,
+                            "No camera + LiDAR captures in this workspace.",
+                            "An image set whose meta names a \"clouds\" folder (one scan per image, matched by file stem) opens here.",
+                            "Read the camera (meta \"intrinsics\") and camera_from_lidar (meta \"extrinsic\"), or the simulator's "
+                            "truth.yaml, and overlay the clouds. Runs as a job.",
+                            "Stop reading the rig; the previous extrinsic stays."}) {
+  widgets::ImageViewOptions o;
+  o.show_inspector = false;
+  view_ = std::make_unique<widgets::ImageView>(o);
+}
+
+CameraLidarPanel::~CameraLidarPanel() {
+  if (pending_.valid()) pending_.wait();
+  for (auto& f : abandoned_) f.wait();
+}
+
+bool CameraLidarPanel::can_open(const io::Workspace& workspace, const io::Dataset& d) const {
+  return d.kind == io::DatasetKind::ImageSet && !d.files.empty() &&
+         dataset::capture_spec(workspace, d).kind == dataset::CaptureSpec::Kind::ImageCloudPairs;
+}
+
+camera::Pose CameraLidarPanel::camera_from_lidar() const {
+  return rig_ ? apply_nudge(rig_->extrinsic.camera_from_lidar, nudge_) : camera::Pose();
+}
+
+void CameraLidarPanel::reset_results() {
+  rig_.reset();
+  frame_.reset();
+  projection_ = {};
+  fused_.clear();
+  nudge_ = {};
+  pair_labels_.clear();
+  overlay_dirty_ = true;
+  view_->clear_image();
+  view_->clear_layers();
+}
+
+void CameraLidarPanel::on_selected(AppContext& context) { request_frame(context); }
+
+void CameraLidarPanel::start_solve(AppContext& context) { start_detection(context, board::Chessboard{}); }
+
+void CameraLidarPanel::start_detection(AppContext& context, const board::Chessboard&) {
+  if (!dataset_ || job_id_ != 0) return;
+  const io::Dataset& d = context.workspace.datasets[*dataset_];
+  redetect_pending_ = solve_pending_ = false;
+  const dataset::CaptureSpec spec = capture_spec(context);
+  fs::path intrinsics = meta_file(context.workspace, d, "intrinsics"), extrinsic = meta_file(context.workspace, d, "extrinsic");
+  if (intrinsics.empty()) intrinsics = spec.truth;
+  if (extrinsic.empty()) extrinsic = spec.truth;
+  const std::string name = d.name;
+  // The camera-LiDAR solver (core/calib/lidar_*) replaces the extrinsic read here: the job then
+  // detects the board in every pair and solves, and the continuation below stays as it is.
+  submit(context, "Camera-LiDAR rig '" + name + "'",
+         [this, intrinsics, extrinsic, name](const Progress& progress) -> JobRunner::UiContinuation {
+           require(!intrinsics.empty(), "dataset '" + name + "' names no camera: add \"intrinsics\": \"<calibration file>\" to its meta");
+           require(!extrinsic.empty(), "dataset '" + name + "' names no extrinsic: add \"extrinsic\": \"<camera_from_lidar file>\" to its meta");
+           progress.report(0.2, "reading " + intrinsics.filename().string());
+           auto rig = std::make_shared<Rig>();
+           rig->intrinsics = io::read_calibration(intrinsics).cam0.intrinsics;
+           progress.report(0.6, "reading " + extrinsic.filename().string());
+           rig->extrinsic = io::read_extrinsic(extrinsic);
+           rig->source = extrinsic.filename().string();
+           progress.report(1.0, "done");
+           return [this, rig] {
+             rig_ = rig;
+             overlay_dirty_ = true;
+             scene_dirty_ = scene_reset_ = true;
+           };
+         });
+}
+
+void CameraLidarPanel::request_frame(AppContext& context) {
+  const dataset::CaptureSpec spec = capture_spec(context);
+  const size_t i = static_cast<size_t>(selected_);
+  if (i >= spec.images.size() || i >= spec.clouds.size()) return;
+  if (pending_.valid()) abandoned_.push_back(std::move(pending_));
+  const fs::path image = spec.images[i], cloud_file = spec.clouds[i];
+  const std::string where = spec.where;
+  const int index = selected_;
+  // Decoding a 720p PNG and a 30k-point scan and finding the ground take tens of ms: off the UI thread.
+  pending_ = std::async(std::launch::async, [image, cloud_file, where, index] {
+    LoadedFrame f;
+    f.index = index;
+    try {
+      dataset::Frame frame = dataset::ImageCloudPairs({image}, {cloud_file}, where).read(0);
+      f.image = std::move(frame.image);
+      f.cloud = std::move(*frame.cloud);
+    } catch (const std::exception& e) {
+      f.error = e.what();
+      return f;
+    }
+    try {
+      cloud::ObstacleResult o = cloud::detect_obstacles(f.cloud);
+      if (o.point_class.size() == o.filtered.size()) {
+        f.cloud = std::move(o.filtered);
+        f.point_class = std::move(o.point_class);
+        f.obstacles = std::move(o.obstacles);
+      }
+    } catch (const Error& e) {
+      f.obstacle_note = e.what();  // e.g. no ground in view: the points are still shown, unclassified
+    }
+    if (const fs::path labels = find_detection_file(image); !labels.empty()) {
+      f.detections_file = labels.string();
+      try {
+        f.detections = io::read_yolo(labels, f.image.cols, f.image.rows);
+      } catch (const std::exception& e) {
+        f.error = e.what();
+      }
+    }
+    return f;
+  });
+}
+
+void CameraLidarPanel::poll(AppContext& context) {
+  std::erase_if(abandoned_, [](auto& f) { return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; });
+  if (!pending_.valid() || pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
+  LoadedFrame f = pending_.get();
+  if (!f.error.empty()) context.log.error(f.error);
+  if (f.index != selected_) return;
+  if (!f.image.empty()) view_->set_image(f.image);
+  frame_ = std::make_shared<const LoadedFrame>(std::move(f));
+  overlay_dirty_ = true;
+  scene_dirty_ = true;
+}
+
+void CameraLidarPanel::rebuild_overlay() {
+  overlay_dirty_ = false;
+  widgets::OverlayLayer& points = view_->layer("LiDAR points");
+  widgets::OverlayLayer& obstacles = view_->layer("obstacles");
+  widgets::OverlayLayer& detections = view_->layer("detections");
+  points.clear();
+  obstacles.clear();
+  detections.clear();
+  projection_ = {};
+  fused_.clear();
+  if (!frame_) return;
+  add_detections(detections, frame_->detections);
+  if (!rig_) return;
+  const camera::Pose pose = camera_from_lidar();
+  projection_ = cloud::project_cloud(frame_->cloud, rig_->intrinsics, pose);
+  add_projected_points(points, projection_, frame_->cloud, frame_->point_class, style_);
+  if (!frame_->obstacles.empty()) {
+    fused_ = cloud::fuse_obstacles(frame_->cloud, frame_->obstacles, rig_->intrinsics, pose, frame_->detections);
+    add_obstacles(obstacles, fused_);
+  }
+}
+
+std::string CameraLidarPanel::toolbar_info(const io::Dataset& d) const {
+  char text[200];
+  if (rig_)
+    std::snprintf(text, sizeof text, "%zu image + cloud pairs, camera %dx%d px", d.files.size(), rig_->intrinsics.width,
+                  rig_->intrinsics.height);
+  else
+    std::snprintf(text, sizeof text, "%zu image + cloud pairs", d.files.size());
+  return text;
+}
+
+std::string CameraLidarPanel::success_text() const {
+  return "camera_from_lidar from " + rig_->source + (nudge_.is_zero() ? "" : ", nudged by hand");
+}
+
+void CameraLidarPanel::draw_capture_list(AppContext& context, const io::Dataset& d, float height) {
+  ImGui::TextDisabled("%s  Poses (image + cloud)", ICON_LIST);
+  ImGui::Separator();
+  ImGui::BeginChild("##clposes", ImVec2(0, height), false);
+  if (pair_labels_.size() != d.files.size()) {
+    // Pairing scans the clouds folder: once per dataset, not every frame.
+    const dataset::CaptureSpec spec = dataset::capture_spec(context.workspace, d);
+    pair_labels_.clear();
+    for (size_t i = 0; i < d.files.size(); ++i)
+      pair_labels_.push_back(fs::path(d.files[i]).stem().string() + (i < spec.clouds.size() ? " | " + spec.clouds[i].stem().string() : ""));
+  }
+  for (size_t i = 0; i < d.files.size(); ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    if (ImGui::Selectable(pair_labels_[i].c_str(), static_cast<int>(i) == selected_)) select_image(context, static_cast<int>(i));
+    if (static_cast<int>(i) == selected_ && scroll_to_selected_) {
+      ImGui::SetScrollHereY();
+      scroll_to_selected_ = false;
+    }
+    ImGui::PopID();
+  }
+  ImGui::EndChild();
+}
+
+void CameraLidarPanel::draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) {
+  const float s = ui_scale();
+  ImGui::AlignTextToFramePadding();
+  ImGui::Text("%s  %s", ICON_PICTURE, static_cast<size_t>(selected_) < d.files.size() ? file_label(d.files[static_cast<size_t>(selected_)]).c_str() : "");
+  ImGui::SameLine();
+  ImGui::TextDisabled("%d / %zu", selected_ + 1, d.files.size());
+  ImGui::SameLine();
+  if (ImGui::SmallButton(ICON_STEP_BACKWARD)) step(context, -1);
+  item_tooltip("Previous pose (PageUp)");
+  ImGui::SameLine();
+  if (ImGui::SmallButton(ICON_STEP_FORWARD)) step(context, +1);
+  item_tooltip("Next pose (PageDown)");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(100 * s);
+  int colouring = static_cast<int>(style_.colouring);
+  if (ImGui::Combo("##colour", &colouring, kPointColourings, IM_ARRAYSIZE(kPointColourings))) {
+    style_.colouring = static_cast<PointColouring>(colouring);
+    overlay_dirty_ = true;
+  }
+  item_tooltip("What the colour of a projected point shows: depth in the camera (near yellow, far violet), intensity, "
+               "ring, or class (ground brown, obstacle red, above the height band green, noise grey, board blue).");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110 * s);
+  if (ImGui::SliderFloat("##alpha", &style_.alpha, 0.05f, 1.0f, "alpha %.2f")) overlay_dirty_ = true;
+  item_tooltip("Opacity of the projected points");
+  ImGui::SameLine();
+  ImGui::SetNextItemWidth(110 * s);
+  if (ImGui::SliderFloat("##size", &style_.size_px, 0.5f, 6.0f, "size %.1f px")) overlay_dirty_ = true;
+  item_tooltip("Radius of a projected point, screen pixels");
+  if (style_.colouring == PointColouring::Depth) {
+    ImGui::SameLine();
+    ImGui::SetNextItemWidth(110 * s);
+    float far = static_cast<float>(style_.far_m);
+    if (ImGui::SliderFloat("##far", &far, 2.0f, 60.0f, "far %.0f m")) style_.far_m = far, overlay_dirty_ = true;
+    item_tooltip("Depth at the far end of the colour scale");
+  }
+  if (overlay_dirty_) rebuild_overlay();
+
+  const ImGuiStyle& st = ImGui::GetStyle();
+  const float aspect = view_->image().empty() ? 9.0f / 16.0f : static_cast<float>(view_->image().rows) / static_cast<float>(view_->image().cols);
+  const float below_min = 200 * s;
+  const float avail_h = size.y - ImGui::GetCursorPosY() - st.ItemSpacing.y;
+  const float toolbar_h = ImGui::GetFrameHeightWithSpacing();
+  const float img_h = std::max(120.0f, std::min(avail_h - below_min, size.x * aspect + toolbar_h));
+  view_->draw("##climage", ImVec2(size.x, img_h));
+  if (frame_ && !frame_->error.empty()) ImGui::TextColored(ImVec4(0.95f, 0.45f, 0.40f, 1), "%s  %s", ICON_WARNING, without_folders(frame_->error).c_str());
+  else if (!frame_) ImGui::TextDisabled("reading the pose...");
+
+  ImGui::TextDisabled("%s  Cloud in the LiDAR frame (x forward, z up) with the camera (orange)", ICON_CUBE);
+  draw_pose_view("##cl3d", ImGui::GetContentRegionAvail().y);
+}
+
+bool CameraLidarPanel::draw_nudge_editor() {
+  bool changed = false;
+  changed |= widgets::slider("roll (deg)", nudge_.roll_deg, -5.0, 5.0, "Turn the LiDAR about its x axis (forward)", "%+.2f");
+  changed |= widgets::slider("pitch (deg)", nudge_.pitch_deg, -5.0, 5.0, "Turn the LiDAR about its y axis (left)", "%+.2f");
+  changed |= widgets::slider("yaw (deg)", nudge_.yaw_deg, -5.0, 5.0, "Turn the LiDAR about its z axis (up)", "%+.2f");
+  changed |= widgets::slider("x (cm)", nudge_.x_cm, -20.0, 20.0, "Move the LiDAR forward", "%+.1f");
+  changed |= widgets::slider("y (cm)", nudge_.y_cm, -20.0, 20.0, "Move the LiDAR to the left", "%+.1f");
+  changed |= widgets::slider("z (cm)", nudge_.z_cm, -20.0, 20.0, "Move the LiDAR up", "%+.1f");
+  if (ImGui::Button("Reset nudge")) nudge_ = {}, changed = true;
+  item_tooltip("Back to the extrinsic as read (or solved)");
+  return changed;
+}
+
+void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImVec2 size) {
+  ImGui::BeginChild("##cl_right", size, false);
+  section_title(ICON_TABLE, "camera_from_lidar");
+  if (rig_) {
+    const camera::Pose p = camera_from_lidar();
+    const Eigen::Vector3d lidar_in_camera = p.translation * 1000;
+    const Eigen::Vector3d rpy = roll_pitch_yaw_deg(p.rotation);
+    ImGui::TextDisabled("from %s%s", rig_->source.c_str(), nudge_.is_zero() ? "" : " + nudge");
+    mono_text("t  %+8.1f %+8.1f %+8.1f mm", lidar_in_camera.x(), lidar_in_camera.y(), lidar_in_camera.z());
+    item_tooltip("The LiDAR's origin in the camera frame (x right, y down, z forward)");
+    mono_text("R  %+8.2f %+8.2f %+8.2f deg", rpy.x(), rpy.y(), rpy.z());
+    item_tooltip("R = Rz * Ry * Rx with these angles (x, y, z of the camera frame)");
+    if (rig_->extrinsic.sigma && nudge_.is_zero()) {
+      const auto& sg = *rig_->extrinsic.sigma;
+      mono_text("1 sigma %.3f %.3f %.3f deg", sg[0] * kRadToDeg, sg[1] * kRadToDeg, sg[2] * kRadToDeg);
+      mono_text("1 sigma %.1f %.1f %.1f mm", sg[3] * 1000, sg[4] * 1000, sg[5] * 1000);
+    }
+    if (rig_->intrinsics.width != view_->image().cols || rig_->intrinsics.height != view_->image().rows)
+      if (!view_->image().empty())
+        ImGui::TextColored(ImVec4(0.95f, 0.75f, 0.3f, 1), "%s  image %dx%d, camera %dx%d px", ICON_WARNING, view_->image().cols,
+                           view_->image().rows, rig_->intrinsics.width, rig_->intrinsics.height);
+  } else {
+    ImGui::TextDisabled(job_id_ != 0 ? "reading the rig..." : "no extrinsic: press Detect + calibrate");
+  }
+
+  section_title(ICON_CROSSHAIRS, "Nudge (LiDAR frame)");
+  ImGui::BeginDisabled(!rig_);
+  if (draw_nudge_editor()) overlay_dirty_ = true, scene_dirty_ = true;
+  ImGui::EndDisabled();
+
+  section_title(ICON_BAR_CHART, "This pose");
+  if (frame_) {
+    ImGui::Text("%zu of %zu points on the image", projection_.points.size(), frame_->cloud.size());
+    item_tooltip("Projected inside the image; the others are behind the camera or outside its view");
+    ImGui::TextDisabled("%zu behind, %zu outside the image", projection_.behind, projection_.outside);
+    if (frame_->detections_file.empty())
+      ImGui::TextDisabled("no detections (<stem>.txt beside the image or in labels/)");
+    else
+      ImGui::Text("%zu detections in %s", frame_->detections.size(), fs::path(frame_->detections_file).filename().string().c_str());
+    if (!frame_->obstacle_note.empty()) {
+      ImGui::TextDisabled("no obstacles: %s", frame_->obstacle_note.c_str());
+      item_tooltip(frame_->obstacle_note.c_str());
+    }
+    if (!fused_.empty() && ImGui::BeginTable("##obst", 4, ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_ScrollY,
+                                             ImVec2(0, std::min(180 * ui_scale(), (fused_.size() + 1.5f) * ImGui::GetTextLineHeightWithSpacing())))) {
+      ImGui::TableSetupColumn("obstacle");
+      ImGui::TableSetupColumn("distance");
+      ImGui::TableSetupColumn("bearing");
+      ImGui::TableSetupColumn("detection");
+      ImGui::TableHeadersRow();
+      for (const cloud::FusedObstacle& o : fused_) {
+        ImGui::TableNextRow();
+        ImGui::TableNextColumn();
+        ImGui::Text("%zu%s", o.cluster + 1, o.in_image ? "" : " (off image)");
+        ImGui::TableNextColumn();
+        mono_text("%5.2f m", o.distance_m);
+        ImGui::TableNextColumn();
+        mono_text("%+5.1f°", o.bearing_deg);
+        ImGui::TableNextColumn();
+        if (o.detection >= 0)
+          mono_text("%d (IoU %.2f)", o.detection + 1, o.iou);
+        else
+          ImGui::TextDisabled("-");
+      }
+      ImGui::EndTable();
+    }
+  }
+
+  section_title(CAL_ICON_DOWNLOAD, "Save extrinsic to the workspace folder");
+  ImGui::BeginDisabled(!rig_ || job_id_ != 0);
+  const std::pair<const char*, io::ExtrinsicFormat> buttons[] = {
+      {"YAML", io::ExtrinsicFormat::Yaml}, {"tf", io::ExtrinsicFormat::Tf}, {"URDF", io::ExtrinsicFormat::Urdf}, {"JSON", io::ExtrinsicFormat::Json}};
+  for (size_t i = 0; i < std::size(buttons); ++i) {
+    if (i > 0) ImGui::SameLine();
+    if (ImGui::Button(buttons[i].first)) save_extrinsic(context, buttons[i].second);
+  }
+  ImGui::EndDisabled();
+  ImGui::TextDisabled("camera_from_lidar as shown (with the nudge)");
+  ImGui::EndChild();
+}
+
+void CameraLidarPanel::save_extrinsic(AppContext& context, io::ExtrinsicFormat format) {
+  if (!rig_ || !dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
+  io::ExtrinsicRecord record = rig_->extrinsic;
+  record.camera_from_lidar = camera_from_lidar();
+  if (!nudge_.is_zero()) record.sigma.reset();  // a hand correction has no uncertainty to report
+  const std::string dataset = context.workspace.datasets[*dataset_].name;
+  const fs::path out = context.workspace.root() / (slug(dataset) + "_camera_from_lidar" + extension_of(format));
+  const int generation = context.workspace_generation;
+  const Eigen::Vector3d t = record.camera_from_lidar.translation;
+  const bool nudged = !nudge_.is_zero();
+  AppContext* ctx = &context;  // the Shell owns both the context and every job
+  context.jobs.submit("Save extrinsic " + out.filename().string(),
+                      [record, format, out, generation, ctx, dataset, t, nudged](const Progress& progress) -> JobRunner::UiContinuation {
+                        progress.report(0.1, "writing " + out.filename().string());
+                        io::write_extrinsic(record, format, out);
+                        return [out, generation, ctx, dataset, t, nudged] {
+                          if (ctx->workspace_generation != generation) return;
+                          io::ResultItem item;
+                          item.name = dataset + " camera_from_lidar (" + out.extension().string().substr(1) + ")";
+                          item.kind = io::ResultKind::LidarCalibration;
+                          item.file = ctx->workspace.relative(out);
+                          item.summary = {{"tx_m", t.x()}, {"ty_m", t.y()}, {"tz_m", t.z()}, {"nudged", nudged}};
+                          ctx->workspace.add_result(item);
+                          ctx->workspace.mark_dirty();
+                          ctx->log.info("saved " + out.string());
+                        };
+                      });
+}
+
+void CameraLidarPanel::rebuild_scene(bool reset_camera) {
+  if (!viewport_) return;
+  viewport_->clear();
+  viewport_->add_ground_grid(20.0, 1.0);
+  viewport_->add_axes(cv::Matx44d::eye(), 0.5);
+  if (frame_) {
+    std::vector<cv::Point3f> xyz;
+    std::vector<cv::Vec3b> colours;
+    xyz.reserve(frame_->cloud.size());
+    colours.reserve(frame_->cloud.size());
+    for (size_t i = 0; i < frame_->cloud.size(); ++i) {
+      const cloud::LidarPoint& p = frame_->cloud.points[i];
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) continue;
+      xyz.emplace_back(p.x, p.y, p.z);
+      colours.push_back(bgr_of(i < frame_->point_class.size() ? class_colour(frame_->point_class[i], 1.0f) : IM_COL32(200, 200, 200, 255)));
+    }
+    viewport_->add_points(xyz, colours, 2.0f);
+  }
+  if (rig_) {
+    const camera::Intrinsics& in = rig_->intrinsics;
+    const double hfov = in.fx > 0 ? 2.0 * std::atan(in.width / (2.0 * in.fx)) * kRadToDeg : 60.0;
+    const double aspect = in.height > 0 ? static_cast<double>(in.width) / in.height : 4.0 / 3.0;
+    viewport_->add_frustum(camera_from_lidar().inverse().cv_matrix(), hfov, aspect, 1.0);
+  }
+  if (reset_camera) {
+    // Behind and above the LiDAR, looking forward: as the Point clouds panel frames a scan.
+    widgets::ViewportCamera cam;
+    cam.position = {-6.0, -3.0, 4.5};
+    cam.focal_point = {4.0, 0.0, 0.0};
+    cam.view_up = {0.0, 0.0, 1.0};
+    cam.vertical_fov_deg = 45.0;
+    viewport_->set_camera(cam);
+  }
+}
+
+}  // namespace furrow::app

@@ -1,0 +1,96 @@
+// Camera-LiDAR panel: checks and corrects camera_from_lidar by eye. The image of each pose with
+// the LiDAR points projected onto it (coloured by depth, intensity, ring or class), a 6-DoF
+// nudge that re-projects live, the YOLO detections beside the LiDAR obstacles (distance and
+// bearing), the cloud and the camera frustum in 3-D, and "Save extrinsic" in the robot's formats.
+// The extrinsic comes from the rig job: a file named in the dataset's meta ("extrinsic") or the
+// simulator's truth; the camera-LiDAR solver plugs in as that same job. Frames are read and
+// their obstacles found off the UI thread.
+#pragma once
+#include <future>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "app/panels/calibration_base.h"
+#include "app/panels/camera_lidar_overlay.h"
+#include "core/cloud/filters.h"
+#include "core/io/extrinsic_file.h"
+
+namespace furrow::widgets {
+class ImageView;
+}
+
+namespace furrow::app {
+
+class CameraLidarPanel : public CalibrationPanelBase {
+ public:
+  CameraLidarPanel();
+  ~CameraLidarPanel() override;
+  // Image + cloud pairs only (an image set whose meta names a "clouds" folder).
+  bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
+
+  // The camera and the extrinsic the overlay uses, and where they came from.
+  struct Rig {
+    camera::Intrinsics intrinsics;
+    io::ExtrinsicRecord extrinsic;
+    std::string source;  // "truth.yaml", "camera_from_lidar.yaml", ...
+  };
+  // One pose, read and analysed off the UI thread.
+  struct LoadedFrame {
+    int index = -1;
+    cv::Mat image;
+    cloud::PointCloud cloud;             // after detect_obstacles' filters (all finite points by default)
+    std::vector<uint8_t> point_class;    // per cloud point (cloud::PointClass); empty when the ground was not found
+    std::vector<cloud::Cluster> obstacles;
+    std::vector<io::Detection> detections;
+    std::string detections_file;         // empty when the image has none
+    std::string error;                   // why the frame (or its detections) could not be read
+    std::string obstacle_note;           // why there are no obstacles (no ground found), empty otherwise
+  };
+
+  // ---- state, for tests (UI thread) ----
+  const Rig* rig() const { return rig_.get(); }
+  const LoadedFrame* frame() const { return frame_.get(); }
+  camera::Pose camera_from_lidar() const;  // the rig's with the nudge applied
+  const cloud::ProjectionResult& projection() const { return projection_; }
+  const std::vector<cloud::FusedObstacle>& fused() const { return fused_; }
+  const widgets::ImageView& image_view() const { return *view_; }
+  ExtrinsicNudge& nudge() { return nudge_; }
+  PointStyle& point_style() { return style_; }
+  void refresh_overlay() { overlay_dirty_ = true; }
+  // Writes the nudged extrinsic into the workspace folder as a job (the Save buttons).
+  void save_extrinsic(AppContext& context, io::ExtrinsicFormat format);
+
+ private:
+  void reset_results() override;
+  void on_selected(AppContext& context) override;
+  bool has_detections() const override { return rig_ != nullptr; }
+  bool has_result() const override { return rig_ != nullptr; }
+  void start_detection(AppContext& context, const board::Chessboard& board) override;
+  void start_solve(AppContext& context) override;
+  std::string toolbar_info(const io::Dataset& d) const override;
+  std::string success_text() const override;
+  void draw_capture_list(AppContext& context, const io::Dataset& d, float height) override;
+  void draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) override;
+  void draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) override;
+  void rebuild_scene(bool reset_camera) override;
+  void poll(AppContext& context) override;
+  void request_frame(AppContext& context);
+  void rebuild_overlay();
+  bool draw_nudge_editor();
+
+  std::shared_ptr<const Rig> rig_;
+  std::shared_ptr<const LoadedFrame> frame_;
+  std::future<LoadedFrame> pending_;
+  std::vector<std::future<LoadedFrame>> abandoned_;
+  ExtrinsicNudge nudge_;
+  PointStyle style_;
+  cloud::ProjectionResult projection_;
+  std::vector<cloud::FusedObstacle> fused_;
+  bool overlay_dirty_ = true;
+  std::vector<std::string> pair_labels_;  // "image_000 | cloud_000", one per pose
+  std::unique_ptr<widgets::ImageView> view_;
+};
+
+}  // namespace furrow::app
