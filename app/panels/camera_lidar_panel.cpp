@@ -75,10 +75,7 @@ CameraLidarPanel::CameraLidarPanel()
   view_ = std::make_unique<widgets::ImageView>(o);
 }
 
-CameraLidarPanel::~CameraLidarPanel() {
-  if (pending_.valid()) pending_.wait();
-  for (auto& f : abandoned_) f.wait();
-}
+CameraLidarPanel::~CameraLidarPanel() = default;
 
 bool CameraLidarPanel::can_open(const io::Workspace& workspace, const io::Dataset& d) const {
   return d.kind == io::DatasetKind::ImageSet && !d.files.empty() &&
@@ -92,6 +89,7 @@ camera::Pose CameraLidarPanel::camera_from_lidar() const {
 void CameraLidarPanel::reset_results() {
   rig_.reset();
   frame_.reset();
+  ++frame_serial_;
   projection_ = {};
   fused_.clear();
   nudge_ = {};
@@ -139,54 +137,55 @@ void CameraLidarPanel::request_frame(AppContext& context) {
   const dataset::CaptureSpec spec = capture_spec(context);
   const size_t i = static_cast<size_t>(selected_);
   if (i >= spec.images.size() || i >= spec.clouds.size()) return;
-  if (pending_.valid()) abandoned_.push_back(std::move(pending_));
   const fs::path image = spec.images[i], cloud_file = spec.clouds[i];
   const std::string where = spec.where;
-  const int index = selected_;
-  // Decoding a 720p PNG and a 30k-point scan and finding the ground take tens of ms: off the UI thread.
-  pending_ = std::async(std::launch::async, [image, cloud_file, where, index] {
-    LoadedFrame f;
-    f.index = index;
+  const int index = selected_, serial = ++frame_serial_;
+  AppContext* ctx = &context;
+  // Decoding a 720p PNG and a 30k-point scan and finding the ground take tens of ms: a job, so
+  // the UI never waits and a screenshot or test can wait for it like any other work.
+  context.jobs.submit("Camera-LiDAR pose " + image.filename().string(),
+                      [this, ctx, image, cloud_file, where, index, serial](const Progress& progress) -> JobRunner::UiContinuation {
+    auto f = std::make_shared<LoadedFrame>();
+    f->index = index;
+    progress.report(0.1, "reading");
     try {
       dataset::Frame frame = dataset::ImageCloudPairs({image}, {cloud_file}, where).read(0);
-      f.image = std::move(frame.image);
-      f.cloud = std::move(*frame.cloud);
-    } catch (const std::exception& e) {
-      f.error = e.what();
-      return f;
-    }
-    try {
-      cloud::ObstacleResult o = cloud::detect_obstacles(f.cloud);
-      if (o.point_class.size() == o.filtered.size()) {
-        f.cloud = std::move(o.filtered);
-        f.point_class = std::move(o.point_class);
-        f.obstacles = std::move(o.obstacles);
-      }
+      f->image = std::move(frame.image);
+      f->cloud = std::move(*frame.cloud);
     } catch (const Error& e) {
-      f.obstacle_note = e.what();  // e.g. no ground in view: the points are still shown, unclassified
+      f->error = e.what();
     }
-    if (const fs::path labels = find_detection_file(image); !labels.empty()) {
-      f.detections_file = labels.string();
+    if (f->error.empty()) {
+      progress.report(0.5, "ground and obstacles");
       try {
-        f.detections = io::read_yolo(labels, f.image.cols, f.image.rows);
-      } catch (const std::exception& e) {
-        f.error = e.what();
+        cloud::ObstacleResult o = cloud::detect_obstacles(f->cloud);
+        if (o.point_class.size() == o.filtered.size()) {
+          f->cloud = std::move(o.filtered);
+          f->point_class = std::move(o.point_class);
+          f->obstacles = std::move(o.obstacles);
+        }
+      } catch (const Error& e) {
+        f->obstacle_note = e.what();  // e.g. no ground in view: the points are still shown, unclassified
+      }
+      if (const fs::path labels = find_detection_file(image); !labels.empty()) {
+        f->detections_file = labels.string();
+        try {
+          f->detections = io::read_yolo(labels, f->image.cols, f->image.rows);
+        } catch (const Error& e) {
+          f->error = e.what();
+        }
       }
     }
-    return f;
+    progress.report(1.0, "done");
+    return [this, ctx, f, serial] {
+      if (serial != frame_serial_) return;  // another pose (or dataset) was asked for since
+      if (!f->error.empty()) ctx->log.error(f->error);
+      if (!f->image.empty()) view_->set_image(f->image);
+      frame_ = f;
+      overlay_dirty_ = true;
+      scene_dirty_ = true;
+    };
   });
-}
-
-void CameraLidarPanel::poll(AppContext& context) {
-  std::erase_if(abandoned_, [](auto& f) { return f.wait_for(std::chrono::seconds(0)) == std::future_status::ready; });
-  if (!pending_.valid() || pending_.wait_for(std::chrono::seconds(0)) != std::future_status::ready) return;
-  LoadedFrame f = pending_.get();
-  if (!f.error.empty()) context.log.error(f.error);
-  if (f.index != selected_) return;
-  if (!f.image.empty()) view_->set_image(f.image);
-  frame_ = std::make_shared<const LoadedFrame>(std::move(f));
-  overlay_dirty_ = true;
-  scene_dirty_ = true;
 }
 
 void CameraLidarPanel::rebuild_overlay() {
@@ -267,7 +266,7 @@ void CameraLidarPanel::draw_center(AppContext& context, const io::Dataset& d, Im
     style_.colouring = static_cast<PointColouring>(colouring);
     overlay_dirty_ = true;
   }
-  item_tooltip("What the colour of a projected point shows: depth in the camera (near yellow, far violet), intensity, "
+  item_tooltip("What the colour of a projected point shows: depth in the camera (viridis: near violet, far yellow), intensity, "
                "ring, or class (ground brown, obstacle red, above the height band green, noise grey, board blue).");
   ImGui::SameLine();
   ImGui::SetNextItemWidth(110 * s);
@@ -319,12 +318,17 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
   if (rig_) {
     const camera::Pose p = camera_from_lidar();
     const Eigen::Vector3d lidar_in_camera = p.translation * 1000;
-    const Eigen::Vector3d rpy = roll_pitch_yaw_deg(p.rotation);
+    // Euler angles of R itself sit near gimbal lock (the axes swap); the LiDAR's own roll, pitch
+    // and yaw away from "x along the optical axis" are what a technician can check on the mount.
+    Eigen::Matrix3d camera_from_nominal;
+    camera_from_nominal << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+    const Eigen::Vector3d rpy = roll_pitch_yaw_deg(camera_from_nominal.transpose() * p.rotation);
     ImGui::TextDisabled("from %s%s", rig_->source.c_str(), nudge_.is_zero() ? "" : " + nudge");
     mono_text("t  %+8.1f %+8.1f %+8.1f mm", lidar_in_camera.x(), lidar_in_camera.y(), lidar_in_camera.z());
     item_tooltip("The LiDAR's origin in the camera frame (x right, y down, z forward)");
-    mono_text("R  %+8.2f %+8.2f %+8.2f deg", rpy.x(), rpy.y(), rpy.z());
-    item_tooltip("R = Rz * Ry * Rx with these angles (x, y, z of the camera frame)");
+    mono_text("rpy %+7.2f %+7.2f %+7.2f deg", rpy.x(), rpy.y(), rpy.z());
+    item_tooltip("The LiDAR's roll, pitch and yaw (about its x forward, y left, z up; R = Rz Ry Rx) away from a LiDAR "
+                 "whose x axis is the camera's optical axis and whose z axis is the camera's up");
     if (rig_->extrinsic.sigma && nudge_.is_zero()) {
       const auto& sg = *rig_->extrinsic.sigma;
       mono_text("1 sigma %.3f %.3f %.3f deg", sg[0] * kRadToDeg, sg[1] * kRadToDeg, sg[2] * kRadToDeg);
@@ -349,7 +353,7 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
     item_tooltip("Projected inside the image; the others are behind the camera or outside its view");
     ImGui::TextDisabled("%zu behind, %zu outside the image", projection_.behind, projection_.outside);
     if (frame_->detections_file.empty())
-      ImGui::TextDisabled("no detections (<stem>.txt beside the image or in labels/)");
+      ImGui::TextWrapped("no detections: YOLO boxes are read from <stem>.txt beside the image or in a labels folder beside the image folder");
     else
       ImGui::Text("%zu detections in %s", frame_->detections.size(), fs::path(frame_->detections_file).filename().string().c_str());
     if (!frame_->obstacle_note.empty()) {

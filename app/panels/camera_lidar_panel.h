@@ -3,10 +3,9 @@
 // nudge that re-projects live, the YOLO detections beside the LiDAR obstacles (distance and
 // bearing), the cloud and the camera frustum in 3-D, and "Save extrinsic" in the robot's formats.
 // The extrinsic comes from the rig job: a file named in the dataset's meta ("extrinsic") or the
-// simulator's truth; the camera-LiDAR solver plugs in as that same job. Frames are read and
-// their obstacles found off the UI thread.
+// simulator's truth; the camera-LiDAR solver plugs in as that same job. Each pose is read and
+// its obstacles found in a job of its own.
 #pragma once
-#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -75,15 +74,13 @@ class CameraLidarPanel : public CalibrationPanelBase {
   void draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) override;
   void draw_results(AppContext& context, const io::Dataset& d, ImVec2 size) override;
   void rebuild_scene(bool reset_camera) override;
-  void poll(AppContext& context) override;
   void request_frame(AppContext& context);
   void rebuild_overlay();
   bool draw_nudge_editor();
 
   std::shared_ptr<const Rig> rig_;
   std::shared_ptr<const LoadedFrame> frame_;
-  std::future<LoadedFrame> pending_;
-  std::vector<std::future<LoadedFrame>> abandoned_;
+  int frame_serial_ = 0;  // bumps on every pose request: older reads are dropped
   ExtrinsicNudge nudge_;
   PointStyle style_;
   cloud::ProjectionResult projection_;
