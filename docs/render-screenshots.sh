@@ -51,6 +51,8 @@ manifest = {
          "meta": {"masks": "sim-aisle/masks", "truth": "sim-aisle/truth.yaml", "factor": "4B-3R-2G"}},
         {"name": "simulated VLP-16 scans", "kind": "cloud_frames", "files": listed("sim-lidar", "cloud_", ".pcd"),
          "meta": {"truth": "sim-lidar/truth.yaml"}},
+        {"name": "simulated camera + VLP-16", "kind": "image_set", "files": listed("sim-lidar", "image_", ".png"),
+         "meta": {"clouds": "sim-lidar", "truth": "sim-lidar/truth.yaml", "board": "8x5", "square_size_m": 0.1}},
     ],
     "results": [],
 }

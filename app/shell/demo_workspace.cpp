@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when the demo's contents change so old copies are regenerated.
-constexpr int kDemoVersion = 1;
+constexpr int kDemoVersion = 2;
 constexpr const char* kOpencvData = "/usr/share/doc/opencv-doc/examples/data";
 
 bool demo_is_current(const fs::path& dir) {
@@ -116,6 +116,14 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   std::sort(c.files.begin(), c.files.end());
   c.meta = {{"truth", fs::relative(lidar_dir / "truth.yaml", dir).string()}, {kSimulatedTag, true}, {"demo_version", kDemoVersion}};
   out.push_back(c);
+  // The same two poses as image + cloud pairs (the images beside their scans) for Camera-LiDAR.
+  io::Dataset pairs;
+  pairs.name = "simulated camera + VLP-16";
+  pairs.kind = io::DatasetKind::ImageSet;
+  pairs.files = listed(lidar_dir, "image_");
+  pairs.meta = {{"clouds", fs::relative(lidar_dir, dir).string()}, {"truth", fs::relative(lidar_dir / "truth.yaml", dir).string()},
+                {"board", "8x5"}, {"square_size_m", 0.1}, {kSimulatedTag, true}, {"demo_version", kDemoVersion}};
+  out.push_back(pairs);
   progress.report(1.0, "done");
   return out;
 }

@@ -1,5 +1,6 @@
 #include "core/dataset/workspace_capture.h"
 
+#include <algorithm>
 #include <map>
 #include <system_error>
 
@@ -126,6 +127,19 @@ CaptureSpec capture_spec(const io::Workspace& workspace, const io::Dataset& d) {
         if (fs::is_directory(clouds_dir, ec))
           for (const auto& e : fs::directory_iterator(clouds_dir, ec))
             if (e.is_regular_file(ec) && is_cloud_file(e.path())) by_stem[e.path().stem().string()] = e.path();
+        const bool any_stem_matches = std::any_of(s.images.begin(), s.images.end(),
+                                                  [&](const fs::path& i) { return by_stem.count(i.stem().string()) > 0; });
+        if (!any_stem_matches && by_stem.size() == s.images.size()) {
+          // No stem in common but one scan per image (the simulator's image_007.png beside
+          // cloud_007.pcd): paired in name order, as the CLI pairs --images with --clouds.
+          std::vector<size_t> by_name(s.images.size());
+          for (size_t i = 0; i < by_name.size(); ++i) by_name[i] = i;
+          std::sort(by_name.begin(), by_name.end(), [&](size_t a, size_t b) { return s.images[a].filename() < s.images[b].filename(); });
+          s.clouds.resize(s.images.size());
+          size_t k = 0;
+          for (const auto& [stem, cloud] : by_stem) s.clouds[by_name[k++]] = cloud;
+          return s;
+        }
         for (const fs::path& image : s.images) {
           auto it = by_stem.find(image.stem().string());
           s.clouds.push_back(it == by_stem.end() ? clouds_dir / (image.stem().string() + ".pcd") : it->second);

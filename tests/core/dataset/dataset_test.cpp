@@ -278,6 +278,34 @@ TEST(WorkspaceCapture, ImageSetWithACloudsFolderOpensAsImageCloudPairs) {
   EXPECT_NE(m.find("001.pcd"), std::string::npos) << m;
 }
 
+TEST(WorkspaceCapture, ImagesBesideScansOfOtherStemsPairInNameOrder) {
+  // The simulator's layout: image_NNN.png beside cloud_NNN.pcd, no stem in common.
+  const fs::path d = fresh_dir("ws-clouds-order");
+  write_image(d / "sim/image_000.png", 8, 6, 3);
+  write_image(d / "sim/image_001.png", 8, 6, 4);
+  furrow::cloud::PointCloud c;
+  c.points.resize(2);
+  furrow::cloud::write_pcd(d / "sim/cloud_000.pcd", c);
+  c.points.resize(5);
+  furrow::cloud::write_pcd(d / "sim/cloud_001.pcd", c);
+  furrow::io::Workspace w = furrow::io::Workspace::create(d);
+  furrow::io::Dataset ds;
+  ds.name = "sim";
+  ds.files = {"sim/image_000.png", "sim/image_001.png"};
+  ds.meta = {{"clouds", "sim"}};
+  w.add_dataset(ds);
+  const CaptureSpec spec = capture_spec(w, w.datasets[0]);
+  ASSERT_EQ(spec.kind, CaptureSpec::Kind::ImageCloudPairs);
+  ASSERT_EQ(spec.clouds.size(), 2u);
+  EXPECT_EQ(spec.clouds[1].filename(), "cloud_001.pcd");
+  EXPECT_EQ(open_capture(spec)->read(1).cloud->size(), 5u);
+  // One scan short: no pairing by order, the missing scan is named when read.
+  fs::remove(d / "sim/cloud_001.pcd");
+  const CaptureSpec short_spec = capture_spec(w, w.datasets[0]);
+  const std::string m = message_of([&] { open_capture(short_spec)->read(1); });
+  EXPECT_NE(m.find("image_001.pcd"), std::string::npos) << m;
+}
+
 TEST(AsyncReader, DeliversTheRequestedFrameOrTheError) {
   const fs::path d = fresh_dir("async");
   write_image(d / "000.png", 8, 6, 5);
