@@ -9,7 +9,15 @@
 #include "app/cli/command.h"
 #include "core/cloud/cloud_file.h"
 #include "core/cloud/filters.h"
+#include "core/cloud/projection.h"
 #include "core/io/atomic_file.h"
+#include "core/io/calibration_file.h"
+#include "core/io/extrinsic_file.h"
+#include "core/util/error.h"
+#include "core/util/timing.h"
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace furrow::app {
 namespace {
@@ -98,6 +106,65 @@ void print_timings(const std::vector<cloud::StageTime>& t) {
   }
 }
 
+// Colour for value t in [0, 1]: OpenCV's TURBO map, near = red, far = blue for depth.
+cv::Scalar turbo(double t) {
+  cv::Mat one(1, 1, CV_8U, cv::Scalar(std::clamp(t, 0.0, 1.0) * 255.0)), bgr;
+  cv::applyColorMap(one, bgr, cv::COLORMAP_TURBO);
+  const cv::Vec3b c = bgr.at<cv::Vec3b>(0, 0);
+  return {double(c[0]), double(c[1]), double(c[2])};
+}
+
+struct ProjectFlags {
+  std::string cloud, image, intrinsics, extrinsic, out, csv, colour = "depth";
+  int point_size_px = 2;
+  bool skip_nan = false;
+};
+
+void project_command(const ProjectFlags& f) {
+  cloud::CloudReadOptions ro;
+  ro.skip_non_finite = f.skip_nan;
+  const cloud::PointCloud c = cloud::read_cloud(f.cloud, ro).cloud;
+  const io::CalibrationRecord cal = io::read_calibration(f.intrinsics);
+  const io::ExtrinsicRecord ext = io::read_extrinsic(f.extrinsic);
+  cv::Mat img = cv::imread(f.image, cv::IMREAD_COLOR);
+  require(!img.empty(), "cannot read the image " + f.image + ": missing, or not an image OpenCV decodes");
+  const camera::Intrinsics& k = cal.cam0.intrinsics;
+  require(img.cols == k.width && img.rows == k.height,
+          f.image + " is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + f.intrinsics +
+              " is calibrated for " + std::to_string(k.width) + "x" + std::to_string(k.height) +
+              ": wrong camera, or a resized image?");
+  Stopwatch sw;
+  const cloud::ProjectionResult r = cloud::project_cloud(c, k, ext.camera_from_lidar);
+  const double ms = sw.elapsed_ms();
+  // Colour scale over the visible points' 2nd..98th percentile, robust to a few far returns.
+  std::vector<float> key;
+  for (const cloud::ProjectedPoint& p : r.points) {
+    const cloud::LidarPoint& q = c.points[p.index];
+    key.push_back(f.colour == "depth" ? p.depth_m : f.colour == "intensity" ? q.intensity : f.colour == "ring" ? q.ring : q.z);
+  }
+  std::vector<float> sorted = key;
+  std::sort(sorted.begin(), sorted.end());
+  const float lo = sorted.empty() ? 0 : sorted[sorted.size() * 2 / 100], hi = sorted.empty() ? 1 : sorted[sorted.size() * 98 / 100];
+  std::string csv = "index,x_m,y_m,z_m,u_px,v_px,depth_m\n";
+  char b[200];
+  for (size_t i = 0; i < r.points.size(); ++i) {
+    const cloud::ProjectedPoint& p = r.points[i];
+    const double t = hi > lo ? (key[i] - lo) / (hi - lo) : 0.5;
+    cv::circle(img, cv::Point(cvRound(p.u), cvRound(p.v)), f.point_size_px, turbo(f.colour == "depth" ? 1 - t : t),
+               cv::FILLED, cv::LINE_AA);
+    const cloud::LidarPoint& q = c.points[p.index];
+    std::snprintf(b, sizeof b, "%u,%.4f,%.4f,%.4f,%.2f,%.2f,%.4f\n", p.index, q.x, q.y, q.z, p.u, p.v, p.depth_m);
+    csv += b;
+  }
+  std::vector<uchar> png;
+  require(cv::imencode(".png", img, png), "cannot encode the overlay as PNG");
+  io::write_file_atomic(f.out, std::string(png.begin(), png.end()));
+  if (!f.csv.empty()) io::write_file_atomic(f.csv, csv);
+  std::snprintf(b, sizeof b, "projected %zu points in %.2f ms; %zu behind the camera, %zu outside the image\n",
+                r.points.size(), ms, r.behind, r.outside);
+  std::cout << b << "wrote " << f.out << "\nprojected=" << r.points.size() << " of " << c.size() << "\n";
+}
+
 }  // namespace
 
 void add_cloud_command(CLI::App& root, CommandContext& context) {
@@ -131,6 +198,23 @@ void add_cloud_command(CLI::App& root, CommandContext& context) {
     const cloud::CloudReadResult r = cloud::read_cloud(*in, o);
     cloud::write_cloud(*out, r.cloud, *encoding);
     std::cout << "wrote " << *out << " (" << r.cloud.size() << " points)\n";
+    context.exit_code = 0;
+  });
+
+  auto pf = std::make_shared<ProjectFlags>();
+  auto* project = group.add_subcommand("project", "Draw a cloud's points on an image through intrinsics and camera_from_lidar");
+  project->add_option("--cloud", pf->cloud, "Cloud file (.pcd, .ply, .bin)")->required();
+  project->add_option("--image", pf->image, "The camera image taken with the scan")->required();
+  project->add_option("--intrinsics", pf->intrinsics, "Camera calibration (any file furrow export reads)")->required();
+  project->add_option("--extrinsic", pf->extrinsic, "camera_from_lidar (YAML, JSON, TF line or URDF)")->required();
+  project->add_option("--out", pf->out, "Overlay PNG")->required();
+  project->add_option("--csv", pf->csv, "Per visible point: index,x_m,y_m,z_m,u_px,v_px,depth_m");
+  project->add_option("--colour", pf->colour, "depth | intensity | ring | height")
+      ->check(CLI::IsMember({"depth", "intensity", "ring", "height"}));
+  project->add_option("--point-size", pf->point_size_px, "Dot radius in pixels")->check(CLI::Range(1, 20));
+  project->add_flag("--skip-nan", pf->skip_nan, "Skip points with NaN coordinates instead of refusing");
+  project->callback([&context, pf] {
+    project_command(*pf);
     context.exit_code = 0;
   });
 

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -95,3 +96,56 @@ TEST(Cli, BenchListsSuitesAndRejectsUnknownOnes) {
 }
 
 }  // namespace
+
+// The cloud commands end to end on a simulated VLP-16 scan with its camera image and truth.
+TEST(Cli, CloudInfoProjectAndExtrinsicExport) {
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_cloud";
+  fs::remove_all(dir);
+  ASSERT_EQ(run_furrow("synth lidar --out '" + dir.string() + "' --seed 3 --views 1").exit_code, 0);
+  const std::string cloud = (dir / "cloud_000.pcd").string(), truth = (dir / "truth.yaml").string();
+
+  const CliRun info = run_furrow("cloud info --cloud '" + cloud + "'");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("fields=x,y,z,intensity,ring,azimuth\n"), std::string::npos) << info.output;
+
+  // truth.yaml holds both the intrinsics and camera_from_lidar.
+  const fs::path png = dir / "overlay.png";
+  const CliRun proj = run_furrow("cloud project --cloud '" + cloud + "' --image '" + (dir / "image_000.png").string() +
+                                 "' --intrinsics '" + truth + "' --extrinsic '" + truth + "' --out '" + png.string() + "'");
+  ASSERT_EQ(proj.exit_code, 0) << proj.output;
+  const size_t at = proj.output.rfind("projected=");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stoul(proj.output.substr(at + 10)), 500u) << proj.output;
+  const cv::Mat before = cv::imread((dir / "image_000.png").string()), after = cv::imread(png.string());
+  ASSERT_EQ(before.size(), after.size());
+  cv::Mat diff;
+  cv::absdiff(before, after, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(diff > 40), 1000);
+
+  // truth -> TF -> URDF -> JSON: each step is read back by the next one.
+  const fs::path tf = dir / "ext.tf", urdf = dir / "ext.urdf", json = dir / "ext.json";
+  EXPECT_EQ(run_furrow("export --in '" + truth + "' --format tf --out '" + tf.string() + "'").exit_code, 0);
+  EXPECT_EQ(run_furrow("export --in '" + tf.string() + "' --format urdf --out '" + urdf.string() + "'").exit_code, 0);
+  const CliRun j = run_furrow("export --in '" + urdf.string() + "' --format json --out '" + json.string() + "'");
+  EXPECT_EQ(j.exit_code, 0) << j.output;
+  EXPECT_TRUE(fs::exists(json));
+  const CliRun wrong = run_furrow("export --in '" + tf.string() + "' --format ros --out '" + (dir / "x.yaml").string() + "'");
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_NE(wrong.output.find("extrinsic"), std::string::npos) << wrong.output;
+}
+
+TEST(Cli, ALyingCloudHeaderIsOneErrorNamingTheFile) {
+  const fs::path f = fs::path(FURROW_TEST_OUTPUT_DIR) / "lying.pcd";
+  {
+    std::FILE* out = std::fopen(f.c_str(), "wb");
+    ASSERT_NE(out, nullptr);
+    std::fputs("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000\nHEIGHT 1\nPOINTS 1000000000\nDATA binary\n"
+               "123456789012", out);
+    std::fclose(out);
+  }
+  const CliRun r = run_furrow("cloud info --cloud '" + f.string() + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("lying.pcd"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+}
