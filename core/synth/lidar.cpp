@@ -27,6 +27,8 @@ void SpinningLidar::validate() const {
   require(azimuth_step_deg >= 0.01 && azimuth_step_deg <= 10, "azimuth step must lie in [0.01, 10] degrees");
   require(min_range_m >= 0 && min_range_m < max_range_m, "LiDAR range limits must satisfy 0 <= min < max");
   require(range_noise_sigma_m >= 0 && range_noise_sigma_m < 1, "range noise sigma must lie in [0, 1) m");
+  require(std::abs(range_offset_m) < 1, "range offset must lie in (-1, 1) m");
+  require(sector_width_deg > 0 && sector_width_deg <= 360, "LiDAR sector width must lie in (0, 360] degrees");
 }
 
 Eigen::Vector3d lidar_point(double r, double el_deg, double az_deg) {
@@ -44,6 +46,8 @@ LidarScan scan_scene(const SpinningLidar& lidar, const Scene& scene, const camer
   const Eigen::Vector3d origin = world_from_lidar.translation;
   for (int c = 0; c < cols; ++c) {
     const double az = c * lidar.azimuth_step_deg;
+    const double off = std::remainder(az - lidar.sector_centre_deg, 360.0);
+    if (lidar.sector_width_deg < 360 && std::abs(off) > lidar.sector_width_deg / 2) continue;
     for (int ring = 0; ring < lidar.rings(); ++ring) {
       const double el = lidar.elevations_deg[static_cast<size_t>(ring)];
       const Eigen::Vector3d dir_l = lidar_point(1.0, el, az);
@@ -51,7 +55,7 @@ LidarScan scan_scene(const SpinningLidar& lidar, const Scene& scene, const camer
       const double n = noise(rng);  // drawn for every ray so the noise does not depend on the scene
       const auto hit = scene.cast(origin, dir_w, 1e-6, lidar.max_range_m);
       if (!hit || hit->t < lidar.min_range_m) continue;
-      const double r = std::max(0.0, hit->t + lidar.range_noise_sigma_m * n);
+      const double r = std::max(0.0, hit->t + lidar.range_offset_m + lidar.range_noise_sigma_m * n);
       const Eigen::Vector3d p = dir_l * r;
       cloud::LidarPoint q;
       q.x = static_cast<float>(p.x());

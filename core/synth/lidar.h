@@ -19,6 +19,11 @@ struct SpinningLidar {
   double min_range_m = 0.5;           // returns nearer than this are dropped (housing, blind zone)
   double max_range_m = 100.0;         // no return beyond this
   double range_noise_sigma_m = 0.02;  // Gaussian noise on each range (VLP-16: +-3 cm typical)
+  double range_offset_m = 0.0;        // constant bias added to every range (a miscalibrated unit)
+  // Only columns within sector_width_deg / 2 of sector_centre_deg are cast (360: the whole
+  // revolution). Calibration scenes cast the camera's sector only, which is 3x faster.
+  double sector_centre_deg = 0.0;
+  double sector_width_deg = 360.0;
 
   static std::vector<double> vlp16_elevations();  // -15, -13, ..., +15
   int rings() const { return static_cast<int>(elevations_deg.size()); }

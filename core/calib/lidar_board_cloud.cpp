@@ -1,0 +1,400 @@
+// Board detection in a LiDAR cloud by ring runs (see lidar_board_cloud.h). Rings are what a
+// spinning LiDAR gives: along a ring neighbouring returns are centimetres apart, across rings
+// they are 2 degrees apart (21 cm at 6 m), so clustering by plain Euclidean distance either
+// splits a far board into rings or merges it with a wall behind it; runs on rings do neither.
+#include "core/calib/lidar_board_cloud.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+
+#include "core/util/error.h"
+
+namespace furrow::calib {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+
+struct Sample {
+  Eigen::Vector3d p;
+  double az_deg;
+};
+
+struct Run {
+  int ring = 0;
+  std::vector<Eigen::Vector3d> pts;  // azimuth order
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double length = 0;
+};
+
+std::string mm(double m) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.0f", m * 1000);
+  return b;
+}
+std::string m2(double m) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.2f", m);
+  return b;
+}
+
+// Ring index per point: the cloud's own when present, else from the elevation angle (beams are
+// at least ~0.3 degrees apart on every spinning LiDAR Furrow reads).
+std::vector<int> ring_of(const cloud::PointCloud& cloud) {
+  std::vector<int> ring(cloud.size());
+  if (cloud.has_ring) {
+    for (size_t i = 0; i < cloud.size(); ++i) ring[i] = cloud.points[i].ring;
+    return ring;
+  }
+  std::vector<double> el(cloud.size());
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const auto& q = cloud.points[i];
+    el[i] = std::atan2(q.z, std::hypot(q.x, q.y)) * 180 / kPi;
+  }
+  std::vector<size_t> order(cloud.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return el[a] < el[b]; });
+  int r = 0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    if (k > 0 && el[order[k]] - el[order[k - 1]] > 0.25) ++r;
+    ring[order[k]] = r;
+  }
+  return ring;
+}
+
+std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptions& o) {
+  const std::vector<int> ring = ring_of(cloud);
+  std::map<int, std::vector<Sample>> by_ring;
+  for (size_t i = 0; i < cloud.size(); ++i) {
+    const auto& q = cloud.points[i];
+    const Eigen::Vector3d p(q.x, q.y, q.z);
+    if (!p.allFinite() || p.norm() < 1e-3) continue;
+    if (o.roi && !o.roi->contains(p)) continue;
+    double az = cloud.has_azimuth ? q.azimuth_deg : std::atan2(q.y, q.x) * 180 / kPi;
+    if (az < 0) az += 360;
+    by_ring[ring[i]].push_back({p, az});
+  }
+  std::vector<Run> runs;
+  for (auto& [r, s] : by_ring) {
+    std::sort(s.begin(), s.end(), [](const Sample& a, const Sample& b) { return a.az_deg < b.az_deg; });
+    std::vector<Run> ring_runs;
+    Run cur;
+    cur.ring = r;
+    for (size_t k = 0; k < s.size(); ++k) {
+      if (!cur.pts.empty()) {
+        const Eigen::Vector3d& prev = cur.pts.back();
+        const double spacing = prev.norm() * (s[k].az_deg - s[k - 1].az_deg) * kPi / 180;
+        const double limit = std::max(o.jump_m, 5 * std::max(spacing, 1e-3));
+        if ((s[k].p - prev).norm() > limit || s[k].az_deg - s[k - 1].az_deg > 2.0) {
+          ring_runs.push_back(std::move(cur));
+          cur = Run{};
+          cur.ring = r;
+        }
+      }
+      cur.pts.push_back(s[k].p);
+    }
+    if (!cur.pts.empty()) ring_runs.push_back(std::move(cur));
+    // A run across the 0/360 seam is one run.
+    if (ring_runs.size() > 1 && s.front().az_deg < 1.0 && s.back().az_deg > 359.0 &&
+        (ring_runs.front().pts.front() - ring_runs.back().pts.back()).norm() < o.jump_m) {
+      Run& last = ring_runs.back();
+      last.pts.insert(last.pts.end(), ring_runs.front().pts.begin(), ring_runs.front().pts.end());
+      ring_runs.erase(ring_runs.begin());
+    }
+    for (Run& run : ring_runs) {
+      if (static_cast<int>(run.pts.size()) < o.min_run_points) continue;
+      for (const auto& p : run.pts) run.centroid += p;
+      run.centroid /= static_cast<double>(run.pts.size());
+      run.length = (run.pts.back() - run.pts.front()).norm();
+      runs.push_back(std::move(run));
+    }
+  }
+  return runs;
+}
+
+double min_distance(const Run& a, const Run& b) {
+  double best = 1e300;
+  const size_t sa = std::max<size_t>(1, a.pts.size() / 12), sb = std::max<size_t>(1, b.pts.size() / 12);
+  for (size_t i = 0; i < a.pts.size(); i += sa)
+    for (size_t j = 0; j < b.pts.size(); j += sb) best = std::min(best, (a.pts[i] - b.pts[j]).squaredNorm());
+  for (const auto* p : {&a.pts.front(), &a.pts.back()})
+    for (const auto* q : {&b.pts.front(), &b.pts.back()}) best = std::min(best, (*p - *q).squaredNorm());
+  return std::sqrt(best);
+}
+
+int find(std::vector<int>& parent, int i) {
+  while (parent[static_cast<size_t>(i)] != i) i = parent[static_cast<size_t>(i)] = parent[static_cast<size_t>(parent[static_cast<size_t>(i)])];
+  return i;
+}
+
+// Groups runs that touch: on rings at most two apart, nearer than the beam gap allows.
+std::vector<std::vector<const Run*>> touching_groups(const std::vector<const Run*>& runs) {
+  std::vector<int> parent(runs.size());
+  std::iota(parent.begin(), parent.end(), 0);
+  for (size_t a = 0; a < runs.size(); ++a)
+    for (size_t b = a + 1; b < runs.size(); ++b) {
+      const Run& ra = *runs[a];
+      const Run& rb = *runs[b];
+      const int dr = std::abs(ra.ring - rb.ring);
+      if (dr > 2) continue;
+      // Neighbouring rings on one surface are about range x beam gap apart (2 degrees on a VLP-16).
+      const double range = std::min(ra.centroid.norm(), rb.centroid.norm());
+      const double link = 0.1 + 1.6 * std::max(1, dr) * range * std::tan(2.2 * kPi / 180);
+      if ((ra.centroid - rb.centroid).norm() > (ra.length + rb.length) / 2 + link) continue;
+      if (min_distance(ra, rb) > link) continue;
+      parent[static_cast<size_t>(find(parent, static_cast<int>(a)))] = find(parent, static_cast<int>(b));
+    }
+  std::map<int, std::vector<const Run*>> groups;
+  for (size_t i = 0; i < runs.size(); ++i) groups[find(parent, static_cast<int>(i))].push_back(runs[i]);
+  std::vector<std::vector<const Run*>> out;
+  for (auto& [root, g] : groups) out.push_back(std::move(g));
+  return out;
+}
+
+struct Candidate {
+  LidarBoardDetection det;
+  double score = 0;
+};
+
+// Fits the plane, chords, size and rectangle for one group of runs.
+Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, const LidarBoardOptions& o) {
+  Candidate c;
+  LidarBoardDetection& d = c.det;
+  std::vector<Eigen::Vector3d> pts;
+  for (const Run* r : runs) pts.insert(pts.end(), r->pts.begin(), r->pts.end());
+  PlaneFit plane = fit_plane_least_squares(pts);
+  // Drop runs that lie off the plane (a pole, a box, a wall joined through a touching point)
+  // one at a time, worst first, so that outliers cannot hide behind the RMS they inflate.
+  for (int iter = 0; iter < 50 && runs.size() > 2; ++iter) {
+    size_t worst = 0;
+    double worst_mean = 0;
+    for (size_t k = 0; k < runs.size(); ++k) {
+      double mean = 0;
+      for (const auto& p : runs[k]->pts) mean += std::abs(plane.normal.dot(p - plane.centroid));
+      mean /= static_cast<double>(runs[k]->pts.size());
+      if (mean > worst_mean) worst_mean = mean, worst = k;
+    }
+    if (worst_mean < o.max_plane_rms_m) break;
+    runs.erase(runs.begin() + static_cast<std::ptrdiff_t>(worst));
+    pts.clear();
+    for (const Run* r : runs) pts.insert(pts.end(), r->pts.begin(), r->pts.end());
+    plane = fit_plane_least_squares(pts);
+  }
+  if (plane.normal.dot(plane.centroid) > 0) plane.normal = -plane.normal;
+  d.normal = plane.normal;
+  d.centroid = plane.centroid;
+  const double n = static_cast<double>(pts.size());
+  d.plane_rms_m = n > 3 ? plane.rms_m * std::sqrt(n / (n - 3)) : plane.rms_m;
+  // One chord per ring: the ring's runs merged in azimuth order.
+  std::map<int, std::vector<const Run*>> by_ring;
+  for (const Run* r : runs) by_ring[r->ring].push_back(r);
+  for (auto& [ring, rs] : by_ring) {
+    RingChord ch;
+    ch.ring = ring;
+    std::vector<Eigen::Vector3d> all;
+    for (const Run* r : rs) all.insert(all.end(), r->pts.begin(), r->pts.end());
+    ch.first = rs.front()->pts.front();
+    ch.last = rs.back()->pts.back();
+    ch.points = static_cast<int>(all.size());
+    double len = 0;
+    for (const Run* r : rs)
+      for (size_t k = 1; k < r->pts.size(); ++k) len += (r->pts[k] - r->pts[k - 1]).norm();
+    ch.spacing_m = len / std::max(1, ch.points - static_cast<int>(rs.size()));
+    d.chords.push_back(ch);
+  }
+  d.rings = static_cast<int>(d.chords.size());
+  d.points = pts;
+  // In-plane axes: e1 along the longest chord, e2 completes the frame.
+  const RingChord* longest = &d.chords.front();
+  for (const RingChord& ch : d.chords)
+    if ((ch.last - ch.first).norm() > (longest->last - longest->first).norm()) longest = &ch;
+  Eigen::Vector3d e1 = longest->last - longest->first;
+  e1 -= d.normal * d.normal.dot(e1);
+  e1.normalize();
+  const Eigen::Vector3d e2 = d.normal.cross(e1);
+  std::vector<Eigen::Vector2d> uv;
+  uv.reserve(pts.size());
+  for (const auto& p : pts) uv.emplace_back(e1.dot(p - d.centroid), e2.dot(p - d.centroid));
+  // Minimum-area box over orientations within 45 degrees of the rings.
+  double best_area = 1e300, best_th = 0;
+  Eigen::Vector4d best_box = Eigen::Vector4d::Zero();
+  for (double th = -45; th < 45; th += 0.5) {
+    const double ct = std::cos(th * kPi / 180), st = std::sin(th * kPi / 180);
+    double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
+    for (const auto& q : uv) {
+      const double u = ct * q.x() + st * q.y(), v = -st * q.x() + ct * q.y();
+      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+    }
+    if ((u1 - u0) * (v1 - v0) < best_area) {
+      best_area = (u1 - u0) * (v1 - v0);
+      best_th = th;
+      best_box = {u0, u1, v0, v1};
+    }
+  }
+  double spacing = 0;
+  for (const RingChord& ch : d.chords) spacing += ch.spacing_m;
+  spacing /= static_cast<double>(d.chords.size());
+  double ring_gap = 0;
+  if (d.chords.size() > 1) {
+    double lo = 1e300, hi = -1e300;
+    for (const RingChord& ch : d.chords) {
+      const double v = e2.dot((ch.first + ch.last) / 2 - d.centroid);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    ring_gap = (hi - lo) / static_cast<double>(d.chords.size() - 1);
+  }
+  d.ring_spacing_m = ring_gap;
+  // Along the rings the edges are found to one column; across them to one ring gap.
+  const double along = best_box(1) - best_box(0) + spacing, across = best_box(3) - best_box(2) + ring_gap;
+  const bool width_along = std::abs(along - target.width_m) + std::abs(across - target.height_m) <=
+                           std::abs(along - target.height_m) + std::abs(across - target.width_m);
+  d.measured_width_m = width_along ? along : across;
+  d.measured_height_m = width_along ? across : along;
+  d.width_error_mm = (d.measured_width_m - target.width_m) * 1000;
+  d.height_error_mm = (d.measured_height_m - target.height_m) * 1000;
+  // The known-size rectangle centred on the box (the box is narrower only by the quantisation).
+  const double ct = std::cos(best_th * kPi / 180), st = std::sin(best_th * kPi / 180);
+  const Eigen::Vector3d a1 = ct * e1 + st * e2, a2 = -st * e1 + ct * e2;
+  d.centre = d.centroid + a1 * (best_box(0) + best_box(1)) / 2 + a2 * (best_box(2) + best_box(3)) / 2;
+  const double hu = (width_along ? target.width_m : target.height_m) / 2, hv = (width_along ? target.height_m : target.width_m) / 2;
+  d.outline = {d.centre - a1 * hu - a2 * hv, d.centre + a1 * hu - a2 * hv, d.centre + a1 * hu + a2 * hv, d.centre - a1 * hu + a2 * hv};
+  // Checks, most specific first.
+  const double tol_along = o.size_tolerance_m + 2 * spacing, tol_across = o.size_tolerance_m + ring_gap;
+  const double err_along = along - (width_along ? target.width_m : target.height_m);
+  const double err_across = across - (width_along ? target.height_m : target.width_m);
+  if (d.rings < o.min_rings) {
+    d.reason = "only " + std::to_string(d.rings) + " ring" + (d.rings == 1 ? "" : "s") + " cross the board (need " +
+               std::to_string(o.min_rings) + "): bring it closer or use a taller board";
+  } else if (d.plane_rms_m > o.max_plane_rms_m) {
+    d.reason = "the board's points are not flat (plane RMS " + mm(d.plane_rms_m) + " mm, limit " + mm(o.max_plane_rms_m) +
+               " mm): is it bent, or something touching it?";
+  } else if (std::abs(err_along) > tol_along || err_across > tol_across || err_across < -(tol_across + 2 * ring_gap)) {
+    d.reason = "the board measures " + m2(d.measured_width_m) + " x " + m2(d.measured_height_m) + " m in the cloud but the target is " +
+               m2(target.width_m) + " x " + m2(target.height_m) + " m (width error " + mm(d.measured_width_m - target.width_m) +
+               " mm): check --target (board size and margin), or something covers the board";
+  }
+  d.found = d.reason.empty();
+  if (d.found && d.rings < o.warn_rings)
+    d.warnings.push_back("only " + std::to_string(d.rings) + " rings on the board (7 or more recommended): bring it closer");
+  c.score = (d.found ? 1e6 : 0) + d.rings * 1000 + static_cast<double>(d.points.size()) / 1000 -
+            (std::abs(err_along) + std::max(0.0, err_across)) * 100;
+  return c;
+}
+
+// Splits a group of touching runs into planes: the plane through a pair of runs on different
+// rings that the most runs lie on is taken out first, then the next. A board touching a wall,
+// a box or a pole comes out on its own.
+std::vector<std::vector<const Run*>> planar_subgroups(std::vector<const Run*> runs, double tol) {
+  std::vector<std::vector<const Run*>> out;
+  auto mean_dist = [](const Run* r, const PlaneFit& f) {
+    double m = 0;
+    for (const auto& p : r->pts) m += std::abs(f.normal.dot(p - f.centroid));
+    return m / static_cast<double>(r->pts.size());
+  };
+  while (runs.size() >= 2) {
+    std::vector<const Run*> best;
+    for (size_t a = 0; a < runs.size(); ++a)
+      for (size_t b = a + 1; b < runs.size(); ++b) {
+        if (runs[a]->ring == runs[b]->ring) continue;
+        std::vector<Eigen::Vector3d> pts = runs[a]->pts;
+        pts.insert(pts.end(), runs[b]->pts.begin(), runs[b]->pts.end());
+        const PlaneFit f = fit_plane_least_squares(pts);
+        if (f.rms_m > tol) continue;
+        std::vector<const Run*> in;
+        size_t n = 0, best_n = 0;
+        for (const Run* r : runs)
+          if (mean_dist(r, f) < tol) in.push_back(r), n += r->pts.size();
+        for (const Run* r : best) best_n += r->pts.size();
+        if (n > best_n) best = in;
+      }
+    if (best.empty()) break;
+    std::vector<const Run*> rest;
+    for (const Run* r : runs)
+      if (std::find(best.begin(), best.end(), r) == best.end()) rest.push_back(r);
+    out.push_back(std::move(best));
+    runs = std::move(rest);
+  }
+  if (out.empty() && !runs.empty()) out.push_back(runs);  // one ring only: reported as too few rings
+  return out;
+}
+
+}  // namespace
+
+LidarRoi parse_lidar_roi(const std::string& text) {
+  std::vector<double> v;
+  std::stringstream ss(text);
+  for (std::string p; std::getline(ss, p, ',');) {
+    size_t used = 0;
+    double x = 0;
+    try {
+      x = std::stod(p, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    require(used == p.size() && !p.empty() && std::isfinite(x), "--roi '" + text + "': '" + p + "' is not a number (give x0,x1,y0,y1,z0,z1 in metres)");
+    v.push_back(x);
+  }
+  require(v.size() == 6, "--roi '" + text + "' needs six numbers x0,x1,y0,y1,z0,z1 (metres, LiDAR frame)");
+  require(v[0] < v[1] && v[2] < v[3] && v[4] < v[5], "--roi '" + text + "': each range must be min,max with min < max");
+  return {v[0], v[1], v[2], v[3], v[4], v[5]};
+}
+
+PlaneFit fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points) {
+  require(points.size() >= 3, "a plane needs at least 3 points");
+  PlaneFit f;
+  for (const auto& p : points) f.centroid += p;
+  f.centroid /= static_cast<double>(points.size());
+  Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+  for (const auto& p : points) c += (p - f.centroid) * (p - f.centroid).transpose();
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(c);
+  f.normal = es.eigenvectors().col(0);
+  f.rms_m = std::sqrt(std::max(0.0, es.eigenvalues()(0)) / static_cast<double>(points.size()));
+  return f;
+}
+
+LidarBoardDetection detect_lidar_board(const cloud::PointCloud& cloud, const LidarTarget& target, const LidarBoardOptions& o) {
+  const std::vector<Run> runs = ring_runs(cloud, o);
+  const double diag = std::hypot(target.width_m, target.height_m);
+  // Runs longer than a board several times the entered size are ground, walls, fences.
+  std::vector<int> keep;
+  for (size_t i = 0; i < runs.size(); ++i)
+    if (runs[i].length < std::max(2.5 * diag, 2.0)) keep.push_back(static_cast<int>(i));
+  std::vector<const Run*> kept;
+  for (int i : keep) kept.push_back(&runs[static_cast<size_t>(i)]);
+  Candidate best;
+  best.score = -1e300;
+  int considered = 0;
+  for (const std::vector<const Run*>& g : touching_groups(kept)) {
+    size_t n = 0;
+    for (const Run* r : g) n += r->pts.size();
+    if (n < 10) continue;
+    // A plane of the group may hold separate objects (a box face in line with the board).
+    for (const std::vector<const Run*>& plane : planar_subgroups(g, o.max_plane_rms_m))
+      for (const std::vector<const Run*>& sub : touching_groups(plane)) {
+        Candidate c = evaluate(sub, target, o);
+        if (c.det.rings >= o.min_rings) ++considered;
+        if (c.score > best.score) best = std::move(c);
+      }
+  }
+  if (best.score == -1e300) {
+    LidarBoardDetection none;
+    none.reason = "no flat object with ring returns in the cloud" + std::string(o.roi ? " inside the --roi box" : "") +
+                  ": is the board in front of the LiDAR?";
+    return none;
+  }
+  best.det.candidates = considered;
+  if (!best.det.found) {
+    best.det.points.clear();
+    best.det.chords.clear();
+  }
+  return best.det;
+}
+
+}  // namespace furrow::calib

@@ -1,0 +1,76 @@
+// Finds the calibration board in a spinning-LiDAR cloud without hand cropping: each ring is
+// split into runs at range jumps, runs of neighbouring rings that touch are grouped, each group
+// gets a plane fit, and a rectangle of the target's known size is fitted to its points and to
+// the ring end points (the board's side edges). The group of the right size with the most
+// rings wins. Per cloud it reports rings on the board, plane RMS, size error and, for a refused
+// cloud, why.
+#pragma once
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/calib/lidar_target.h"
+#include "core/cloud/point_cloud.h"
+
+namespace furrow::calib {
+
+// Axis-aligned box in the LiDAR frame (metres); points outside are ignored.
+struct LidarRoi {
+  double x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;
+  bool contains(const Eigen::Vector3d& p) const {
+    return p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1 && p.z() >= z0 && p.z() <= z1;
+  }
+};
+LidarRoi parse_lidar_roi(const std::string& text);  // "x0,x1,y0,y1,z0,z1"; throws furrow::Error
+
+struct LidarBoardOptions {
+  std::optional<LidarRoi> roi;
+  int min_rings = 3;                 // refuse below
+  int warn_rings = 7;                // warn below
+  double jump_m = 0.2;               // range jump that ends a run on one ring (x5 the point spacing when larger)
+  int min_run_points = 5;            // shorter runs are poles, legs, stems
+  double size_tolerance_m = 0.1;     // allowed |measured - entered| beyond the quantisation of rings and columns
+  double max_plane_rms_m = 0.06;     // a flatter board than this is expected (VLP-16: 2-3 cm range noise)
+};
+
+// One ring's crossing of the board: its on-board points in azimuth order.
+struct RingChord {
+  int ring = 0;
+  Eigen::Vector3d first, last;       // end points (LiDAR frame): just inside the side edges
+  double spacing_m = 0;              // mean distance between neighbouring points of the chord
+  int points = 0;
+};
+
+struct LidarBoardDetection {
+  bool found = false;
+  std::string reason;                // why refused (empty when found)
+  std::vector<std::string> warnings;
+  std::vector<Eigen::Vector3d> points;   // on-board points, LiDAR frame
+  std::vector<RingChord> chords;         // one per ring on the board, ascending ring
+  int rings = 0;
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, towards the LiDAR
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // of the on-board points
+  double plane_rms_m = 0;
+  double ring_spacing_m = 0;         // distance between neighbouring rings on the board
+  double measured_width_m = 0, measured_height_m = 0;  // from the cloud, quantisation corrected
+  double width_error_mm = 0, height_error_mm = 0;      // measured - entered
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();    // centre of the fitted rectangle of known size
+  std::array<Eigen::Vector3d, 4> outline;              // its corners (LiDAR frame), order around
+  int candidates = 0;                // planar groups of 3+ rings considered
+};
+
+LidarBoardDetection detect_lidar_board(const cloud::PointCloud& cloud, const LidarTarget& target,
+                                       const LidarBoardOptions& options = {});
+
+// Least-squares plane through points: unit normal (sign arbitrary) and centroid; RMS distance.
+struct PlaneFit {
+  Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  double rms_m = 0;
+};
+PlaneFit fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points);
+
+}  // namespace furrow::calib
