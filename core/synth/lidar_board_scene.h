@@ -53,8 +53,8 @@ struct LidarCalSceneOptions {
   LidarCalFailure failure = LidarCalFailure::None;
   int poses = 10;
   double lidar_height_m = 1.0;
-  double min_board_distance_m = 2.5;       // board centre from the LiDAR (FewRings overrides)
-  double max_board_distance_m = 5.5;
+  double min_board_distance_m = 2.0;       // board centre from the LiDAR (FewRings overrides)
+  double max_board_distance_m = 4.0;
   double max_board_yaw_deg = 35;
   double max_board_pitch_deg = 20;
   double max_board_roll_deg = 10;
