@@ -15,6 +15,7 @@
 #include "core/calib/lidar_solver.h"
 #include "core/calib/lidar_target.h"
 #include "core/cloud/cloud_file.h"
+#include "core/cloud/filters.h"
 #include "core/io/calibration_file.h"
 #include "core/synth/lidar_board_scene.h"
 #include "core/util/error.h"
@@ -43,7 +44,7 @@ void run_lidar(const LidarArgs& a) {
               ": give one cloud per image, in the same order");
   const io::CalibrationRecord cam = io::read_calibration(a.intrinsics);
   calib::LidarBoardOptions board_options;
-  if (!a.roi.empty()) board_options.roi = calib::parse_lidar_roi(a.roi);
+  if (!a.roi.empty()) board_options.roi = cloud::parse_box(a.roi);
   std::vector<calib::LidarCalPoseInput> poses(a.images.size());
   for (size_t i = 0; i < poses.size(); ++i) poses[i].name = base(a.images[i]) + " + " + base(a.clouds[i]);
   if (target.kind == calib::LidarTargetKind::Chessboard) {

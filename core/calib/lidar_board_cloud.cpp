@@ -76,7 +76,7 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
     const auto& q = cloud.points[i];
     const Eigen::Vector3d p(q.x, q.y, q.z);
     if (!p.allFinite() || p.norm() < 1e-3) continue;
-    if (o.roi && !o.roi->contains(p)) continue;
+    if (o.roi && !o.roi->contains(q)) continue;
     double az = cloud.has_azimuth ? q.azimuth_deg : std::atan2(q.y, q.x) * 180 / kPi;
     if (az < 0) az += 360;
     by_ring[ring[i]].push_back({p, az});
@@ -113,6 +113,7 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
       for (const auto& p : run.pts) run.centroid += p;
       run.centroid /= static_cast<double>(run.pts.size());
       run.length = (run.pts.back() - run.pts.front()).norm();
+      if (run.length < o.min_run_length_m) continue;
       runs.push_back(std::move(run));
     }
   }
@@ -326,25 +327,6 @@ std::vector<std::vector<const Run*>> planar_subgroups(std::vector<const Run*> ru
 }
 
 }  // namespace
-
-LidarRoi parse_lidar_roi(const std::string& text) {
-  std::vector<double> v;
-  std::stringstream ss(text);
-  for (std::string p; std::getline(ss, p, ',');) {
-    size_t used = 0;
-    double x = 0;
-    try {
-      x = std::stod(p, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    require(used == p.size() && !p.empty() && std::isfinite(x), "--roi '" + text + "': '" + p + "' is not a number (give x0,x1,y0,y1,z0,z1 in metres)");
-    v.push_back(x);
-  }
-  require(v.size() == 6, "--roi '" + text + "' needs six numbers x0,x1,y0,y1,z0,z1 (metres, LiDAR frame)");
-  require(v[0] < v[1] && v[2] < v[3] && v[4] < v[5], "--roi '" + text + "': each range must be min,max with min < max");
-  return {v[0], v[1], v[2], v[3], v[4], v[5]};
-}
 
 PlaneFit fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points) {
   require(points.size() >= 3, "a plane needs at least 3 points");

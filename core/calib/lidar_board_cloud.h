@@ -13,25 +13,18 @@
 #include <Eigen/Core>
 
 #include "core/calib/lidar_target.h"
+#include "core/cloud/filters.h"
 #include "core/cloud/point_cloud.h"
 
 namespace furrow::calib {
 
-// Axis-aligned box in the LiDAR frame (metres); points outside are ignored.
-struct LidarRoi {
-  double x0 = 0, x1 = 0, y0 = 0, y1 = 0, z0 = 0, z1 = 0;
-  bool contains(const Eigen::Vector3d& p) const {
-    return p.x() >= x0 && p.x() <= x1 && p.y() >= y0 && p.y() <= y1 && p.z() >= z0 && p.z() <= z1;
-  }
-};
-LidarRoi parse_lidar_roi(const std::string& text);  // "x0,x1,y0,y1,z0,z1"; throws furrow::Error
-
 struct LidarBoardOptions {
-  std::optional<LidarRoi> roi;
+  std::optional<cloud::Box> roi;     // hint: only points inside (cloud::parse_box, the CLI's --roi)
   int min_rings = 3;                 // refuse below
   int warn_rings = 7;                // warn below
   double jump_m = 0.2;               // range jump that ends a run on one ring (x5 the point spacing when larger)
-  int min_run_points = 5;            // shorter runs are poles, legs, stems
+  int min_run_points = 5;            // runs with fewer points, or shorter than min_run_length_m,
+  double min_run_length_m = 0.1;     // are poles, stand legs, stems
   double size_tolerance_m = 0.1;     // allowed |measured - entered| beyond the quantisation of rings and columns
   double max_plane_rms_m = 0.06;     // a flatter board than this is expected (VLP-16: 2-3 cm range noise)
 };

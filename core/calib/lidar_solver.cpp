@@ -60,7 +60,7 @@ struct PlaneCost {
   double inv_sigma;
   template <typename T>
   bool operator()(const T* erot, const T* et, const T* brot, const T* bt, const T* off, T* res) const {
-    const T p[3] = {T(a.x()) + off[0] * T(u.x()), T(a.y()) + off[0] * T(u.y()), T(a.z()) + off[0] * T(u.z())};
+    const T p[3] = {T(a.x()) - off[0] * T(u.x()), T(a.y()) - off[0] * T(u.y()), T(a.z()) - off[0] * T(u.z())};
     T q[3];
     ceres::AngleAxisRotatePoint(erot, p, q);
     const T m[3] = {T(n0.x()), T(n0.y()), T(n0.z())};
@@ -82,7 +82,7 @@ struct EdgeCost {
   double sign, half, expected, inv_sigma;
   template <typename T>
   bool operator()(const T* erot, const T* et, const T* brot, const T* bt, const T* off, T* res) const {
-    const T p[3] = {T(a.x()) + off[0] * T(u.x()), T(a.y()) + off[0] * T(u.y()), T(a.z()) + off[0] * T(u.z())};
+    const T p[3] = {T(a.x()) - off[0] * T(u.x()), T(a.y()) - off[0] * T(u.y()), T(a.z()) - off[0] * T(u.z())};
     T q[3];
     ceres::AngleAxisRotatePoint(erot, p, q);
     const T d[3] = {q[0] + et[0] - bt[0], q[1] + et[1] - bt[1], q[2] + et[2] - bt[2]};
@@ -104,7 +104,8 @@ struct PriorCost {
   }
 };
 
-Eigen::Vector3d corrected(const Eigen::Vector3d& p, double offset) { return p * (1 + offset / p.norm()); }
+// The LiDAR's range offset is its bias (measured - true range): the true point is nearer by it.
+Eigen::Vector3d corrected(const Eigen::Vector3d& p, double offset) { return p * (1 - offset / p.norm()); }
 
 struct State {
   Eigen::Matrix3d ext_r = Eigen::Matrix3d::Identity();

@@ -27,7 +27,7 @@ struct LidarCalPoseInput {
 };
 
 struct LidarCalOptions {
-  bool estimate_range_offset = false;  // one constant range bias of the LiDAR, metres
+  bool estimate_range_offset = false;  // one constant range bias of the LiDAR (measured - true), metres
   bool leave_one_out = true;           // re-solve without each pose in turn
   double huber_k = 3.0;                // on residuals whitened by their estimated sigma
   int min_poses = 3;

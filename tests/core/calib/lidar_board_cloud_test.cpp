@@ -113,12 +113,10 @@ TEST(LidarBoardCloud, RoiHintExcludesTheBoard) {
   o.poses = 1;
   const synth::LidarCalScenes s = synth::simulate_lidar_cal(o);
   LidarBoardOptions opt;
-  opt.roi = parse_lidar_roi("-10,0,-5,5,-2,2");  // behind the LiDAR
+  opt.roi = cloud::parse_box("-10,0,-5,5,-2,2");  // behind the LiDAR
   const LidarBoardDetection d = detect_lidar_board(s.poses[0].scan.cloud, chessboard_target(), opt);
   EXPECT_FALSE(d.found);
   EXPECT_NE(d.reason.find("inside the --roi box"), std::string::npos) << d.reason;
-  EXPECT_THROW(parse_lidar_roi("1,2,3"), Error);
-  EXPECT_THROW(parse_lidar_roi("2,1,0,1,0,1"), Error);
 }
 
 }  // namespace

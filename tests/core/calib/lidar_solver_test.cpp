@@ -5,9 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <cstdio>
 #include <random>
-#include <sstream>
 
 #include "core/calib/lidar_board_cloud.h"
 #include "core/calib/lidar_image.h"
@@ -25,7 +25,8 @@ LidarTarget target_of(const synth::LidarCalBoard& b) {
                  : make_chessboard_target(b.chessboard.cols, b.chessboard.rows, b.chessboard.square_size_m, b.chessboard.margin_m);
 }
 
-// Chessboard corners with 0.3 px noise; a plain board's corners clicked with 0.5 px noise, in a
+// Chessboard corners with 0.3 px noise; a plain board's corners with 0.2 px noise (clicked on a
+// zoomed image, or refined), in a
 // different order per pose (any start corner, either direction).
 std::vector<LidarCalPoseInput> inputs(const synth::LidarCalScenes& s, const LidarTarget& target, std::uint64_t seed) {
   std::mt19937_64 rng(seed * 31 + 7);
@@ -77,9 +78,6 @@ void expect_accurate(bool plain, std::uint64_t seed) {
   const LidarTarget t = target_of(o.board);
   const LidarCalResult r = calibrate_camera_lidar(o.camera, no_sigma(), t, inputs(s, t, seed), LidarCalOptions{});
   EXPECT_EQ(r.poses_used, 10);
-  const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
-  std::printf("err %s sigma %s px %.3f plane %.4f\n", "", "", r.pixel_sigma_px, r.plane_sigma_m);
-  for (int k = 0; k < 6; ++k) std::printf("  %+.5f / %.5f = %.2f\n", e(k), r.sigma(k), e(k) / r.sigma(k));
   EXPECT_LT(r.camera_from_lidar.rotation_angle_deg_to(s.camera_from_lidar), 0.2);
   EXPECT_LT((r.camera_from_lidar.translation - s.camera_from_lidar.translation).norm(), 0.01);
   for (const std::string& w : r.warnings) EXPECT_NE(w.find("fewer than 7 rings"), std::string::npos) << w;
@@ -92,6 +90,133 @@ void expect_accurate(bool plain, std::uint64_t seed) {
 
 TEST(LidarSolver, ChessboardTenPosesTwoCentimetreNoise) { expect_accurate(false, 11); }
 TEST(LidarSolver, PlainBoardTenPosesTwoCentimetreNoise) { expect_accurate(true, 12); }
+
+synth::LidarCalScenes scenes(bool plain, std::uint64_t seed, synth::LidarCalFailure failure = synth::LidarCalFailure::None) {
+  synth::LidarCalSceneOptions o;
+  o.board.plain = plain;
+  o.seed = seed;
+  o.failure = failure;
+  return synth::simulate_lidar_cal(o);
+}
+
+LidarCalResult solve(const synth::LidarCalScenes& s, std::uint64_t seed, LidarCalOptions opt = {}) {
+  const LidarTarget t = target_of(s.options.board);
+  return calibrate_camera_lidar(s.options.camera, no_sigma(), t, inputs(s, t, seed), opt);
+}
+
+// Over 30 seeds each of the six parameters' errors falls within its 1-sigma in 15..26 runs
+// (68 % of 30 = 20.5) and within 3-sigma in 27 or more.
+void expect_coverage(bool plain) {
+  std::array<int, 6> in1{}, in3{};
+  LidarCalOptions opt;
+  opt.leave_one_out = false;
+  for (std::uint64_t seed = 100; seed < 130; ++seed) {
+    const synth::LidarCalScenes s = scenes(plain, seed);
+    const LidarCalResult r = solve(s, seed, opt);
+    const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
+    for (int k = 0; k < 6; ++k) {
+      in1[static_cast<size_t>(k)] += std::abs(e(k)) <= r.sigma(k);
+      in3[static_cast<size_t>(k)] += std::abs(e(k)) <= 3 * r.sigma(k);
+    }
+  }
+  for (size_t k = 0; k < 6; ++k) {
+    EXPECT_GE(in1[k], 15) << "parameter " << k;
+    EXPECT_LE(in1[k], 26) << "parameter " << k;
+    EXPECT_GE(in3[k], 27) << "parameter " << k;
+  }
+  std::string counts;
+  for (size_t k = 0; k < 6; ++k) counts += std::to_string(in1[k]) + "/" + std::to_string(in3[k]) + " ";
+  ::testing::Test::RecordProperty("coverage_1sigma_3sigma", counts);
+  std::printf("coverage %s (1-sigma/3-sigma of 30, rx ry rz tx ty tz): %s\n", plain ? "rect" : "chessboard", counts.c_str());
+}
+
+TEST(LidarSolver, ChessboardSigmaCoversTheTruth) { expect_coverage(false); }
+TEST(LidarSolver, PlainBoardSigmaCoversTheTruth) { expect_coverage(true); }
+
+TEST(LidarSolver, WarnsWhenAllBoardsAreParallel) {
+  const synth::LidarCalScenes s = scenes(false, 21, synth::LidarCalFailure::ParallelBoards);
+  const LidarCalResult r = solve(s, 21);
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned = warned || w.find("the boards are nearly parallel") != std::string::npos;
+  EXPECT_TRUE(warned);
+  // The good spread of seed 11 gives a sigma several times smaller.
+  const LidarCalResult good = solve(scenes(false, 11), 11);
+  EXPECT_GT(r.rotation_sigma_deg, 2 * good.rotation_sigma_deg);
+}
+
+TEST(LidarSolver, LidarUpsideDownIsSolvedAndSaid) {
+  const synth::LidarCalScenes s = scenes(false, 22, synth::LidarCalFailure::UpsideDown);
+  const LidarCalResult r = solve(s, 22);
+  EXPECT_LT(r.camera_from_lidar.rotation_angle_deg_to(s.camera_from_lidar), 0.2);
+  EXPECT_LT((r.camera_from_lidar.translation - s.camera_from_lidar.translation).norm(), 0.015);
+  const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
+  for (int k = 0; k < 6; ++k) EXPECT_LE(std::abs(e(k)), 3 * r.sigma(k)) << k;
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned = warned || w.find("mounted upside down") != std::string::npos;
+  EXPECT_TRUE(warned);
+}
+
+TEST(LidarSolver, ClutterAndWallBehindTheBoard) {
+  const synth::LidarCalScenes s = scenes(false, 23, synth::LidarCalFailure::ClutterAndWall);
+  const LidarCalResult r = solve(s, 23);
+  EXPECT_EQ(r.poses_used, 10);
+  EXPECT_LT(r.camera_from_lidar.rotation_angle_deg_to(s.camera_from_lidar), 0.2);
+  EXPECT_LT((r.camera_from_lidar.translation - s.camera_from_lidar.translation).norm(), 0.01);
+}
+
+TEST(LidarSolver, FewRingsWarnsAndGivesALargerSigma) {
+  const synth::LidarCalScenes s = scenes(false, 24, synth::LidarCalFailure::FewRings);
+  const LidarCalResult r = solve(s, 24);
+  bool warned = false;
+  for (const std::string& w : r.warnings) warned = warned || w.find("fewer than 7 rings on the board") != std::string::npos;
+  EXPECT_TRUE(warned);
+  const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
+  for (int k = 0; k < 6; ++k) EXPECT_LE(std::abs(e(k)), 4 * r.sigma(k)) << k;
+}
+
+TEST(LidarSolver, WrongBoardSizeRefusesEveryPose) {
+  const synth::LidarCalScenes s = scenes(false, 25);
+  // 80 mm squares entered for the 100 mm board, margin left out: 0.72 x 0.48 m for 1.0 x 0.7 m.
+  const LidarTarget wrong = make_chessboard_target(8, 5, 0.08, 0.0);
+  try {
+    calibrate_camera_lidar(s.options.camera, no_sigma(), wrong, inputs(s, wrong, 25), LidarCalOptions{});
+    FAIL() << "no error";
+  } catch (const Error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("usable in only 0 of 10 poses"), std::string::npos) << m;
+    EXPECT_NE(m.find("but the target is 0.72 x 0.48 m"), std::string::npos) << m;
+  }
+}
+
+TEST(LidarSolver, EstimatesARangeOffset) {
+  synth::LidarCalSceneOptions o;
+  o.seed = 26;
+  o.lidar.range_offset_m = 0.05;
+  const synth::LidarCalScenes s = synth::simulate_lidar_cal(o);
+  LidarCalOptions opt;
+  opt.estimate_range_offset = true;
+  opt.leave_one_out = false;
+  const LidarCalResult r = solve(s, 26, opt);
+  EXPECT_LT(std::abs(r.range_offset_m - 0.05), 0.015) << r.range_offset_m << " +- " << r.range_offset_sigma_m;
+  EXPECT_LT(r.range_offset_sigma_m, 0.02);
+  EXPECT_LT((r.camera_from_lidar.translation - s.camera_from_lidar.translation).norm(), 0.02);
+}
+
+TEST(LidarSolver, IntrinsicsUncertaintyWidensSigma) {
+  const synth::LidarCalScenes s = scenes(false, 27);
+  const LidarTarget t = target_of(s.options.board);
+  const auto in = inputs(s, t, 27);
+  LidarCalOptions opt;
+  opt.leave_one_out = false;
+  const LidarCalResult exact = calibrate_camera_lidar(s.options.camera, no_sigma(), t, in, opt);
+  camera::Intrinsics sig = no_sigma();
+  sig.fx = sig.fy = 5.0;  // a 0.5 % focal length uncertainty: the board depth, hence tz, follows it
+  sig.cx = sig.cy = 3.0;
+  const LidarCalResult carried = calibrate_camera_lidar(s.options.camera, sig, t, in, opt);
+  EXPECT_TRUE(carried.intrinsics_uncertainty_used);
+  EXPECT_FALSE(exact.intrinsics_uncertainty_used);
+  EXPECT_GT(carried.translation_sigma_m, 1.2 * exact.translation_sigma_m);
+}
 
 }  // namespace
 }  // namespace furrow::calib
