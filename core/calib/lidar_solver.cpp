@@ -54,24 +54,50 @@ struct CornerCost {
   }
 };
 
-struct PlaneCost {
-  Eigen::Vector3d a, u;  // R0e * p and R0e * p / |p|
-  Eigen::Vector3d n0;    // R0_board * e_z
-  double inv_sigma;
+// All of one pose's point-to-plane terms at once. Point j's distance is w . q_j with
+// q_j = (a_j, u_j, 1), a_j = R0e p_j, u_j = a_j / |p_j|, and w = (m, -offset m, n . (te - tb)),
+// m the board normal taken into the (R0e-rotated) LiDAR frame. The sum of squares is w' M w with
+// M = sum q_j q_j', so the 7 residuals sqrt(Lambda) V' w (M = V Lambda V') have exactly the cost
+// and the Jacobian products of the per-point residuals, at a fraction of the evaluations.
+// Outlying points were already removed by the board detector's plane check.
+struct PlaneMomentCost {
+  Eigen::Matrix<double, 7, 7> root;  // sqrt(Lambda) V' / sigma
+  Eigen::Vector3d n0;                // R0_board * e_z
   template <typename T>
   bool operator()(const T* erot, const T* et, const T* brot, const T* bt, const T* off, T* res) const {
-    const T p[3] = {T(a.x()) - off[0] * T(u.x()), T(a.y()) - off[0] * T(u.y()), T(a.z()) - off[0] * T(u.z())};
-    T q[3];
-    ceres::AngleAxisRotatePoint(erot, p, q);
-    const T m[3] = {T(n0.x()), T(n0.y()), T(n0.z())};
+    const T z[3] = {T(n0.x()), T(n0.y()), T(n0.z())};
     T n[3];
-    ceres::AngleAxisRotatePoint(brot, m, n);
-    T d = T(0);
-    for (int k = 0; k < 3; ++k) d += n[k] * (q[k] + et[k] - bt[k]);
-    res[0] = d * T(inv_sigma);
+    ceres::AngleAxisRotatePoint(brot, z, n);
+    const T back[3] = {-erot[0], -erot[1], -erot[2]};
+    T m[3];
+    ceres::AngleAxisRotatePoint(back, n, m);
+    T w[7];
+    for (int k = 0; k < 3; ++k) w[k] = m[k], w[k + 3] = -off[0] * m[k];
+    w[6] = n[0] * (et[0] - bt[0]) + n[1] * (et[1] - bt[1]) + n[2] * (et[2] - bt[2]);
+    for (int r = 0; r < 7; ++r) {
+      T acc = T(0);
+      for (int k = 0; k < 7; ++k) acc += T(root(r, k)) * w[k];
+      res[r] = acc;
+    }
     return true;
   }
 };
+
+PlaneMomentCost plane_moments(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& r0e, const Eigen::Vector3d& n0,
+                              double sigma) {
+  Eigen::Matrix<double, 7, 7> M = Eigen::Matrix<double, 7, 7>::Zero();
+  for (const Eigen::Vector3d& p : points) {
+    Eigen::Matrix<double, 7, 1> q;
+    const Eigen::Vector3d a = r0e * p;
+    q << a, a / p.norm(), 1.0;
+    M += q * q.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> es(M);
+  PlaneMomentCost c;
+  c.n0 = n0;
+  c.root = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose() / sigma;
+  return c;
+}
 
 // A ring's end point on the board against the board edge it leaves through: the last return
 // lies on average half a column spacing inside the edge (uniform over one spacing).
@@ -246,12 +272,9 @@ void build(Built& bp, const camera::Intrinsics& in, const camera::Intrinsics& si
           new CornerCost{s.boards[i].rotation * b.object_points[k], b.image_points[k], 1.0 / noise.px, in.model});
       P.AddResidualBlock(c, new ceres::HuberLoss(o.huber_k), bp.brot[i].data(), bp.bt[i].data(), bp.intr.data());
     }
-    const Eigen::Vector3d n0 = s.boards[i].rotation.col(2);
-    for (const Eigen::Vector3d& p : used[i]->lidar.points) {
-      const Eigen::Vector3d a = s.ext_r * p;
-      auto* c = new ceres::AutoDiffCostFunction<PlaneCost, 1, 3, 3, 3, 3, 1>(new PlaneCost{a, a / p.norm(), n0, 1.0 / noise.plane[i]});
-      P.AddResidualBlock(c, new ceres::HuberLoss(o.huber_k), bp.erot, bp.et, bp.brot[i].data(), bp.bt[i].data(), bp.off);
-    }
+    auto* c = new ceres::AutoDiffCostFunction<PlaneMomentCost, 7, 3, 3, 3, 3, 1>(
+        new PlaneMomentCost(plane_moments(used[i]->lidar.points, s.ext_r, s.boards[i].rotation.col(2), noise.plane[i])));
+    P.AddResidualBlock(c, nullptr, bp.erot, bp.et, bp.brot[i].data(), bp.bt[i].data(), bp.off);
   }
   for (const EdgeObs& e : edge_observations(used, s, w, h)) {
     const Eigen::Vector3d a = s.ext_r * e.p;
