@@ -18,7 +18,20 @@
 namespace furrow::calib {
 namespace {
 
-constexpr double kDeg = 180.0 / 3.14159265358979323846;
+// Under AddressSanitizer (CI's debug preset, -O0) a solve is ~30x slower, so that run exercises
+// the coverage loop on 3 seeds and the release run checks the statistics (as uncertainty_test).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitizer = true;
+#else
+constexpr bool kSanitizer = false;
+#endif
+#else
+constexpr bool kSanitizer = false;
+#endif
+constexpr std::uint64_t kCoverageSeeds = kSanitizer ? 3 : 30;
 
 LidarTarget target_of(const synth::LidarCalBoard& b) {
   return b.plain ? make_rectangle_target(b.plain_width_m, b.plain_height_m)
@@ -110,7 +123,7 @@ void expect_coverage(bool plain) {
   std::array<int, 6> in1{}, in3{};
   LidarCalOptions opt;
   opt.leave_one_out = false;
-  for (std::uint64_t seed = 100; seed < 130; ++seed) {
+  for (std::uint64_t seed = 100; seed < 100 + kCoverageSeeds; ++seed) {
     const synth::LidarCalScenes s = scenes(plain, seed);
     const LidarCalResult r = solve(s, seed, opt);
     const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
@@ -118,6 +131,10 @@ void expect_coverage(bool plain) {
       in1[static_cast<size_t>(k)] += std::abs(e(k)) <= r.sigma(k);
       in3[static_cast<size_t>(k)] += std::abs(e(k)) <= 3 * r.sigma(k);
     }
+  }
+  if (kSanitizer) {
+    for (size_t k = 0; k < 6; ++k) EXPECT_GE(in3[k], 2) << "parameter " << k;
+    return;
   }
   for (size_t k = 0; k < 6; ++k) {
     EXPECT_GE(in1[k], 15) << "parameter " << k;
