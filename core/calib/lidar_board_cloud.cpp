@@ -253,7 +253,18 @@ Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, cons
   }
   d.ring_spacing_m = ring_gap;
   // Along the rings the edges are found to one column; across them to one ring gap.
-  const double along = best_box(1) - best_box(0) + spacing, across = best_box(3) - best_box(2) + ring_gap;
+  // Along the rings: the chords' own lengths, not the box, whose extremes the in-plane part of
+  // the range noise widens by centimetres. A chord's ends lie on average half a spacing inside
+  // each edge; the upper quartile skips chords clipped by a top or bottom edge of a rolled board.
+  std::vector<double> chord_len;
+  {
+    const double cb = std::cos(best_th * kPi / 180), sb = std::sin(best_th * kPi / 180);
+    const Eigen::Vector3d axis = cb * e1 + sb * e2;
+    for (const RingChord& ch : d.chords) chord_len.push_back(std::abs(axis.dot(ch.last - ch.first)) + ch.spacing_m);
+  }
+  std::sort(chord_len.begin(), chord_len.end());
+  const double along = chord_len[std::min(chord_len.size() - 1, chord_len.size() * 3 / 4)];
+  const double across = best_box(3) - best_box(2) + ring_gap;
   const bool width_along = std::abs(along - target.width_m) + std::abs(across - target.height_m) <=
                            std::abs(along - target.height_m) + std::abs(across - target.width_m);
   d.measured_width_m = width_along ? along : across;
@@ -267,7 +278,7 @@ Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, cons
   const double hu = (width_along ? target.width_m : target.height_m) / 2, hv = (width_along ? target.height_m : target.width_m) / 2;
   d.outline = {d.centre - a1 * hu - a2 * hv, d.centre + a1 * hu - a2 * hv, d.centre + a1 * hu + a2 * hv, d.centre - a1 * hu + a2 * hv};
   // Checks, most specific first.
-  const double tol_along = o.size_tolerance_m + 2 * spacing, tol_across = o.size_tolerance_m + ring_gap;
+  const double tol_along = o.size_tolerance_m + spacing, tol_across = o.size_tolerance_m + ring_gap;
   const double err_along = along - (width_along ? target.width_m : target.height_m);
   const double err_across = across - (width_along ? target.height_m : target.width_m);
   if (d.rings < o.min_rings) {

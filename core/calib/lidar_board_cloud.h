@@ -25,7 +25,7 @@ struct LidarBoardOptions {
   double jump_m = 0.2;               // range jump that ends a run on one ring (x5 the point spacing when larger)
   int min_run_points = 5;            // runs with fewer points, or shorter than min_run_length_m,
   double min_run_length_m = 0.1;     // are poles, stand legs, stems
-  double size_tolerance_m = 0.1;     // allowed |measured - entered| beyond the quantisation of rings and columns
+  double size_tolerance_m = 0.05;    // allowed |measured - entered| beyond the quantisation of rings and columns
   double max_plane_rms_m = 0.06;     // a flatter board than this is expected (VLP-16: 2-3 cm range noise)
 };
 

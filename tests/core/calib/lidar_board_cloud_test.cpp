@@ -31,7 +31,7 @@ void expect_found_on_truth(const synth::LidarCalScenes& s, const LidarTarget& ta
     const Eigen::Vector3d n_true = p.lidar_from_board.rotation.col(2);
     EXPECT_GT(std::abs(d.normal.dot(n_true)), std::cos(2.0 * 3.14159265 / 180)) << "pose " << p.index;
     EXPECT_LT(d.plane_rms_m, 0.03);
-    EXPECT_LT(std::abs(d.width_error_mm), 100) << "pose " << p.index;
+    EXPECT_LT(std::abs(d.width_error_mm), 60) << "pose " << p.index;
     EXPECT_LT((d.centre - p.lidar_from_board.translation).norm(), 0.12) << "pose " << p.index;
   }
 }
@@ -104,6 +104,20 @@ TEST(LidarBoardCloud, RefusesAWrongBoardSize) {
     EXPECT_FALSE(d.found);
     EXPECT_NE(d.reason.find("but the target is 0.63 x 0.42 m"), std::string::npos) << d.reason;
     EXPECT_NE(d.reason.find("check --target"), std::string::npos) << d.reason;
+  }
+}
+
+TEST(LidarBoardCloud, RefusesAForgottenMargin) {
+  synth::LidarCalSceneOptions o;
+  o.seed = 10;
+  o.poses = 5;
+  const synth::LidarCalScenes s = synth::simulate_lidar_cal(o);
+  // 8x5 of 0.1 m with the 5 cm backing-board margin left out: 0.9 x 0.6 m for 1.0 x 0.7 m.
+  const LidarTarget wrong = make_chessboard_target(8, 5, 0.1, 0.0);
+  for (const synth::LidarCalPose& p : s.poses) {
+    const LidarBoardDetection d = detect_lidar_board(p.scan.cloud, wrong);
+    EXPECT_FALSE(d.found) << "pose " << p.index;
+    EXPECT_NE(d.reason.find("but the target is 0.90 x 0.60 m"), std::string::npos) << d.reason;
   }
 }
 
