@@ -42,7 +42,8 @@ void validate(const ExtrinsicRecord& r, const std::string& source) {
             "'" + source + "': camera_from_lidar translation " + num(t(i)) + " m is not a finite distance under 1 km");
   if (r.sigma)
     for (double s : *r.sigma)
-      require(std::isfinite(s) && s >= 0, "'" + source + "': a 1-sigma value is " + num(s) + ": it must be finite and >= 0");
+      require(std::isfinite(s) && (s >= 0 || s == -1),
+              "'" + source + "': a 1-sigma value is " + num(s) + ": it must be finite and >= 0 (-1: unconstrained)");
   require(std::isfinite(r.lidar_range_offset_m) && std::abs(r.lidar_range_offset_m) < 10,
           "'" + source + "': lidar_range_offset_m must be a finite offset under 10 m");
   checked_frame(r.parent_frame, source);
@@ -164,6 +165,17 @@ ExtrinsicRecord decode_json(const std::string& text, const std::string& source) 
   return r;
 }
 
+// A list of numbers written either as a YAML sequence or as an OpenCV matrix {rows, cols, data}.
+std::vector<double> yaml_numbers(const YamlField& f, size_t max_items) {
+  if (f.node().IsMap()) {
+    const long long rows = f["rows"].integer(1, 16), cols = f["cols"].integer(1, 16);
+    std::vector<double> v = f["data"].numbers(max_items);
+    if (static_cast<long long>(v.size()) != rows * cols) f.fail("holds " + std::to_string(v.size()) + " numbers, not rows x cols");
+    return v;
+  }
+  return f.numbers(max_items);
+}
+
 ExtrinsicRecord decode_yaml(std::string text, const std::string& source) {
   if (text.rfind("%YAML:", 0) == 0) text = text.substr(std::min(text.size(), text.find('\n')));  // OpenCV's directive
   const YAML::Node doc = parse_yaml_text(text, source);
@@ -185,7 +197,7 @@ ExtrinsicRecord decode_yaml(std::string text, const std::string& source) {
   ExtrinsicRecord r;
   r.camera_from_lidar = pose_from_rows(m, source);
   if (auto s = root.find("camera_from_lidar_sigma")) {
-    const std::vector<double> v = s->numbers(6);
+    const std::vector<double> v = yaml_numbers(*s, 6);
     require(v.size() == 6, "'" + source + "': camera_from_lidar_sigma must hold 6 numbers");
     std::array<double, 6> sig{};
     std::copy(v.begin(), v.end(), sig.begin());

@@ -18,7 +18,8 @@ namespace furrow::io {
 
 struct ExtrinsicRecord {
   camera::Pose camera_from_lidar;
-  // 1σ of the rotation vector (rad, 3) and of the translation (m, 3), where a solver gave it.
+  // 1σ of the rotation vector (rad, 3) and of the translation (m, 3), where a solver gave it;
+  // -1 marks a direction the poses left unconstrained.
   std::optional<std::array<double, 6>> sigma;
   std::string parent_frame = "camera";  // the frame points are mapped into
   std::string child_frame = "lidar";
