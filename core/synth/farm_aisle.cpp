@@ -22,6 +22,18 @@ cv::Matx33d FarmCamera::camera_matrix() const {
   return {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0, 0, 1};
 }
 
+bool project_floor_point(const FarmCamera& camera, const FarmPose& pose, double x_m, double y_m, cv::Point2d& pixel) {
+  const farm::PosedCamera pc(camera, pose);
+  const farm::Vec3 d = farm::Vec3{x_m, y_m, 0} - pc.centre;
+  if (d.dot(pc.forward) <= 1e-9) return false;
+  pixel = pc.project({x_m, y_m, 0});
+  return true;
+}
+
+double crop_row_x_m(int k, double y_m, double row_spacing_m, double curvature_per_m) {
+  return (k + 0.5) * row_spacing_m + 0.5 * curvature_per_m * y_m * y_m;
+}
+
 namespace {
 
 struct AisleShader {
@@ -158,6 +170,9 @@ struct AisleShader {
       const double shadow = 1.0 - 0.45 * std::exp(-edge / 0.05);
       col = floor_colour(p.x, p.y) * (floor_light(p.x, p.y) * shadow);
       s.is_class = true;
+      s.on_floor = true;
+      s.floor_x = p.x;
+      s.floor_y = p.y;
     } else if (what == 2) {
       col = cage_colour(p.y, p.z) * (0.6 * floor_light(0.3, p.y));
     } else if (what == 3) {
@@ -198,7 +213,7 @@ FarmImage render_aisle(const AisleOptions& options, const FarmPose& pose, uint64
           "lateral offset must keep the camera over the road (|offset| < half the road width)");
   require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the aisle");
   AisleShader shader{options, seed, 0.5 * options.road_width_m};
-  return farm::render(options.camera, pose, options.supersample, options.noise_sigma,
+  return farm::render(options.camera, pose, options.light, options.supersample, options.noise_sigma,
                       farm::hash3(seed, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
                                   std::llround(pose.heading_deg * 1e6)),
                       shader);

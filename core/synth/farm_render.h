@@ -63,12 +63,45 @@ struct PosedCamera {
 struct Shade {
   Rgb colour;          // 0..1 per channel before exposure
   bool is_class = false;  // road or plant
+  bool on_floor = false;  // the ray ended on the floor at (floor_x, floor_y): cast shadows apply
+  double floor_x = 0, floor_y = 0;
 };
+
+// White point of a black body at `kelvin` (Tanner Helland's fit), 0..1 per channel.
+inline Rgb black_body(double kelvin) {
+  const double t = std::clamp(kelvin, 1000.0, 40000.0) / 100.0;
+  Rgb c;
+  c.r = t <= 66 ? 1.0 : std::clamp(1.292936 * std::pow(t - 60, -0.1332047592), 0.0, 1.0);
+  c.g = t <= 66 ? std::clamp(0.39008157 * std::log(t) - 0.63184144, 0.0, 1.0)
+                : std::clamp(1.129890 * std::pow(t - 60, -0.0755148492), 0.0, 1.0);
+  c.b = t >= 66 ? 1.0 : t <= 19 ? 0.0 : std::clamp(0.54320679 * std::log(t - 10) - 1.19625409, 0.0, 1.0);
+  return c;
+}
+
+// Per-channel gain of the light: exposure times the white point relative to 6500 K, scaled to
+// keep the luma of grey, so a colour temperature shifts hue but not overall brightness.
+inline Rgb light_gain(const FarmLight& light) {
+  const Rgb w = black_body(light.colour_temperature_k), ref = black_body(6500);
+  Rgb g{w.r / ref.r, w.g / ref.g, w.b / ref.b};
+  const double luma = 0.299 * g.r + 0.587 * g.g + 0.114 * g.b;
+  return g * (light.exposure / luma);
+}
+
+// Cast-shadow factor at a floor point: 1 in the sun; in a shadow the light drops by the
+// strength and turns bluish (the shadow is lit by the sky only).
+inline Rgb shadow_factor(const FarmLight& light, double x, double y) {
+  if (light.shadow_strength <= 0) return {1, 1, 1};
+  const double n = fbm(light.shadow_seed, x / light.shadow_scale_m, y / light.shadow_scale_m, 3);
+  const double s = std::clamp((n - 0.47) / 0.06, 0.0, 1.0);  // soft edge
+  const double k = 1.0 - light.shadow_strength * s;
+  return Rgb{k * (1 - 0.12 * s), k, k * (1 + 0.15 * s)};
+}
 
 // Renders width x height: supersample^2 rays per pixel; mask from the ray through the centre.
 template <typename ShadeFn>
-FarmImage render(const FarmCamera& cam, const FarmPose& pose, int supersample, double noise_sigma, uint64_t noise_seed,
-                 ShadeFn&& shade) {
+FarmImage render(const FarmCamera& cam, const FarmPose& pose, const FarmLight& light, int supersample, double noise_sigma,
+                 uint64_t noise_seed, ShadeFn&& shade) {
+  const Rgb gain = light_gain(light);
   const PosedCamera pc(cam, pose);
   FarmImage out;
   out.image_bgr.create(cam.height, cam.width, CV_8UC3);
@@ -84,9 +117,10 @@ FarmImage render(const FarmCamera& cam, const FarmPose& pose, int supersample, d
         for (int j = 0; j < ss; ++j)
           for (int i = 0; i < ss; ++i) {
             const double du = (i + 0.5) / ss - 0.5, dv = (j + 0.5) / ss - 0.5;
-            sum += shade(pc.centre, pc.ray(u + du, v + dv)).colour;
+            const Shade sh = shade(pc.centre, pc.ray(u + du, v + dv));
+            sum += sh.on_floor ? sh.colour * shadow_factor(light, sh.floor_x, sh.floor_y) : sh.colour;
           }
-        sum = sum * (1.0 / (ss * ss));
+        sum = sum * gain * (1.0 / (ss * ss));
         mk[u] = shade(pc.centre, pc.ray(u, v)).is_class ? 255 : 0;
         const double r2 = ((u - pc.cx) * (u - pc.cx) + (v - pc.cy) * (v - pc.cy)) / half_diag2;
         const double vignette = 1.0 - 0.22 * r2;

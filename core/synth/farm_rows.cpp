@@ -23,6 +23,7 @@ struct RowsShader {
 
   // Leaf coverage at floor point (x, y): 0 none, 1 blade, 2 midrib; shadow tests a shifted point.
   int leaf_at(double x, double y, double& shade) const {
+    x -= 0.5 * o.curvature_per_m * y * y;  // straighten curved rows
     const double sp = o.row_spacing_m, ps = o.plant_spacing_m;
     const auto row = static_cast<int64_t>(std::floor(x / sp));  // rows at (row + 0.5) * sp
     for (int64_t r = row - 1; r <= row + 1; ++r) {
@@ -93,11 +94,17 @@ struct RowsShader {
       const Rgb blade{0.24, 0.50, 0.11}, rib{0.45, 0.66, 0.28};
       s.colour = (leaf == 2 ? rib : blade) * (leaf_shade * light);
       s.is_class = true;
+      s.on_floor = true;
+      s.floor_x = x;
+      s.floor_y = y;
       return s;
     }
     double ignored = 1;
     const bool shadowed = leaf_at(x - 0.035, y + 0.025, ignored) != 0;
     s.colour = soil_colour(x, y) * (light * (shadowed ? 0.6 : 1.0));
+    s.on_floor = true;
+    s.floor_x = x;
+    s.floor_y = y;
     return s;
   }
 };
@@ -111,7 +118,7 @@ FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t
           "lateral offset must keep the camera between the two rows (|offset| < half the row spacing)");
   require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
   RowsShader shader{options, seed};
-  return farm::render(options.camera, pose, options.supersample, options.noise_sigma,
+  return farm::render(options.camera, pose, options.light, options.supersample, options.noise_sigma,
                       farm::hash3(seed, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
                                   std::llround(pose.heading_deg * 1e6)),
                       shader);

@@ -23,6 +23,16 @@ struct FarmCamera {
   cv::Matx33d camera_matrix() const;  // pinhole, principal point at the image centre, no distortion
 };
 
+// Scene light, applied to every ray before vignetting and noise, so the tune/evaluate halves of a
+// test can differ in exposure, colour temperature and cast shadows with unchanged truth.
+struct FarmLight {
+  double exposure = 1.0;               // multiplies all channels
+  double colour_temperature_k = 6500;  // white balance of the light; 6500 K leaves colours as rendered
+  double shadow_strength = 0.0;        // 0: none; 0.6: shadowed floor gets 40 % of the light
+  double shadow_scale_m = 1.2;         // size of the cast-shadow blobs on the floor (trees, the robot)
+  uint64_t shadow_seed = 99;           // shadow pattern
+};
+
 struct FarmPose {
   double lateral_offset_m = 0;  // camera right of the centre line (+) or left (-)
   double heading_deg = 0;       // camera turned right (+) or left (-) of the centre line
@@ -45,6 +55,7 @@ struct AisleOptions {
   double debris_density = 1.0;       // scales feed, feathers and droppings on the road
   double noise_sigma = 2.5;          // sensor noise, 8-bit units per channel
   int supersample = 2;               // rays per pixel side (anti-aliasing)
+  FarmLight light;
 };
 
 struct RowsOptions {
@@ -53,13 +64,38 @@ struct RowsOptions {
   double plant_spacing_m = 0.25;
   double missing_plant_share = 0.05;  // gaps in the rows
   double stone_density = 1.0;
+  double curvature_per_m = 0.0;       // rows bend as x = x_row + curvature/2 * y^2 (world y, metres)
   double noise_sigma = 2.5;
   int supersample = 2;
+  FarmLight light;
+};
+
+// Vegetable beds: lettuce-like heads (green and red varieties) in rows on dark, moist soil with
+// black drip tape between the rows and sparse weeds (weeds are plants in the mask, not rows).
+struct BedsOptions {
+  FarmCamera camera = {1280, 720, 78.0, 0.8, 30.0};
+  double row_spacing_m = 0.45;
+  double plant_spacing_m = 0.30;
+  double missing_plant_share = 0.05;
+  double red_variety_share = 0.3;     // share of rows with red-leaf heads
+  double weed_density = 1.0;
+  double curvature_per_m = 0.0;
+  double noise_sigma = 2.5;
+  int supersample = 2;
+  FarmLight light;
 };
 
 // Renders one view; `seed` fixes the scene (floor, cages, plants), the pose the camera.
 // Deterministic: same options, pose and seed give the same bytes on any thread count.
 FarmImage render_aisle(const AisleOptions& options, const FarmPose& pose, uint64_t seed);
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed);
+FarmImage render_beds(const BedsOptions& options, const FarmPose& pose, uint64_t seed);
+
+// World x of crop row k at world y in the rows and beds scenes: rows sit at (k + 0.5) * spacing,
+// so the camera at x = 0 stands between rows -1 and 0.
+double crop_row_x_m(int k, double y_m, double row_spacing_m, double curvature_per_m);
+
+// Pixel where the floor point (x_m, y_m) (world frame) appears; false when it is behind the camera.
+bool project_floor_point(const FarmCamera& camera, const FarmPose& pose, double x_m, double y_m, cv::Point2d& pixel);
 
 }  // namespace furrow::synth

@@ -1,0 +1,296 @@
+// Cross-validated recipe tuning: folds by image, per-fold fits, staged choice by held-out IoU.
+#include "core/seg/cross_validation.h"
+
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <map>
+#include <utility>
+
+#include "core/util/error.h"
+#include "core/util/timing.h"
+
+namespace furrow::seg {
+namespace {
+
+struct Data {
+  const std::vector<cv::Mat>& images;
+  const std::vector<cv::Mat>& masks;
+  std::vector<cv::Mat> chromatic;  // chromatic_image() of every image
+  const FitOptions& fit;
+  std::map<std::pair<int, int>, Factor> factors;  // (source, fold or -1) -> fitted factor
+};
+
+SegmentOptions base_options() {
+  SegmentOptions o;
+  o.range = RangeMode::MinMax;
+  o.threshold = ThresholdSpec{};
+  o.morphology = Morphology::None;
+  return o;
+}
+
+// Best fixed threshold on the training images: class/background histograms of the 8-bit index.
+int fit_fixed_threshold(const SegmentOptions& recipe, const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& masks,
+                        const std::vector<int>& use) {
+  std::array<double, 256> cls{}, bg{};
+  SegmentOptions o = recipe;
+  o.threshold = ThresholdSpec{};
+  o.morphology = Morphology::None;
+  o.want_index_image = true;
+  for (int i : use) {
+    const SegmentResult r = segment_fast(images[i], o);
+    for (int y = 0; y < r.index_image.rows; ++y) {
+      const uint8_t* v = r.index_image.ptr<uint8_t>(y);
+      const uint8_t* m = masks[i].ptr<uint8_t>(y);
+      for (int x = 0; x < r.index_image.cols; ++x) (m[x] ? cls : bg)[v[x]] += 1;
+    }
+  }
+  double total_cls = 0;
+  for (double c : cls) total_cls += c;
+  // Class = index > T: TP = class above T, FP = background above T, FN = class at or below T.
+  int best_t = 128;
+  double best_iou = -1, tp = total_cls, fp = 0;
+  for (double b : bg) fp += b;
+  for (int t = 0; t < 255; ++t) {
+    tp -= cls[t];
+    fp -= bg[t];
+    const double fn = total_cls - tp;
+    const double den = tp + fp + fn;
+    const double iou = den > 0 ? tp / den : 1.0;
+    if (iou > best_iou) {
+      best_iou = iou;
+      best_t = t;
+    }
+  }
+  return best_t;
+}
+
+const std::vector<cv::Mat>& input_of(const Data& d, const RecipeCandidate& c) {
+  return c.source == FactorSource::Chromatic ? d.chromatic : d.images;
+}
+
+Factor factor_for(Data& d, const RecipeCandidate& c, const std::vector<int>& train, int fold, const Progress& progress) {
+  if (c.source == FactorSource::Preset) return c.preset;
+  const auto key = std::make_pair(static_cast<int>(c.source), fold);
+  const auto it = d.factors.find(key);
+  if (it != d.factors.end()) return it->second;
+  const WeightFamily family = c.source == FactorSource::Integer ? WeightFamily::Integer : WeightFamily::ZeroSum;
+  const Factor f = fit_integer_factor(input_of(d, c), d.masks, train, family, base_options(), d.fit, progress);
+  d.factors[key] = f;
+  return f;
+}
+
+SegmentOptions fit_candidate(Data& d, const RecipeCandidate& c, const std::vector<int>& train, int fold,
+                             const Progress& progress) {
+  SegmentOptions o;
+  o.factor = factor_for(d, c, train, fold, progress);
+  o.range = c.range;
+  o.threshold.kind = c.threshold;
+  if (c.threshold == ThresholdKind::Local) o.threshold.window_cols = o.threshold.window_rows = c.local_window_px;
+  o.morphology = c.morphology;
+  o.morph_kernel_px = c.morph_kernel_px;
+  if (c.threshold == ThresholdKind::Fixed) o.threshold.fixed_value = fit_fixed_threshold(o, input_of(d, c), d.masks, train);
+  return o;
+}
+
+std::string label_of(const RecipeCandidate& c, const SegmentOptions& fitted_all) {
+  std::string factor = c.source == FactorSource::Preset ? c.preset.name
+                                                        : to_string(c.source) + " " + factor_to_string(fitted_all.factor);
+  std::string morph = to_string(c.morphology);
+  if (c.morphology != Morphology::None) morph += " " + std::to_string(c.morph_kernel_px);
+  return factor + " | " + to_string(c.range) + " | " + to_string(fitted_all.threshold) + " | " + morph;
+}
+
+CandidateScore evaluate(Data& d, const RecipeCandidate& c, const std::vector<int>& fold_of, int folds,
+                        const std::string& stage, const Progress& progress) {
+  CandidateScore s;
+  s.stage = stage;
+  s.candidate = c;
+  s.chromatic_input = c.source == FactorSource::Chromatic;
+  const std::vector<cv::Mat>& input = input_of(d, c);
+  Confusion held;
+  for (int k = 0; k < folds; ++k) {
+    progress.check();
+    std::vector<int> train, test;
+    for (size_t i = 0; i < fold_of.size(); ++i) (fold_of[i] == k ? test : train).push_back(static_cast<int>(i));
+    const SegmentOptions o = fit_candidate(d, c, train, k, progress);
+    const Confusion fold = score_recipe(o, input, d.masks, test);
+    s.fold_iou.push_back(metrics_from(fold).iou);
+    held += fold;
+  }
+  s.held_out = metrics_from(held);
+  std::vector<int> all(fold_of.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  s.recipe = fit_candidate(d, c, all, -1, progress);
+  s.in_sample = metrics_from(score_recipe(s.recipe, input, d.masks, all));
+  s.label = label_of(c, s.recipe);
+  return s;
+}
+
+// Index of the best selectable (non-chromatic) candidate in [from, to) by held-out IoU; ties
+// keep the earlier (simpler) one.
+size_t best_of(const std::vector<CandidateScore>& all, size_t from, size_t to) {
+  size_t best = to;
+  for (size_t i = from; i < to; ++i) {
+    if (all[i].chromatic_input) continue;
+    if (best == to || all[i].held_out.iou > all[best].held_out.iou + 1e-12) best = i;
+  }
+  return best;
+}
+
+std::string explain(const std::vector<CandidateScore>& stage1, const CandidateScore& winner) {
+  const CandidateScore* integer = nullptr;
+  const CandidateScore* zero_sum = nullptr;
+  const CandidateScore* chroma = nullptr;
+  for (const CandidateScore& s : stage1) {
+    if (s.candidate.source == FactorSource::Integer) integer = &s;
+    if (s.candidate.source == FactorSource::ZeroSum) zero_sum = &s;
+    if (s.candidate.source == FactorSource::Chromatic) chroma = &s;
+  }
+  char buf[512];
+  const auto gap = [](const CandidateScore* s) { return s ? s->in_sample.iou - s->held_out.iou : 0.0; };
+  std::string why;
+  switch (winner.candidate.source) {
+    case FactorSource::ZeroSum:
+      std::snprintf(buf, sizeof buf,
+                    "zero-sum weights won (held-out IoU %.4f): they give grey the same index at any brightness, so "
+                    "light that changes between images moves the index less than the free integer fit (held-out %.4f, "
+                    "in-sample minus held-out %.4f)",
+                    winner.held_out.iou, integer ? integer->held_out.iou : 0.0, gap(integer));
+      why = buf;
+      break;
+    case FactorSource::Integer:
+      std::snprintf(buf, sizeof buf,
+                    "free integer weights won (held-out IoU %.4f against zero-sum %.4f): the class differs from the "
+                    "background in brightness as well as in colour, and that held on the unseen images",
+                    winner.held_out.iou, zero_sum ? zero_sum->held_out.iou : 0.0);
+      why = buf;
+      break;
+    case FactorSource::Preset:
+      std::snprintf(buf, sizeof buf,
+                    "the preset %s won (held-out IoU %.4f): no fitted family beat it on unseen images (integer %.4f, "
+                    "zero-sum %.4f), so fitting only added variance",
+                    winner.candidate.preset.name.c_str(), winner.held_out.iou, integer ? integer->held_out.iou : 0.0,
+                    zero_sum ? zero_sum->held_out.iou : 0.0);
+      why = buf;
+      break;
+    case FactorSource::Chromatic:
+      break;
+  }
+  if (chroma && chroma->held_out.iou > winner.held_out.iou) {
+    std::snprintf(buf, sizeof buf,
+                  "; chromatic coordinates scored higher still (held-out %.4f) but need r,g,b = R/(R+G+B) input, "
+                  "which --factor cannot express",
+                  chroma->held_out.iou);
+    why += buf;
+  }
+  return why;
+}
+
+}  // namespace
+
+std::string to_string(FactorSource source) {
+  switch (source) {
+    case FactorSource::Preset:
+      return "preset";
+    case FactorSource::Integer:
+      return "integer";
+    case FactorSource::ZeroSum:
+      return "zero-sum";
+    case FactorSource::Chromatic:
+      return "chromatic";
+  }
+  return "preset";
+}
+
+std::vector<int> assign_folds(int images, int folds) {
+  require(images >= 2, "cross-validation needs at least 2 images (got " + std::to_string(images) +
+                           "): with one image nothing is left to test on");
+  const int k = (folds <= 0 || folds >= images) ? images : std::max(2, folds);
+  std::vector<int> out(images);
+  for (int i = 0; i < images; ++i) out[i] = i % k;
+  return out;
+}
+
+cv::Mat apply_recipe(const cv::Mat& bgr, const SegmentOptions& recipe, bool chromatic_input) {
+  return segment_fast(chromatic_input ? chromatic_image(bgr) : bgr, recipe).mask;
+}
+
+RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& class_masks,
+                             const RecipeTuneOptions& options, const Progress& progress) {
+  require(images.size() == class_masks.size(), "auto-tune got " + std::to_string(images.size()) + " images but " +
+                                                   std::to_string(class_masks.size()) + " masks");
+  Stopwatch watch;
+  RecipeTuneResult result;
+  result.images = static_cast<int>(images.size());
+  const std::vector<int> fold_of = assign_folds(result.images, options.folds);
+  result.folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
+  for (size_t i = 0; i < images.size(); ++i) {
+    require(images[i].type() == CV_8UC3, "auto-tune images must be 8-bit BGR");
+    require(images[i].size() == class_masks[i].size(), "image " + std::to_string(i) + " and its mask differ in size");
+  }
+  Data d{images, class_masks, {}, options.fit, {}};
+  for (const cv::Mat& im : images) d.chromatic.push_back(chromatic_image(im));
+
+  // Stage 1: the factor.
+  std::vector<RecipeCandidate> stage1;
+  for (const Factor& f : presets()) {
+    RecipeCandidate c;
+    c.preset = f;
+    stage1.push_back(c);
+  }
+  for (FactorSource s : {FactorSource::Integer, FactorSource::ZeroSum, FactorSource::Chromatic}) {
+    RecipeCandidate c;
+    c.source = s;
+    stage1.push_back(c);
+  }
+  const double stages = options.tune_recipe ? 3.0 : 1.0;
+  for (size_t i = 0; i < stage1.size(); ++i) {
+    result.candidates.push_back(evaluate(d, stage1[i], fold_of, result.folds, "factor", progress));
+    progress.report((i + 1.0) / stage1.size() / stages, "factor");
+  }
+  size_t best = best_of(result.candidates, 0, result.candidates.size());
+  result.best_factor = result.candidates[best];
+  result.why = explain(result.candidates, result.best_factor);
+
+  if (options.tune_recipe && result.best_factor.candidate.threshold != ThresholdKind::Local &&
+      result.best_factor.candidate.source != FactorSource::Chromatic &&
+      result.best_factor.candidate.preset.kind != FactorKind::GreenDominant) {
+    // Stage 2: range x threshold with the stage-1 factor (refitted per fold as before).
+    const size_t from2 = result.candidates.size();
+    const RecipeCandidate base = result.best_factor.candidate;
+    std::vector<RecipeCandidate> stage2;
+    for (RangeMode range : {RangeMode::MinMax, RangeMode::Clamp})
+      for (ThresholdKind t : {ThresholdKind::Otsu, ThresholdKind::Fixed, ThresholdKind::Local}) {
+        RecipeCandidate c = base;
+        c.range = range;
+        c.threshold = t;
+        c.local_window_px = options.local_window_px;
+        stage2.push_back(c);
+      }
+    for (size_t i = 0; i < stage2.size(); ++i) {
+      result.candidates.push_back(evaluate(d, stage2[i], fold_of, result.folds, "range+threshold", progress));
+      progress.report((1.0 + (i + 1.0) / stage2.size()) / stages, "range and threshold");
+    }
+    best = best_of(result.candidates, from2, result.candidates.size());
+    // Stage 3: morphology on top.
+    const size_t from3 = result.candidates.size();
+    const RecipeCandidate base3 = result.candidates[best].candidate;
+    result.candidates.push_back(result.candidates[best]);
+    result.candidates.back().stage = "morphology";
+    for (Morphology m : {Morphology::Open, Morphology::Close, Morphology::OpenClose})
+      for (int k : options.morph_kernels_px) {
+        RecipeCandidate c = base3;
+        c.morphology = m;
+        c.morph_kernel_px = k;
+        result.candidates.push_back(evaluate(d, c, fold_of, result.folds, "morphology", progress));
+      }
+    progress.report(1.0, "morphology");
+    best = best_of(result.candidates, from3, result.candidates.size());
+  }
+  result.best = result.candidates[best];
+  result.ms = watch.elapsed_ms();
+  return result;
+}
+
+}  // namespace furrow::seg

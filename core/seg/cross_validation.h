@@ -1,0 +1,81 @@
+// Segmentation recipe tuning judged on images it did not see: k-fold cross-validation by image
+// (never by pixel; leave-one-image-out when folds >= images). Every candidate recipe is fitted
+// on the training folds only (its weights by Fisher + integer search, a fixed threshold by the
+// best training IoU) and scored on the held-out fold; the pooled held-out confusion gives the
+// held-out metrics, a fit on all images scored on all images the in-sample ones. The choice is
+// made by held-out IoU, one stage at a time:
+//   1. factor: every preset, fitted integer weights, fitted zero-sum weights (brightness
+//      invariant), fitted weights over chromatic coordinates (min-max + Otsu, no morphology);
+//   2. range (min-max, clamp) x threshold (Otsu, fixed fitted, local) with the stage-1 winner;
+//   3. morphology (none, open, close, open-close; kernels 3 and 5) on top of stage 2.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/seg/metrics.h"
+#include "core/seg/segment.h"
+#include "core/seg/tune.h"
+#include "core/util/progress.h"
+
+namespace furrow::seg {
+
+// Image i goes to fold i % folds (interleaved, so a sequence's neighbours land in different
+// folds). folds <= 0 or >= images: leave-one-image-out. Needs at least 2 images.
+std::vector<int> assign_folds(int images, int folds);
+
+enum class FactorSource {
+  Preset,    // a preset factor as it is
+  Integer,   // Fisher direction as integer weights, max |w| <= bound
+  ZeroSum,   // the same with weights summing to zero
+  Chromatic  // zero-sum integer weights over chromatic coordinates (input = chromatic_image())
+};
+std::string to_string(FactorSource source);  // "preset" | "integer" | "zero-sum" | "chromatic"
+
+// What is fitted per fold: the factor (unless a preset) and, for ThresholdKind::Fixed, T.
+struct RecipeCandidate {
+  FactorSource source = FactorSource::Preset;
+  Factor preset;                              // used when source == Preset
+  RangeMode range = RangeMode::MinMax;
+  ThresholdKind threshold = ThresholdKind::Otsu;
+  int local_window_px = 15;                   // ThresholdKind::Local: square window
+  Morphology morphology = Morphology::None;
+  int morph_kernel_px = 5;
+};
+
+struct CandidateScore {
+  std::string stage;        // "factor", "range+threshold", "morphology"
+  std::string label;        // e.g. "zero-sum 2G-R-B | minmax | otsu | none"
+  RecipeCandidate candidate;
+  SegmentOptions recipe;    // fitted on all images (what `best` deploys)
+  bool chromatic_input = false;  // recipe applies to chromatic_image(bgr), not to bgr
+  Metrics in_sample;        // fitted on all images, scored on all
+  Metrics held_out;         // pooled over folds, each fold scored by a fit without it
+  std::vector<double> fold_iou;  // held-out IoU per fold
+};
+
+struct RecipeTuneOptions {
+  int folds = 5;                  // <= 0 or >= images: leave-one-image-out
+  FitOptions fit;                 // Fisher sampling, integer bound, search rounds
+  int local_window_px = 15;       // window of the local threshold candidate
+  std::vector<int> morph_kernels_px{3, 5};
+  bool tune_recipe = true;        // false: stage 1 only (factor with min-max + Otsu)
+};
+
+struct RecipeTuneResult {
+  int images = 0, folds = 0;
+  std::vector<CandidateScore> candidates;  // every candidate of every stage, in order
+  CandidateScore best_factor;              // stage 1 winner (selectable by --factor)
+  CandidateScore best;                     // final winner (by held-out IoU, selectable only)
+  std::string why;                         // which factor family won and why, one sentence
+  double ms = 0;
+};
+
+RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& class_masks,
+                             const RecipeTuneOptions& options, const Progress& progress = {});
+
+// The mask of a fitted recipe (chromatic input converted first).
+cv::Mat apply_recipe(const cv::Mat& bgr, const SegmentOptions& recipe, bool chromatic_input);
+
+}  // namespace furrow::seg

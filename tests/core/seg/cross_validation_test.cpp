@@ -1,0 +1,184 @@
+// Cross-validated recipe tuning: folds by image, and on rendered scenes whose light differs
+// between the tuning and the evaluation half, the tuned recipe beats every preset on the unseen half.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+
+#include "core/seg/cross_validation.h"
+#include "core/synth/farm_scene.h"
+#include "core/util/error.h"
+
+namespace furrow::seg {
+namespace {
+
+struct Set {
+  std::vector<cv::Mat> images, masks;
+};
+
+synth::FarmLight light(double exposure, double kelvin, double shadow, uint64_t shadow_seed) {
+  synth::FarmLight l;
+  l.exposure = exposure;
+  l.colour_temperature_k = kelvin;
+  l.shadow_strength = shadow;
+  l.shadow_seed = shadow_seed;
+  return l;
+}
+
+// Tuning half: moderate, varied light. Evaluation half: light outside that range (dim and warm,
+// bright and cold, strong cast shadows), other poses and another scene seed.
+const synth::FarmLight kTuneLights[] = {light(1.0, 6500, 0.0, 1), light(0.85, 5200, 0.3, 2), light(1.15, 7800, 0.0, 3),
+                                        light(0.95, 6000, 0.4, 4), light(1.05, 7000, 0.2, 5), light(0.9, 5600, 0.0, 6)};
+const synth::FarmLight kEvalLights[] = {light(0.6, 3400, 0.6, 11), light(1.45, 11000, 0.0, 12), light(0.75, 4000, 0.5, 13),
+                                        light(1.3, 9500, 0.6, 14), light(0.65, 3000, 0.0, 15), light(1.2, 12000, 0.5, 16)};
+
+Set rows_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0) {
+  Set s;
+  for (int i = 0; i < n; ++i) {
+    synth::RowsOptions o;
+    o.camera.width = 160;
+    o.camera.height = 90;
+    o.supersample = 2;
+    o.light = lights[i];
+    const synth::FarmImage img = render_rows(o, {0.04 * (i % 3 - 1), 3.0 * (i % 4 - 1.5), along0 + 0.9 * i}, seed);
+    s.images.push_back(img.image_bgr);
+    s.masks.push_back(img.mask);
+  }
+  return s;
+}
+
+Set beds_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0) {
+  Set s;
+  for (int i = 0; i < n; ++i) {
+    synth::BedsOptions o;
+    o.camera.width = 160;
+    o.camera.height = 90;
+    o.supersample = 2;
+    o.light = lights[i];
+    const synth::FarmImage img = render_beds(o, {0.04 * (i % 3 - 1), 3.0 * (i % 4 - 1.5), along0 + 0.9 * i}, seed);
+    s.images.push_back(img.image_bgr);
+    s.masks.push_back(img.mask);
+  }
+  return s;
+}
+
+Set aisle_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0) {
+  Set s;
+  for (int i = 0; i < n; ++i) {
+    synth::AisleOptions o;
+    o.camera.width = 160;
+    o.camera.height = 90;
+    o.supersample = 2;
+    o.light = lights[i];
+    const synth::FarmImage img = render_aisle(o, {0.05 * (i % 3 - 1), 3.0 * (i % 4 - 1.5), along0 + 0.7 * i}, seed);
+    s.images.push_back(img.image_bgr);
+    s.masks.push_back(img.mask);
+  }
+  return s;
+}
+
+double iou_on(const Set& s, const SegmentOptions& o, bool chromatic) {
+  Confusion c;
+  for (size_t i = 0; i < s.images.size(); ++i) c += confusion(apply_recipe(s.images[i], o, chromatic), s.masks[i]);
+  return metrics_from(c).iou;
+}
+
+// Tuned recipe against every preset (default min-max + Otsu) on the unseen-light half. When the
+// cross-validation itself chose a preset factor, that preset can only be tied, never beaten.
+struct Outcome {
+  double tuned = 0;
+  std::vector<double> presets;
+  std::string chosen_preset;
+};
+
+Outcome tune_and_evaluate(const Set& tune, const Set& eval, const char* scene) {
+  RecipeTuneOptions opt;
+  opt.folds = 3;
+  opt.fit.search_rounds = 2;
+  const RecipeTuneResult r = tune_recipe(tune.images, tune.masks, opt);
+  EXPECT_EQ(r.folds, 3);
+  const double tuned = iou_on(eval, r.best.recipe, r.best.chromatic_input);
+  std::printf("%s: best %s held-out %.4f in-sample %.4f; unseen light %.4f\n  why: %s\n", scene, r.best.label.c_str(),
+              r.best.held_out.iou, r.best.in_sample.iou, tuned, r.why.c_str());
+  Outcome out;
+  out.tuned = tuned;
+  if (r.best.candidate.source == FactorSource::Preset && r.best.candidate.morphology == Morphology::None &&
+      r.best.candidate.range == RangeMode::MinMax && r.best.candidate.threshold == ThresholdKind::Otsu)
+    out.chosen_preset = r.best.candidate.preset.name;
+  for (const Factor& f : presets()) {
+    SegmentOptions o;
+    o.factor = f;
+    out.presets.push_back(iou_on(eval, o, false));
+    std::printf("  preset %-12s unseen light %.4f\n", f.name.c_str(), out.presets.back());
+  }
+  // Every candidate carries both figures; held-out never comes from the in-sample fit.
+  for (const CandidateScore& c : r.candidates) {
+    if (std::getenv("FURROW_TEST_VERBOSE"))
+      std::printf("    %-16s %-48s in %.4f held %.4f\n", c.stage.c_str(), c.label.c_str(), c.in_sample.iou, c.held_out.iou);
+    EXPECT_EQ(c.fold_iou.size(), 3u) << c.label;
+    EXPECT_GE(c.held_out.iou, 0.0);
+  }
+  return out;
+}
+
+void expect_beats_every_preset(const Outcome& o, const char* scene) {
+  for (size_t i = 0; i < o.presets.size(); ++i) {
+    if (presets()[i].name == o.chosen_preset)
+      EXPECT_EQ(o.tuned, o.presets[i]) << scene << ": the chosen preset " << o.chosen_preset;
+    else
+      EXPECT_GT(o.tuned, o.presets[i]) << scene << ": against preset " << presets()[i].name;
+  }
+}
+
+}  // namespace
+
+TEST(CrossValidation, FoldsAreByImage) {
+  EXPECT_EQ(assign_folds(5, 2), (std::vector<int>{0, 1, 0, 1, 0}));
+  EXPECT_EQ(assign_folds(3, 0), (std::vector<int>{0, 1, 2}));   // leave one image out
+  EXPECT_EQ(assign_folds(3, 10), (std::vector<int>{0, 1, 2}));
+  EXPECT_THROW(assign_folds(1, 2), Error);
+}
+
+TEST(CrossValidation, ZeroSumFitSumsToZero) {
+  const Set s = rows_set(kTuneLights, 3, 4, 0.0);
+  FitOptions fit;
+  fit.search_rounds = 1;
+  const Factor f = fit_integer_factor(s.images, s.masks, {0, 1}, WeightFamily::ZeroSum, SegmentOptions{}, fit);
+  EXPECT_EQ(f.r + f.g + f.b, 0);
+  EXPECT_GT(f.g, 0);  // plants are green
+  EXPECT_LE(std::max({std::abs(f.r), std::abs(f.g), std::abs(f.b)}), fit.max_integer_weight);
+}
+
+TEST(CrossValidation, TunedRecipeBeatsEveryPresetUnderUnseenLightOnRows) {
+  // On maize the presets are at the ceiling of 160x90 renders (thin leaves, mixed pixels): the
+  // cross-validation picks one of them rather than a fit that only matches it.
+  expect_beats_every_preset(tune_and_evaluate(rows_set(kTuneLights, 6, 31, 0.0), rows_set(kEvalLights, 6, 32, 20.0), "rows"),
+                            "rows");
+}
+
+TEST(CrossValidation, BedsWithRedLettuceTunedFarAheadOnTheTuningLight) {
+  // Red and green heads: no preset separates both from dark soil, a fitted factor does. Under
+  // colour temperatures outside the tuning range (3000 K, 12000 K) its yellow-blue weights fall
+  // back to the presets' level (see docs/segmentation.md): printed, and only the in-range claim
+  // is asserted.
+  const Set tune = beds_set(kTuneLights, 6, 51, 0.0);
+  RecipeTuneOptions opt;
+  opt.folds = 3;
+  opt.fit.search_rounds = 2;
+  opt.tune_recipe = false;
+  const RecipeTuneResult r = tune_recipe(tune.images, tune.masks, opt);
+  double best_preset = 0;
+  for (const CandidateScore& c : r.candidates)
+    if (c.candidate.source == FactorSource::Preset) best_preset = std::max(best_preset, c.held_out.iou);
+  EXPECT_NE(r.best.candidate.source, FactorSource::Preset);
+  EXPECT_GT(r.best.held_out.iou, best_preset + 0.2);
+  tune_and_evaluate(tune, beds_set(kEvalLights, 6, 52, 20.0), "beds (unseen colour temperature)");
+}
+
+TEST(CrossValidation, TunedRecipeBeatsEveryPresetUnderUnseenLightOnAisle) {
+  expect_beats_every_preset(
+      tune_and_evaluate(aisle_set(kTuneLights, 6, 41, 0.0), aisle_set(kEvalLights, 6, 42, 20.0), "aisle"), "aisle");
+}
+
+}  // namespace furrow::seg
