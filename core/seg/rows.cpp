@@ -1,0 +1,473 @@
+// Crop-row detection on a bird's-eye grid of the floor; see rows.h for the method.
+#include "core/seg/rows.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/util/error.h"
+#include "core/util/timing.h"
+
+namespace furrow::seg {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+struct Cell {
+  float x, y;  // floor point, robot frame (X right, Y forward), metres
+  float w;     // plant share of the cell, 0..1
+};
+
+// Floor point (X, Y) in the robot frame -> undistorted pixel; false behind the camera.
+struct FloorToImage {
+  cv::Matx33d K;
+  double h, st, ct;
+  bool operator()(double X, double Y, cv::Point2d& px) const {
+    const double yc = -Y * st + h * ct, zc = Y * ct + h * st;
+    if (zc <= 1e-6) return false;
+    const cv::Vec3d p = K * cv::Vec3d(X, yc, zc);
+    px = {p[0] / p[2], p[1] / p[2]};
+    return true;
+  }
+};
+
+// Perpendicular projection of the cells at heading psi: plant weight and cell count per bin.
+struct Profile {
+  double lo = 0, bin = 0.01;
+  std::vector<double> plant, cells;
+};
+
+Profile project(const std::vector<Cell>& cells, double psi, double lo, double hi, double bin) {
+  Profile p;
+  p.lo = lo;
+  p.bin = bin;
+  const int n = static_cast<int>(std::ceil((hi - lo) / bin)) + 1;
+  p.plant.assign(n, 0);
+  p.cells.assign(n, 0);
+  const double c = std::cos(psi), s = std::sin(psi);
+  for (const Cell& k : cells) {
+    const int b = static_cast<int>((k.x * c + k.y * s - lo) / bin);
+    if (b < 0 || b >= n) continue;
+    p.plant[b] += k.w;
+    p.cells[b] += 1;
+  }
+  return p;
+}
+
+double sharpness(const Profile& p) {
+  double score = 0;
+  for (size_t i = 0; i < p.plant.size(); ++i)
+    if (p.cells[i] > 0) score += p.plant[i] * p.plant[i] / p.cells[i];
+  return score;
+}
+
+// Weighted least squares s = a + b t (+ c t^2) over (t, s, w); t scaled for conditioning.
+bool fit_row(const std::vector<cv::Vec3d>& pts, bool quadratic, CropRow& row) {
+  const int n = quadratic ? 3 : 2;
+  cv::Matx33d A = cv::Matx33d::zeros();
+  cv::Vec3d rhs(0, 0, 0);
+  double t_scale = 0, wsum = 0;
+  for (const cv::Vec3d& p : pts) {
+    t_scale += p[2] * std::abs(p[0]);
+    wsum += p[2];
+  }
+  if (wsum <= 0) return false;
+  t_scale = std::max(1e-3, t_scale / wsum);
+  for (const cv::Vec3d& p : pts) {
+    const double t = p[0] / t_scale;
+    const double f[3] = {1, t, t * t};
+    for (int i = 0; i < n; ++i) {
+      rhs[i] += p[2] * f[i] * p[1];
+      for (int j = 0; j < n; ++j) A(i, j) += p[2] * f[i] * f[j];
+    }
+  }
+  if (!quadratic) A(2, 2) = 1;
+  cv::Vec3d x;
+  if (!cv::solve(A, rhs, x, cv::DECOMP_CHOLESKY) && !cv::solve(A, rhs, x, cv::DECOMP_SVD)) return false;
+  row.a = x[0];
+  row.b = x[1] / t_scale;
+  row.c = quadratic ? x[2] / (t_scale * t_scale) : 0.0;
+  return std::isfinite(row.a) && std::isfinite(row.b) && std::isfinite(row.c);
+}
+
+}  // namespace
+
+GroundCamera ground_camera_from_fov(int width, int height, double diagonal_fov_deg, double height_m, double tilt_deg) {
+  require(width > 0 && height > 0, "camera image size must be positive");
+  require(diagonal_fov_deg > 1 && diagonal_fov_deg < 179, "diagonal field of view must be between 1 and 179 degrees");
+  GroundCamera cam;
+  const double f = 0.5 * std::hypot(width, height) / std::tan(0.5 * diagonal_fov_deg * kPi / 180.0);
+  cam.camera_matrix = {f, 0, 0.5 * (width - 1), 0, f, 0.5 * (height - 1), 0, 0, 1};
+  cam.height_m = height_m;
+  cam.tilt_deg = tilt_deg;
+  return cam;
+}
+
+bool polyline_u_at(const std::vector<cv::Point2d>& poly, double v, double& u) {
+  for (size_t i = 1; i < poly.size(); ++i) {
+    const cv::Point2d &p = poly[i - 1], &q = poly[i];
+    if ((v - p.y) * (v - q.y) > 0) continue;
+    const double dv = q.y - p.y;
+    u = std::abs(dv) < 1e-12 ? 0.5 * (p.x + q.x) : p.x + (q.x - p.x) * (v - p.y) / dv;
+    return true;
+  }
+  return false;
+}
+
+RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const RowOptions& o) {
+  require(!mask_in.empty() && mask_in.type() == CV_8UC1, "crop rows need an 8-bit single-channel mask");
+  require(o.min_spacing_m > 0.05 && o.max_spacing_m > o.min_spacing_m, "row spacing range must be 0.05 m < min < max");
+  require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
+  require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0, "bird's-eye extent must be positive");
+  require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
+  Stopwatch total, stage;
+  RowsResult out;
+
+  cv::Mat mask = mask_in;
+  if (!camera.distortion.empty()) cv::undistort(mask_in, mask, cv::Mat(camera.camera_matrix), camera.distortion);
+  const double tilt = camera.tilt_deg * kPi / 180.0;
+  const FloorToImage to_image{camera.camera_matrix, camera.height_m, std::sin(tilt), std::cos(tilt)};
+  GroundCamera undistorted = camera;
+  undistorted.distortion = cv::Mat();
+  const cv::Matx33d& K = camera.camera_matrix;
+  cv::Point2d near_pt;
+  require(pixel_to_ground(undistorted, {K(0, 2), mask.rows - 1.0}, near_pt),
+          "the bottom image row is above the horizon: the camera must look down at the floor (check --tilt-deg)");
+  out.near_m = near_pt.y;
+  out.far_m = std::min(out.near_m + o.depth_m, o.max_range_m);
+  cv::Point2d top_pt;
+  if (pixel_to_ground(undistorted, {K(0, 2), 0.0}, top_pt)) out.far_m = std::min(out.far_m, top_pt.y);
+  if (out.far_m <= out.near_m + 5 * o.cell_m) {
+    out.reason = "the image shows too little floor within the range";
+    out.total_ms = total.elapsed_ms();
+    return out;
+  }
+
+  // Bird's-eye grid: row i at Y = near + (i + 0.5) cell, column j at X = -hw + (j + 0.5) cell.
+  const int nx = static_cast<int>(std::ceil(2 * o.half_width_m / o.cell_m));
+  const int ny = static_cast<int>(std::ceil((out.far_m - out.near_m) / o.cell_m));
+  cv::Mat map_u(ny, nx, CV_32F), map_v(ny, nx, CV_32F);
+  for (int i = 0; i < ny; ++i) {
+    const double Y = out.near_m + (i + 0.5) * o.cell_m;
+    float* mu = map_u.ptr<float>(i);
+    float* mv = map_v.ptr<float>(i);
+    for (int j = 0; j < nx; ++j) {
+      cv::Point2d px;
+      if (!to_image(-o.half_width_m + (j + 0.5) * o.cell_m, Y, px)) px = {-1e6, -1e6};
+      mu[j] = static_cast<float>(px.x);
+      mv[j] = static_cast<float>(px.y);
+    }
+  }
+  cv::Mat plant_f, bird;
+  cv::Mat binary = mask != 0;
+  binary.convertTo(plant_f, CV_32F, 1.0 / 255.0);
+  cv::remap(plant_f, bird, map_u, map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
+  std::vector<Cell> cells;
+  cells.reserve(static_cast<size_t>(nx) * ny);
+  double plant_total = 0;
+  for (int i = 0; i < ny; ++i) {
+    const float* mu = map_u.ptr<float>(i);
+    const float* mv = map_v.ptr<float>(i);
+    const float* b = bird.ptr<float>(i);
+    for (int j = 0; j < nx; ++j) {
+      if (mu[j] < 0 || mv[j] < 0 || mu[j] > mask.cols - 1 || mv[j] > mask.rows - 1) continue;
+      cells.push_back({static_cast<float>(-o.half_width_m + (j + 0.5) * o.cell_m),
+                       static_cast<float>(out.near_m + (i + 0.5) * o.cell_m), b[j]});
+      plant_total += b[j];
+    }
+  }
+  out.timings.push_back({"bird's-eye grid", stage.elapsed_ms()});
+  stage.restart();
+  if (cells.size() < 100 || plant_total < 20 || plant_total > 0.9 * static_cast<double>(cells.size())) {
+    out.reason = plant_total < 20 ? "the mask has (almost) no plants on the floor in view"
+                                  : "the mask is (almost) all plants: no rows to tell apart";
+    out.total_ms = total.elapsed_ms();
+    return out;
+  }
+
+  // 1. Heading: sharpest perpendicular projection, coarse then fine.
+  const double reach = o.half_width_m + out.far_m;
+  const double max_psi = std::clamp(o.max_heading_deg, 0.0, 60.0) * kPi / 180.0;
+  double best_psi = 0, best_score = -1;
+  const auto search = [&](double from, double to, double step) {
+    for (double psi = from; psi <= to + 1e-12; psi += step) {
+      const double sc = sharpness(project(cells, psi, -reach, reach, 0.02));
+      if (sc > best_score) {
+        best_score = sc;
+        best_psi = psi;
+      }
+    }
+  };
+  search(-max_psi, max_psi, kPi / 180.0);
+  const double centre = best_psi;
+  search(centre - kPi / 180.0, centre + kPi / 180.0, 0.1 * kPi / 180.0);
+  out.rows_heading_deg = best_psi * 180.0 / kPi;
+  out.timings.push_back({"heading", stage.elapsed_ms()});
+  stage.restart();
+
+  // 2. Spacing from the autocorrelation of the plant density across the rows.
+  const Profile prof = project(cells, best_psi, -reach, reach, o.cell_m);
+  const int nb = static_cast<int>(prof.plant.size());
+  const double max_cells = *std::max_element(prof.cells.begin(), prof.cells.end());
+  std::vector<double> density(nb, 0);
+  std::vector<char> valid(nb, 0);
+  double mean = 0;
+  int nvalid = 0;
+  for (int i = 0; i < nb; ++i)
+    if (prof.cells[i] >= std::max(5.0, o.min_row_length * max_cells)) {
+      valid[i] = 1;
+      density[i] = prof.plant[i] / prof.cells[i];
+      mean += density[i];
+      ++nvalid;
+    }
+  if (nvalid < 10) {
+    out.reason = "too little floor seen across the rows";
+    out.total_ms = total.elapsed_ms();
+    return out;
+  }
+  mean /= nvalid;
+  for (int i = 0; i < nb; ++i)
+    if (!valid[i]) density[i] = mean;
+  double spacing = o.spacing_hint_m;
+  if (spacing <= 0) {
+    const int lag0 = static_cast<int>(std::floor(o.min_spacing_m / o.cell_m));
+    const int lag1 = static_cast<int>(std::ceil(o.max_spacing_m / o.cell_m));
+    std::vector<double> r(lag1 + 2, 0);
+    for (int lag = std::max(1, lag0 - 1); lag <= lag1 + 1 && lag < nb; ++lag) {
+      double sum = 0;
+      int n = 0;
+      for (int i = 0; i + lag < nb; ++i)
+        if (valid[i] && valid[i + lag]) {
+          sum += (density[i] - mean) * (density[i + lag] - mean);
+          ++n;
+        }
+      r[lag] = n > 10 ? sum / n : 0;
+    }
+    double rmax = 0;
+    for (int lag = lag0; lag <= lag1 && lag < nb; ++lag) rmax = std::max(rmax, r[lag]);
+    if (rmax <= 0) {
+      out.reason = "no periodic pattern across the rows within the spacing range";
+      out.total_ms = total.elapsed_ms();
+      return out;
+    }
+    // The first local maximum that comes close to the strongest: the fundamental, not a harmonic.
+    int pick = -1;
+    for (int lag = std::max(lag0, 1); lag <= lag1 && lag + 1 < static_cast<int>(r.size()); ++lag)
+      if (r[lag] >= r[lag - 1] && r[lag] >= r[lag + 1] && r[lag] >= 0.7 * rmax) {
+        pick = lag;
+        break;
+      }
+    if (pick < 0) {
+      out.reason = "no clear row spacing within the search range";
+      out.total_ms = total.elapsed_ms();
+      return out;
+    }
+    const double den = r[pick - 1] - 2 * r[pick] + r[pick + 1];
+    const double shift = std::abs(den) > 1e-12 ? std::clamp(0.5 * (r[pick - 1] - r[pick + 1]) / den, -0.5, 0.5) : 0.0;
+    spacing = (pick + shift) * o.cell_m;
+  }
+  out.spacing_m = spacing;
+  out.timings.push_back({"spacing", stage.elapsed_ms()});
+  stage.restart();
+
+  // 3. Comb phase on the smoothed density, then rows with enough support.
+  std::vector<double> smooth;
+  {
+    const double sigma = std::max(1.0, spacing / 8 / o.cell_m);
+    const cv::Mat src(1, nb, CV_64F, density.data());
+    cv::Mat dst;
+    const int k = 2 * static_cast<int>(std::ceil(3 * sigma)) + 1;
+    cv::GaussianBlur(src, dst, {k, 1}, sigma, 0, cv::BORDER_REPLICATE);
+    smooth.assign(dst.ptr<double>(0), dst.ptr<double>(0) + nb);
+  }
+  const double sp_bins = spacing / o.cell_m;
+  double best_phase = 0, best_comb = -1e300;
+  for (double ph = 0; ph < sp_bins; ph += 1) {
+    double sum = 0;
+    for (double x = ph; x < nb; x += sp_bins) sum += smooth[static_cast<int>(x)] - mean;
+    if (sum > best_comb) {
+      best_comb = sum;
+      best_phase = ph;
+    }
+  }
+  struct Tooth {
+    double s, support;
+  };
+  std::vector<Tooth> teeth;
+  double max_support = 0;
+  for (double x = best_phase; x < nb; x += sp_bins) {
+    const int half = static_cast<int>(sp_bins / 4);
+    const int c = static_cast<int>(std::lround(x));
+    double sum = 0, cnt = 0, wx = 0, wsum = 0, floor_level = 1e300;
+    for (int i = std::max(0, c - half); i <= std::min(nb - 1, c + half); ++i) floor_level = std::min(floor_level, smooth[i]);
+    bool seen = true;
+    for (int i = c - half; i <= c + half; ++i) {
+      if (i < 0 || i >= nb || !valid[i]) {
+        seen = false;
+        break;
+      }
+      sum += density[i];
+      cnt += 1;
+      const double w = std::max(0.0, density[i] - floor_level);
+      wx += w * i;
+      wsum += w;
+    }
+    if (!seen || cnt == 0) continue;  // the row runs off the grid or out of the image
+    const double centroid = wsum > 0 ? wx / wsum : x;
+    teeth.push_back({prof.lo + (centroid + 0.5) * o.cell_m, sum / cnt});
+    max_support = std::max(max_support, sum / cnt);
+  }
+  const double c_psi = std::cos(best_psi), s_psi = std::sin(best_psi);
+  std::vector<std::vector<cv::Vec3d>> row_points;  // (t, s, w) of the cells each row was fitted to
+  for (const Tooth& tooth : teeth) {
+    if (tooth.support < o.min_row_support * max_support) continue;
+    CropRow row;
+    row.a = tooth.s;
+    row.support = tooth.support;
+    // Two passes: cells within 0.4 spacing of the current curve, weighted by their plant share.
+    bool ok = true;
+    std::vector<cv::Vec3d> last_points;
+    for (int pass = 0; pass < 2 && ok; ++pass) {
+      std::vector<cv::Vec3d>& pts = last_points;
+      pts.clear();
+      double t_min = 1e300, t_max = -1e300;
+      for (const Cell& k : cells) {
+        if (k.w <= 0) continue;
+        const double s = k.x * c_psi + k.y * s_psi, t = -k.x * s_psi + k.y * c_psi;
+        if (std::abs(s - row.s_at(t)) > 0.4 * spacing) continue;
+        pts.emplace_back(t, s, k.w);
+        t_min = std::min(t_min, t);
+        t_max = std::max(t_max, t);
+      }
+      ok = pts.size() >= 20 && fit_row(pts, false, row);
+      // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
+      // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
+      if (ok && pass == 1 && o.curved && t_max - t_min > 1.5) {
+        CropRow bent = row;
+        if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing)
+          row = bent;
+      }
+    }
+    if (ok) {
+      out.rows.push_back(row);
+      row_points.push_back(std::move(last_points));
+    }
+  }
+  // Rows are parallel on the floor: one slope (and, when most rows bend, one bend) for all of
+  // them with each row's own offset, so every row's plants set the direction the navigation
+  // line depends on.
+  if (out.rows.size() >= 2) {
+    const auto bent = std::count_if(out.rows.begin(), out.rows.end(), [](const CropRow& r) { return r.c != 0; });
+    const bool quad = 2 * bent > static_cast<long>(out.rows.size());
+    cv::Matx22d A = cv::Matx22d::zeros();
+    cv::Vec2d rhs(0, 0);
+    std::vector<cv::Vec3d> means(out.rows.size());  // weighted mean of t, t^2, s per row
+    for (size_t k = 0; k < out.rows.size(); ++k) {
+      double w = 0;
+      cv::Vec3d m(0, 0, 0);
+      for (const cv::Vec3d& p : row_points[k]) {
+        w += p[2];
+        m += p[2] * cv::Vec3d(p[0], p[0] * p[0], p[1]);
+      }
+      means[k] = m * (1.0 / w);
+      for (const cv::Vec3d& p : row_points[k]) {
+        const cv::Vec2d f(p[0] - means[k][0], quad ? p[0] * p[0] - means[k][1] : 0.0);
+        A += p[2] * f * f.t();
+        rhs += p[2] * f * (p[1] - means[k][2]);
+      }
+    }
+    if (!quad) A(1, 1) = 1;
+    cv::Vec2d bc;
+    if (cv::solve(A, rhs, bc, cv::DECOMP_SVD) && std::isfinite(bc[0]) && std::isfinite(bc[1]))
+      for (size_t k = 0; k < out.rows.size(); ++k) {
+        out.rows[k].b = bc[0];
+        out.rows[k].c = quad ? bc[1] : 0.0;
+        out.rows[k].a = means[k][2] - bc[0] * means[k][0] - out.rows[k].c * means[k][1];
+      }
+  }
+  std::sort(out.rows.begin(), out.rows.end(), [](const CropRow& p, const CropRow& q) { return p.a < q.a; });
+  out.timings.push_back({"rows", stage.elapsed_ms()});
+  stage.restart();
+
+  // Image polylines: the part of each row inside the grid and the image, near to far.
+  const auto trace = [&](CropRow& row) {
+    row.polyline_px.clear();
+    const double step = 0.02;
+    for (double t = out.near_m - o.half_width_m; t <= out.far_m + o.half_width_m; t += step) {
+      const double s = row.s_at(t);
+      const double X = s * c_psi - t * s_psi, Y = s * s_psi + t * c_psi;
+      if (Y < out.near_m || Y > out.far_m || std::abs(X) > o.half_width_m) continue;
+      cv::Point2d px;
+      if (!to_image(X, Y, px) || px.x < 0 || px.y < 0 || px.x > mask.cols - 1 || px.y > mask.rows - 1) continue;
+      if (!camera.distortion.empty()) {
+        // Back to the distorted image the mask came in.
+        std::vector<cv::Point3d> obj{{(px.x - K(0, 2)) / K(0, 0), (px.y - K(1, 2)) / K(1, 1), 1.0}};
+        std::vector<cv::Point2d> img;
+        cv::projectPoints(obj, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), cv::Mat(K), camera.distortion, img);
+        px = img[0];
+      }
+      row.polyline_px.push_back(px);
+    }
+    if (!row.polyline_px.empty()) {
+      row.bottom_px = row.polyline_px.front();
+      row.top_px = row.polyline_px.back();
+    }
+  };
+  for (CropRow& row : out.rows) trace(row);
+  out.rows.erase(std::remove_if(out.rows.begin(), out.rows.end(), [](const CropRow& r) { return r.polyline_px.size() < 2; }),
+                 out.rows.end());
+
+  // 4. Navigation line.
+  if (o.nav == RowNavMode::Straddle) {
+    int k = -1;
+    for (int i = 0; i < static_cast<int>(out.rows.size()); ++i)
+      if (k < 0 || std::abs(out.rows[i].a) < std::abs(out.rows[k].a)) k = i;
+    out.left_row = out.right_row = k;
+  } else {
+    for (int i = 0; i < static_cast<int>(out.rows.size()); ++i) {
+      if (out.rows[i].a < 0) out.left_row = i;
+      if (out.rows[i].a >= 0 && out.right_row < 0) out.right_row = i;
+    }
+  }
+  if (out.left_row < 0 || out.right_row < 0) {
+    out.reason = o.nav == RowNavMode::Straddle ? "no row found" : "no row found on one side of the camera";
+    out.left_row = out.right_row = -1;
+  } else {
+    const CropRow &l = out.rows[out.left_row], &r = out.rows[out.right_row];
+    if (o.nav == RowNavMode::Between && std::abs((r.a - l.a) - spacing) > 0.35 * spacing) {
+      out.reason = cv::format("the rows either side of the camera are %.2f m apart, not one spacing (%.2f m): a row is missing",
+                              r.a - l.a, spacing);
+    } else {
+      out.nav.a = 0.5 * (l.a + r.a);
+      out.nav.b = 0.5 * (l.b + r.b);
+      out.nav.c = 0.5 * (l.c + r.c);
+      out.nav.support = std::min(l.support, r.support);
+      trace(out.nav);
+      // At the camera's own floor point (t = 0): the curve extrapolated from the nearest floor seen.
+      const double t0 = 0;
+      const double s0 = out.nav.s_at(t0), ds = out.nav.b + 2 * out.nav.c * t0;
+      const cv::Point2d p0(s0 * c_psi - t0 * s_psi, s0 * s_psi + t0 * c_psi);
+      cv::Point2d d(ds * c_psi - s_psi, ds * s_psi + c_psi);
+      d *= 1.0 / std::hypot(d.x, d.y);
+      out.ground.valid = true;
+      out.ground.heading_deg = -std::atan2(d.x, d.y) * 180.0 / kPi;
+      out.ground.lateral_m = p0.y * d.x - p0.x * d.y;
+      out.ground.near_point_m = p0;
+      const double t1 = out.far_m;
+      const double s1 = out.nav.s_at(t1);
+      out.ground.far_point_m = {s1 * c_psi - t1 * s_psi, s1 * s_psi + t1 * c_psi};
+      if (out.nav.polyline_px.size() >= 2) {
+        const cv::Point2d b = out.nav.bottom_px, t = out.nav.top_px;
+        out.nav_line = {b.x, b.y, std::abs(t.y - b.y) > 1e-9 ? (t.x - b.x) / (t.y - b.y) : 0.0};
+      }
+      out.found = true;
+    }
+  }
+  out.timings.push_back({"navigation", stage.elapsed_ms()});
+  out.total_ms = total.elapsed_ms();
+  return out;
+}
+
+}  // namespace furrow::seg

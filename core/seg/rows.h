@@ -1,0 +1,81 @@
+// Crop rows from a vegetation mask, and the navigation line between them. The mask is mapped to
+// a bird's-eye grid on the floor with the calibrated camera (GroundCamera, as for the aisle), so
+// rows that converge in the image are parallel there; then:
+//  1. heading: the angle whose perpendicular projection of the plant cells is sharpest
+//     (coarse 1 degree, then 0.1 degree);
+//  2. spacing: the first strong peak of the projection's autocorrelation within the search range;
+//  3. rows: the comb of that spacing that collects most plants, each tooth moved to its local
+//     centroid and then fitted as s = a + b t + c t^2 over the cells near it (s across the rows,
+//     t along them), so gently curved rows follow the plants;
+//  4. navigation: the centre of the two rows either side of the camera (or the row the robot
+//     straddles), with lateral offset and heading on the floor.
+#pragma once
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "core/seg/navline.h"
+#include "core/seg/segment.h"
+
+namespace furrow::seg {
+
+enum class RowNavMode {
+  Between,  // centre line of the nearest rows left and right of the camera
+  Straddle  // the row nearest to the camera (a robot whose wheels run either side of it)
+};
+
+struct RowOptions {
+  double min_spacing_m = 0.25;     // search range of the row spacing
+  double max_spacing_m = 1.2;
+  double spacing_hint_m = 0;       // > 0: use this spacing instead of estimating it
+  double half_width_m = 1.5;       // bird's-eye grid: lateral extent either side of the camera
+  double depth_m = 4.0;            // bird's-eye grid: forward extent from the nearest floor the image shows
+  double max_range_m = 12.0;       // never map floor farther than this (far pixels are smeared)
+  double cell_m = 0.01;            // bird's-eye cell side
+  double max_heading_deg = 25.0;   // heading search range, either side
+  bool curved = false;             // also try s = a + b t + c t^2 per row, kept when the bend is
+                                   // real (sagitta >= 5 % of the spacing); straight rows are measured
+                                   // better without it (docs/segmentation.md)
+  double min_row_support = 0.35;   // a row's plant density must reach this share of the densest row
+  double min_row_length = 0.3;     // share of the grid depth a row must be seen over
+  RowNavMode nav = RowNavMode::Between;
+};
+
+// One row on the floor in the row frame: s across the rows (metres, + to the right), t along
+// them (metres ahead), both from the camera's floor point; s(t) = a + b t + c t^2.
+struct CropRow {
+  double a = 0, b = 0, c = 0;
+  double s_at(double t) const { return a + (b + c * t) * t; }
+  double support = 0;                   // mean plant density near the row, 0..1
+  cv::Point2d top_px, bottom_px;        // far and near end in the image (inside the image)
+  std::vector<cv::Point2d> polyline_px; // the row in the image, near to far
+};
+
+struct RowsResult {
+  bool found = false;
+  std::string reason;                   // why no navigation line (rows may still be listed)
+  double spacing_m = 0;                 // estimated (or the hint)
+  double rows_heading_deg = 0;          // camera heading relative to the rows (same sign as GroundLine)
+  std::vector<CropRow> rows;            // left to right
+  int left_row = -1, right_row = -1;    // the rows the navigation line runs between (equal: straddled)
+  CropRow nav;                          // the navigation line as a row (its polyline and ends)
+  ImageLine nav_line;                   // straight image line through nav's ends
+  GroundLine ground;                    // lateral_m, heading_deg of the navigation line
+  double near_m = 0, far_m = 0;         // floor distances the grid covered
+  std::vector<StageTiming> timings;
+  double total_ms = 0;
+};
+
+// mask: CV_8U, nonzero = plant. Never throws for a mask without rows: found = false, reason set.
+// Throws furrow::Error when the camera cannot see the floor (tilt, height) or the options are bad.
+RowsResult detect_rows(const cv::Mat& mask, const GroundCamera& camera, const RowOptions& options);
+
+// A pinhole GroundCamera for an image of this size from a diagonal field of view (principal
+// point at the centre, no distortion): what `furrow rows` uses without --calib.
+GroundCamera ground_camera_from_fov(int width, int height, double diagonal_fov_deg, double height_m, double tilt_deg);
+
+// u of a polyline (ordered by v, either way) at image row v; false outside its v range.
+bool polyline_u_at(const std::vector<cv::Point2d>& polyline_px, double v, double& u);
+
+}  // namespace furrow::seg
