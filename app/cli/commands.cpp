@@ -13,6 +13,7 @@ void add_synth_farm_commands(CLI::App& root, CommandContext& context);  // synth
 void add_segment_command(CLI::App& root, CommandContext& context);      // segment eval, segment tune
 void add_navline_command(CLI::App& root, CommandContext& context);      // navline
 void add_cloud_command(CLI::App& root, CommandContext& context);        // cloud info, cloud convert
+void add_rows_command(CLI::App& root, CommandContext& context);         // rows
 
 CLI::App& subcommand_group(CLI::App& root, const std::string& name, const std::string& description) {
   for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; })) {
@@ -34,6 +35,7 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_segment_command(root, context);
   add_navline_command(root, context);
   add_cloud_command(root, context);
+  add_rows_command(root, context);
 }
 
 }  // namespace furrow::app

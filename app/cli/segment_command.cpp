@@ -1,5 +1,5 @@
-// `furrow segment eval|tune`: segmentation metrics against ground-truth masks and the factor
-// auto-tune (core/seg). Masks are matched to images by file stem.
+// `furrow segment eval|tune`: segmentation metrics against ground-truth masks and the
+// cross-validated recipe auto-tune (core/seg/cross_validation.h). Masks are matched to images by file stem.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -14,9 +14,9 @@
 #include "app/cli/command.h"
 #include "app/cli/seg_cli_common.h"
 #include "core/io/atomic_file.h"
+#include "core/seg/cross_validation.h"
 #include "core/seg/metrics.h"
 #include "core/seg/preset_io.h"
-#include "core/seg/tune.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
@@ -125,38 +125,57 @@ void add_eval(CLI::App& group, CommandContext& context) {
 struct TuneArgs {
   std::string images, masks, save_preset;
   int positive = 255;
+  int folds = 5;
+  int max_weight = 8;
+  bool factor_only = false;
 };
 
 void add_tune(CLI::App& group, CommandContext& context) {
-  auto* cmd = group.add_subcommand("tune", "Find the colour factor that best separates the masks' class (Fisher), beside every preset");
+  auto* cmd = group.add_subcommand(
+      "tune", "Cross-validated recipe tuning by image: factor families, range, threshold and morphology, in-sample and held-out IoU");
   auto a = std::make_shared<TuneArgs>();
   cmd->add_option("--images", a->images, "Folder of images")->required();
   cmd->add_option("--masks", a->masks, "Folder of ground-truth masks, matched by file stem")->required();
   cmd->add_option("--positive", a->positive, "Mask value of the class: 255 or 0")->check(CLI::IsMember({0, 255}));
-  cmd->add_option("--save-preset", a->save_preset, "Write the best factor as a preset YAML for the robot");
+  cmd->add_option("--folds", a->folds, "Cross-validation folds by image (0 or >= images: leave one image out; default 5)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--max-weight", a->max_weight, "Bound on |weight| of fitted integer factors (default 8)")
+      ->check(CLI::Range(1, 42));
+  cmd->add_flag("--factor-only", a->factor_only, "Tune the factor only (min-max + Otsu, no morphology)");
+  cmd->add_option("--save-preset", a->save_preset, "Write the best recipe as a preset YAML for the robot");
   cmd->callback([&context, a] {
     const LabelledSet set = load_labelled(a->images, a->masks, a->positive);
     require(!set.images.empty(), "no images found in " + a->images);
-    const seg::TuneResult r = seg::tune_factor(set.images, set.masks, seg::TuneOptions{});
-    std::cout << std::fixed << std::setprecision(4) << "fisher direction (R, G, B) = (" << r.fisher_r << ", " << r.fisher_g
-              << ", " << r.fisher_b << ") over " << r.images << " images\n";
-    std::cout << std::left << std::setw(22) << "factor" << std::right << std::setw(9) << "IoU" << std::setw(9) << "PA"
-              << std::setw(9) << "CPA" << std::setw(9) << "MPA" << std::setw(9) << "MIoU" << "\n";
-    auto row = [](const seg::FactorScore& s, const std::string& tag) {
-      std::cout << std::left << std::setw(22) << (s.spec + tag) << std::right << std::fixed << std::setprecision(4)
-                << std::setw(9) << s.metrics.iou << std::setw(9) << s.metrics.pa << std::setw(9) << s.metrics.cpa
-                << std::setw(9) << s.metrics.mpa << std::setw(9) << s.metrics.miou << "\n";
-    };
-    for (const seg::FactorScore& p : r.presets) row(p, "");
-    row(r.tuned, " (tuned)");
+    seg::RecipeTuneOptions options;
+    options.folds = a->folds;
+    options.fit.max_integer_weight = a->max_weight;
+    options.tune_recipe = !a->factor_only;
+    const seg::RecipeTuneResult r = seg::tune_recipe(set.images, set.masks, options);
+    std::cout << r.images << " images, " << r.folds << " folds by image"
+              << (r.folds == r.images ? " (leave one image out)" : "") << "; IoU_in: fitted and scored on all images, "
+              << "IoU_held: each fold scored by a fit without it\n";
+    std::cout << std::left << std::setw(17) << "stage" << std::setw(52) << "factor | range | threshold | morphology"
+              << std::right << std::setw(9) << "IoU_in" << std::setw(10) << "IoU_held" << std::setw(9) << "PA_held" << "\n";
+    for (const seg::CandidateScore& c : r.candidates) {
+      std::string label = c.label;
+      if (c.chromatic_input) label += " (*)";
+      std::cout << std::left << std::setw(17) << c.stage << std::setw(52) << label << std::right << std::fixed
+                << std::setprecision(4) << std::setw(9) << c.in_sample.iou << std::setw(10) << c.held_out.iou
+                << std::setw(9) << c.held_out.pa << "\n";
+    }
+    std::cout << "(*) chromatic input r,g,b = R/(R+G+B): reported, not selectable (--factor cannot express it)\n";
+    std::cout << "why: " << r.why << "\n";
+    const seg::SegmentOptions& best = r.best.recipe;
+    std::cout << "recipe: --factor " << factor_spec(best.factor) << " --range " << seg::to_string(best.range)
+              << " --threshold " << seg::to_string(best.threshold) << " --morphology " << seg::to_string(best.morphology);
+    if (best.morphology != seg::Morphology::None) std::cout << " --morph-kernel " << best.morph_kernel_px;
+    std::cout << std::fixed << std::setprecision(4) << "  (in-sample IoU " << r.best.in_sample.iou << ")\n";
     if (!a->save_preset.empty()) {
-      seg::SegmentOptions o;
-      o.factor = r.best.factor;
-      seg::save_preset(a->save_preset, o);
+      seg::save_preset(a->save_preset, best);
       std::cout << "saved preset " << a->save_preset << "\n";
     }
-    std::cout << "best=" << factor_spec(r.best.factor) << " IoU=" << std::fixed << std::setprecision(4)
-              << r.best.metrics.iou << "\n";
+    std::cout << "best=" << factor_spec(best.factor) << " IoU=" << std::fixed << std::setprecision(4) << r.best.held_out.iou
+              << "\n";
     context.exit_code = 0;
   });
 }

@@ -326,28 +326,34 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     CropRow row;
     row.a = tooth.s;
     row.support = tooth.support;
-    // Two passes: cells within 0.4 spacing of the current curve, weighted by their plant share.
-    bool ok = true;
+    // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
+    // plant share: a line; the line or a bend; the same model with plant centres counting more
+    // than leaf tips, whose spread is random.
+    bool ok = true, bend = false;
     std::vector<cv::Vec3d> last_points;
-    for (int pass = 0; pass < 2 && ok; ++pass) {
+    for (int pass = 0; pass < 3 && ok; ++pass) {
       std::vector<cv::Vec3d>& pts = last_points;
       pts.clear();
       double t_min = 1e300, t_max = -1e300;
       for (const Cell& k : cells) {
         if (k.w <= 0) continue;
         const double s = k.x * c_psi + k.y * s_psi, t = -k.x * s_psi + k.y * c_psi;
-        if (std::abs(s - row.s_at(t)) > 0.4 * spacing) continue;
-        pts.emplace_back(t, s, k.w);
+        const double d = s - row.s_at(t);
+        if (std::abs(d) > 0.4 * spacing) continue;
+        const double z = d / (0.2 * spacing);
+        pts.emplace_back(t, s, pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z));
         t_min = std::min(t_min, t);
         t_max = std::max(t_max, t);
       }
-      ok = pts.size() >= 20 && fit_row(pts, false, row);
+      ok = pts.size() >= 20 && fit_row(pts, bend, row);
       // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
       // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
       if (ok && pass == 1 && o.curved && t_max - t_min > 1.5) {
         CropRow bent = row;
-        if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing)
+        if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing) {
           row = bent;
+          bend = true;
+        }
       }
     }
     if (ok) {

@@ -1,0 +1,159 @@
+// `furrow rows --input DIR|VIDEO --factor SPEC [--threshold T] [--calib FILE] [--camera-height M]
+// [--tilt-deg D] --csv`: crop rows per frame (core/seg/rows.h) and the navigation line between
+// the rows either side of the camera. CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,
+// heading_deg with a line per detected row (row 0 the leftmost) and one `nav` line per frame.
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <sstream>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+
+#include "app/cli/command.h"
+#include "app/cli/seg_cli_common.h"
+#include "core/io/atomic_file.h"
+#include "core/seg/rows.h"
+#include "core/util/error.h"
+
+namespace furrow::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RowsArgs {
+  SegArgs seg;
+  std::string input, calib, csv_file;
+  bool csv = false, curved = false, straddle = false;
+  double camera_height_m = 1.0;
+  double tilt_deg = 25.0;
+  double fov_deg = 78.0;
+  double spacing_m = 0;
+  double depth_m = 4.0;
+};
+
+// Frames of a folder (sorted by name, via list_images) or a video file. To be replaced by
+// core/dataset's capture reader once that is on main.
+class Frames {
+ public:
+  explicit Frames(const std::string& input) {
+    require(fs::exists(input), "input not found: " + input + " (give a folder of images or a video file)");
+    if (fs::is_directory(input)) {
+      files_ = list_images(input);
+    } else {
+      video_.open(input);
+      require(video_.isOpened(), "cannot open video " + input + " (OpenCV VideoCapture failed: unknown format?)");
+    }
+  }
+  bool next(cv::Mat& frame, std::string& name) {
+    if (!video_.isOpened()) {
+      if (index_ >= files_.size()) return false;
+      frame = cv::imread(files_[index_].string(), cv::IMREAD_COLOR);
+      require(!frame.empty(), "cannot read image " + files_[index_].string());
+      name = files_[index_].stem().string();
+      ++index_;
+      return true;
+    }
+    if (!video_.read(frame) || frame.empty()) return false;
+    name = std::to_string(frame_number_++);
+    return true;
+  }
+
+ private:
+  std::vector<fs::path> files_;
+  size_t index_ = 0;
+  cv::VideoCapture video_;
+  int frame_number_ = 0;
+};
+
+void csv_ends(std::ostream& os, const seg::CropRow& row) {
+  os << std::fixed << std::setprecision(2) << row.top_px.x << "," << row.top_px.y << "," << row.bottom_px.x << ","
+     << row.bottom_px.y;
+}
+
+}  // namespace
+
+void add_rows_command(CLI::App& root, CommandContext& context) {
+  auto* cmd = root.add_subcommand("rows", "Crop rows per frame and the navigation line between them, with its floor deviation");
+  auto a = std::make_shared<RowsArgs>();
+  add_seg_options(*cmd, a->seg);
+  cmd->add_option("--input", a->input, "Folder of images or a video file")->required();
+  cmd->add_option("--calib", a->calib, "OpenCV YAML with camera_matrix (calibration export or synth truth.yaml)");
+  cmd->add_option("--camera-height", a->camera_height_m, "Camera height above the floor, m (default 1.0)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tilt-deg", a->tilt_deg, "Camera tilt below the horizontal, degrees (default 25)")
+      ->check(CLI::Range(-89.0, 89.0));
+  cmd->add_option("--fov-deg", a->fov_deg, "Diagonal field of view without --calib, degrees (default 78)")
+      ->check(CLI::Range(1.0, 179.0));
+  cmd->add_option("--spacing-m", a->spacing_m, "Row spacing, m (default: estimated per frame)")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 4)")->check(CLI::PositiveNumber);
+  cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
+  cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
+  cmd->add_flag("--csv", a->csv, "Print CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg");
+  cmd->add_option("--csv-file", a->csv_file, "Also write that CSV to this file");
+  cmd->callback([&context, a] {
+    const seg::SegmentOptions seg_options = make_segment_options(a->seg);
+    seg::RowOptions options;
+    options.spacing_hint_m = a->spacing_m;
+    options.depth_m = a->depth_m;
+    options.curved = a->curved;
+    options.nav = a->straddle ? seg::RowNavMode::Straddle : seg::RowNavMode::Between;
+    std::optional<seg::GroundCamera> calibrated;
+    if (!a->calib.empty()) calibrated = seg::read_ground_camera(a->calib, a->camera_height_m, a->tilt_deg);
+    Frames frames(a->input);
+    std::ostringstream csv;
+    csv << "frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg\n";
+    int count = 0, found = 0;
+    double sum_lat = 0, sum_lat2 = 0, sum_head = 0, sum_head2 = 0, sum_spacing = 0, sum_rows = 0, sum_ms = 0;
+    cv::Mat frame;
+    std::string name;
+    while (frames.next(frame, name)) {
+      ++count;
+      const seg::GroundCamera camera =
+          calibrated ? *calibrated
+                     : seg::ground_camera_from_fov(frame.cols, frame.rows, a->fov_deg, a->camera_height_m, a->tilt_deg);
+      const seg::SegmentResult s = seg::segment_fast(frame, seg_options);
+      const seg::RowsResult r = seg::detect_rows(s.mask, camera, options);
+      sum_ms += s.total_ms + r.total_ms;
+      for (size_t k = 0; k < r.rows.size(); ++k) {
+        csv << name << "," << k << ",";
+        csv_ends(csv, r.rows[k]);
+        csv << ",,\n";
+      }
+      sum_rows += static_cast<double>(r.rows.size());
+      if (r.found) {
+        ++found;
+        csv << name << ",nav,";
+        csv_ends(csv, r.nav);
+        csv << "," << std::setprecision(5) << r.ground.lateral_m << "," << r.ground.heading_deg << "\n";
+        sum_lat += r.ground.lateral_m;
+        sum_lat2 += r.ground.lateral_m * r.ground.lateral_m;
+        sum_head += r.ground.heading_deg;
+        sum_head2 += r.ground.heading_deg * r.ground.heading_deg;
+        sum_spacing += r.spacing_m;
+      } else {
+        csv << name << ",nav,,,,,,\n";
+        std::cerr << "frame " << name << ": " << r.reason << "\n";
+      }
+    }
+    require(count > 0, "no frames read from " + a->input);
+    if (!a->csv_file.empty()) io::write_file_atomic(a->csv_file, csv.str());
+    std::ostream& summary = a->csv ? std::cerr : std::cout;
+    if (a->csv) std::cout << csv.str();
+    summary << "frames " << count << ", navigation line in " << found << ", rows per frame " << std::fixed
+            << std::setprecision(2) << sum_rows / count << ", ms per frame " << std::setprecision(3) << sum_ms / count << "\n";
+    if (found > 0) {
+      const double n = found, ml = sum_lat / n, mh = sum_head / n;
+      summary << std::setprecision(4) << "spacing_mean_m=" << sum_spacing / n << " lateral_mean_m=" << ml
+              << " lateral_std_m=" << std::sqrt(std::max(0.0, sum_lat2 / n - ml * ml)) << std::setprecision(3)
+              << " heading_mean_deg=" << mh << " heading_std_deg=" << std::sqrt(std::max(0.0, sum_head2 / n - mh * mh))
+              << "\n";
+    }
+    context.exit_code = 0;
+  });
+}
+
+}  // namespace furrow::app
