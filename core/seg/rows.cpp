@@ -164,8 +164,9 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   cv::Mat binary = mask != 0;
   binary.convertTo(plant_f, CV_32F, 1.0 / 255.0);
   cv::remap(plant_f, bird, map_u, map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-  std::vector<Cell> cells;
+  std::vector<Cell> cells, coarse;  // coarse: every other cell in x and y, for the heading search
   cells.reserve(static_cast<size_t>(nx) * ny);
+  coarse.reserve(static_cast<size_t>(nx) * ny / 4 + 1);
   double plant_total = 0;
   for (int i = 0; i < ny; ++i) {
     const float* mu = map_u.ptr<float>(i);
@@ -175,6 +176,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       if (mu[j] < 0 || mv[j] < 0 || mu[j] > mask.cols - 1 || mv[j] > mask.rows - 1) continue;
       cells.push_back({static_cast<float>(-o.half_width_m + (j + 0.5) * o.cell_m),
                        static_cast<float>(out.near_m + (i + 0.5) * o.cell_m), b[j]});
+      if (i % 2 == 0 && j % 2 == 0) coarse.push_back(cells.back());
       plant_total += b[j];
     }
   }
@@ -193,7 +195,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   double best_psi = 0, best_score = -1;
   const auto search = [&](double from, double to, double step) {
     for (double psi = from; psi <= to + 1e-12; psi += step) {
-      const double sc = sharpness(project(cells, psi, -reach, reach, 0.02));
+      const double sc = sharpness(project(coarse, psi, -reach, reach, 0.02));
       if (sc > best_score) {
         best_score = sc;
         best_psi = psi;

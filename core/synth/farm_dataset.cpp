@@ -63,11 +63,12 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
   std::filesystem::create_directories(out_dir / "masks", ec);
   require(std::filesystem::is_directory(out_dir / "images") && std::filesystem::is_directory(out_dir / "masks"),
           "cannot create " + (out_dir / "images").string() + ": check the --out path and its permissions");
-  const bool aisle = options.kind == FarmSceneKind::Aisle;
-  const FarmCamera& cam = aisle ? options.aisle.camera : options.rows.camera;
+  const bool aisle = options.kind == FarmSceneKind::Aisle, beds = options.kind == FarmSceneKind::Beds;
+  const FarmCamera& cam = aisle ? options.aisle.camera : beds ? options.beds.camera : options.rows.camera;
+  const FarmLight& light = aisle ? options.aisle.light : beds ? options.beds.light : options.rows.light;
 
   cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
-  fs << "scene" << (aisle ? "aisle" : "rows");
+  fs << "scene" << (aisle ? "aisle" : beds ? "beds" : "rows");
   fs << "seed" << static_cast<int>(options.seed & 0x7fffffff);
   fs << "image_width" << cam.width << "image_height" << cam.height;
   fs << "camera_matrix" << cv::Mat(cam.camera_matrix());
@@ -75,8 +76,12 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
   fs << "camera_height_m" << cam.height_m << "tilt_deg" << cam.tilt_deg;
   if (aisle)
     fs << "road_width_m" << options.aisle.road_width_m << "lamp_spacing_m" << options.aisle.lamp_spacing_m;
+  else if (beds)
+    fs << "row_spacing_m" << options.beds.row_spacing_m << "plant_spacing_m" << options.beds.plant_spacing_m;
   else
     fs << "row_spacing_m" << options.rows.row_spacing_m << "plant_spacing_m" << options.rows.plant_spacing_m;
+  fs << "exposure" << light.exposure << "colour_temperature_k" << light.colour_temperature_k << "shadow_strength"
+     << light.shadow_strength;
   fs << "sign_convention"
      << "lateral_offset_m > 0: camera right of the centre line; heading_deg > 0: camera turned right";
   fs << "images" << "[";
@@ -84,7 +89,9 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
   for (size_t i = 0; i < options.poses.size(); ++i) {
     progress.check();
     const FarmPose& pose = options.poses[i];
-    const FarmImage img = aisle ? render_aisle(options.aisle, pose, options.seed) : render_rows(options.rows, pose, options.seed);
+    const FarmImage img = aisle  ? render_aisle(options.aisle, pose, options.seed)
+                          : beds ? render_beds(options.beds, pose, options.seed)
+                                 : render_rows(options.rows, pose, options.seed);
     char name[32];
     std::snprintf(name, sizeof name, "%03zu.png", i);
     write_png(out_dir / "images" / name, img.image_bgr);

@@ -1,4 +1,4 @@
-// Writes a farm-scene dataset for `furrow synth aisle|rows`: images/NNN.png, masks/NNN.png
+// Writes a farm-scene dataset for `furrow synth aisle|rows|beds`: images/NNN.png, masks/NNN.png
 // (255 = road or plant) and truth.yaml (cv::FileStorage YAML) with camera_matrix,
 // distortion_coefficients, camera height and tilt, and per image its file, mask,
 // lateral_offset_m, heading_deg and the true navigation line in pixels.
@@ -13,12 +13,13 @@
 
 namespace furrow::synth {
 
-enum class FarmSceneKind { Aisle, Rows };
+enum class FarmSceneKind { Aisle, Rows, Beds };
 
 struct FarmDatasetOptions {
   FarmSceneKind kind = FarmSceneKind::Aisle;
   AisleOptions aisle;            // used when kind == Aisle
   RowsOptions rows;              // used when kind == Rows
+  BedsOptions beds;              // used when kind == Beds
   uint64_t seed = 1;             // same seed, same bytes
   std::vector<FarmPose> poses;   // one image per pose
 };
