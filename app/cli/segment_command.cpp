@@ -126,6 +126,7 @@ struct TuneArgs {
   std::string images, masks, save_preset;
   int positive = 255;
   int folds = 5;
+  int group_chars = 0;
   int max_weight = 8;
   bool factor_only = false;
 };
@@ -139,6 +140,9 @@ void add_tune(CLI::App& group, CommandContext& context) {
   cmd->add_option("--positive", a->positive, "Mask value of the class: 255 or 0")->check(CLI::IsMember({0, 255}));
   cmd->add_option("--folds", a->folds, "Cross-validation folds by image (0 or >= images: leave one image out; default 5)")
       ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--group-chars", a->group_chars,
+                  "Keep images whose file stems share the first N characters in one fold (a session, a light)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-weight", a->max_weight, "Bound on |weight| of fitted integer factors (default 8)")
       ->check(CLI::Range(1, 42));
   cmd->add_flag("--factor-only", a->factor_only, "Tune the factor only (min-max + Otsu, no morphology)");
@@ -150,8 +154,15 @@ void add_tune(CLI::App& group, CommandContext& context) {
     options.folds = a->folds;
     options.fit.max_integer_weight = a->max_weight;
     options.tune_recipe = !a->factor_only;
+    if (a->group_chars > 0) {
+      std::map<std::string, int> ids;
+      for (const fs::path& p : set.image_paths) {
+        const std::string key = p.stem().string().substr(0, static_cast<size_t>(a->group_chars));
+        options.groups.push_back(ids.emplace(key, static_cast<int>(ids.size())).first->second);
+      }
+    }
     const seg::RecipeTuneResult r = seg::tune_recipe(set.images, set.masks, options);
-    std::cout << r.images << " images, " << r.folds << " folds by image"
+    std::cout << r.images << " images, " << r.folds << (options.groups.empty() ? " folds by image" : " folds by group")
               << (r.folds == r.images ? " (leave one image out)" : "") << "; IoU_in: fitted and scored on all images, "
               << "IoU_held: each fold scored by a fit without it\n";
     std::cout << std::left << std::setw(17) << "stage" << std::setw(52) << "factor | range | threshold | morphology"

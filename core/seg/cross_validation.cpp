@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <utility>
@@ -127,15 +128,37 @@ CandidateScore evaluate(Data& d, const RecipeCandidate& c, const std::vector<int
   return s;
 }
 
-// Index of the best selectable (non-chromatic) candidate in [from, to) by held-out IoU; ties
-// keep the earlier (simpler) one.
+int complexity(const RecipeCandidate& c) {
+  int k = 0;
+  k += c.source == FactorSource::Preset ? 0 : c.source == FactorSource::ZeroSum ? 1 : 2;
+  k += c.threshold == ThresholdKind::Otsu ? 0 : c.threshold == ThresholdKind::Local ? 1 : 2;
+  k += c.range == RangeMode::MinMax ? 0 : 1;
+  k += c.morphology == Morphology::None ? 0 : 1;
+  return k;
+}
+
+// Index of the chosen selectable (non-chromatic) candidate in [from, to): the one-standard-error
+// rule over the best one's fold IoUs, then the simplest, then the higher held-out IoU.
 size_t best_of(const std::vector<CandidateScore>& all, size_t from, size_t to) {
   size_t best = to;
   for (size_t i = from; i < to; ++i) {
     if (all[i].chromatic_input) continue;
     if (best == to || all[i].held_out.iou > all[best].held_out.iou + 1e-12) best = i;
   }
-  return best;
+  if (best == to) return best;
+  const std::vector<double>& f = all[best].fold_iou;
+  double mean = 0, var = 0;
+  for (double v : f) mean += v;
+  mean /= static_cast<double>(f.size());
+  for (double v : f) var += (v - mean) * (v - mean);
+  const double se = f.size() > 1 ? std::sqrt(var / static_cast<double>(f.size() - 1) / static_cast<double>(f.size())) : 0.0;
+  size_t pick = best;
+  for (size_t i = from; i < to; ++i) {
+    if (all[i].chromatic_input || all[i].held_out.iou < all[best].held_out.iou - se) continue;
+    const int ci = complexity(all[i].candidate), cp = complexity(all[pick].candidate);
+    if (ci < cp || (ci == cp && all[i].held_out.iou > all[pick].held_out.iou)) pick = i;
+  }
+  return pick;
 }
 
 std::string explain(const std::vector<CandidateScore>& stage1, const CandidateScore& winner) {
@@ -203,12 +226,25 @@ std::string to_string(FactorSource source) {
   return "preset";
 }
 
-std::vector<int> assign_folds(int images, int folds) {
+std::vector<int> assign_folds(int images, int folds, const std::vector<int>& groups) {
   require(images >= 2, "cross-validation needs at least 2 images (got " + std::to_string(images) +
                            "): with one image nothing is left to test on");
-  const int k = (folds <= 0 || folds >= images) ? images : std::max(2, folds);
   std::vector<int> out(images);
-  for (int i = 0; i < images; ++i) out[i] = i % k;
+  if (groups.empty()) {
+    const int k = (folds <= 0 || folds >= images) ? images : std::max(2, folds);
+    for (int i = 0; i < images; ++i) out[i] = i % k;
+    return out;
+  }
+  require(static_cast<int>(groups.size()) == images,
+          "cross-validation got " + std::to_string(groups.size()) + " group ids for " + std::to_string(images) + " images");
+  std::vector<int> distinct;  // in order of first appearance
+  for (int g : groups)
+    if (std::find(distinct.begin(), distinct.end(), g) == distinct.end()) distinct.push_back(g);
+  const int n = static_cast<int>(distinct.size());
+  require(n >= 2, "cross-validation by group needs at least 2 groups (all images are in one): nothing is left to test on");
+  const int k = (folds <= 0 || folds >= n) ? n : std::max(2, folds);
+  for (int i = 0; i < images; ++i)
+    out[i] = static_cast<int>(std::find(distinct.begin(), distinct.end(), groups[i]) - distinct.begin()) % k;
   return out;
 }
 
@@ -223,7 +259,7 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images, const std::vect
   Stopwatch watch;
   RecipeTuneResult result;
   result.images = static_cast<int>(images.size());
-  const std::vector<int> fold_of = assign_folds(result.images, options.folds);
+  const std::vector<int> fold_of = assign_folds(result.images, options.folds, options.groups);
   result.folds = *std::max_element(fold_of.begin(), fold_of.end()) + 1;
   for (size_t i = 0; i < images.size(); ++i) {
     require(images[i].type() == CV_8UC3, "auto-tune images must be 8-bit BGR");

@@ -8,6 +8,9 @@
 //      invariant), fitted weights over chromatic coordinates (min-max + Otsu, no morphology);
 //   2. range (min-max, clamp) x threshold (Otsu, fixed fitted, local) with the stage-1 winner;
 //   3. morphology (none, open, close, open-close; kernels 3 and 5) on top of stage 2.
+// Within a stage the simplest candidate whose held-out IoU is within one standard error (over
+// the folds) of the best is taken (preset < zero-sum < integer; Otsu < local < fixed; min-max <
+// clamp; no morphology < morphology): a fitted parameter must earn its place by more than noise.
 #pragma once
 #include <string>
 #include <vector>
@@ -23,7 +26,9 @@ namespace furrow::seg {
 
 // Image i goes to fold i % folds (interleaved, so a sequence's neighbours land in different
 // folds). folds <= 0 or >= images: leave-one-image-out. Needs at least 2 images.
-std::vector<int> assign_folds(int images, int folds);
+// With groups (one id per image, e.g. a capture session or a light), whole groups go to folds
+// instead: the g-th distinct group to fold g % folds; folds <= 0 or >= groups: leave one group out.
+std::vector<int> assign_folds(int images, int folds, const std::vector<int>& groups = {});
 
 enum class FactorSource {
   Preset,    // a preset factor as it is
@@ -56,7 +61,8 @@ struct CandidateScore {
 };
 
 struct RecipeTuneOptions {
-  int folds = 5;                  // <= 0 or >= images: leave-one-image-out
+  int folds = 5;                  // <= 0 or >= images (groups): leave-one-image-out (-group-out)
+  std::vector<int> groups;        // empty, or a group id per image: folds keep groups whole
   FitOptions fit;                 // Fisher sampling, integer bound, search rounds
   int local_window_px = 15;       // window of the local threshold candidate
   std::vector<int> morph_kernels_px{3, 5};

@@ -138,6 +138,10 @@ TEST(CrossValidation, FoldsAreByImage) {
   EXPECT_EQ(assign_folds(3, 0), (std::vector<int>{0, 1, 2}));   // leave one image out
   EXPECT_EQ(assign_folds(3, 10), (std::vector<int>{0, 1, 2}));
   EXPECT_THROW(assign_folds(1, 2), Error);
+  // Groups stay whole: groups 7, 7, 3, 3, 9 -> folds 0, 0, 1, 1, 2 (leave one group out).
+  EXPECT_EQ(assign_folds(5, 0, {7, 7, 3, 3, 9}), (std::vector<int>{0, 0, 1, 1, 2}));
+  EXPECT_EQ(assign_folds(5, 2, {7, 7, 3, 3, 9}), (std::vector<int>{0, 0, 1, 1, 0}));
+  EXPECT_THROW(assign_folds(3, 2, {1, 1, 1}), Error);
 }
 
 TEST(CrossValidation, ZeroSumFitSumsToZero) {
