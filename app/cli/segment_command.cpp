@@ -129,6 +129,7 @@ struct TuneArgs {
   int group_chars = 0;
   int max_weight = 8;
   bool factor_only = false;
+  bool augment_light = false;
 };
 
 void add_tune(CLI::App& group, CommandContext& context) {
@@ -145,6 +146,8 @@ void add_tune(CLI::App& group, CommandContext& context) {
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-weight", a->max_weight, "Bound on |weight| of fitted integer factors (default 8)")
       ->check(CLI::Range(1, 42));
+  cmd->add_flag("--augment-light", a->augment_light,
+                "Also score every image at exposure x0.6, x1.5 and warm and cold white balance (kept in its fold)");
   cmd->add_flag("--factor-only", a->factor_only, "Tune the factor only (min-max + Otsu, no morphology)");
   cmd->add_option("--save-preset", a->save_preset, "Write the best recipe as a preset YAML for the robot");
   cmd->callback([&context, a] {
@@ -154,6 +157,7 @@ void add_tune(CLI::App& group, CommandContext& context) {
     options.folds = a->folds;
     options.fit.max_integer_weight = a->max_weight;
     options.tune_recipe = !a->factor_only;
+    options.augment_light = a->augment_light;
     if (a->group_chars > 0) {
       std::map<std::string, int> ids;
       for (const fs::path& p : set.image_paths) {

@@ -175,11 +175,18 @@ std::string explain(const std::vector<CandidateScore>& stage1, const CandidateSc
   std::string why;
   switch (winner.candidate.source) {
     case FactorSource::ZeroSum:
-      std::snprintf(buf, sizeof buf,
-                    "zero-sum weights won (held-out IoU %.4f): they give grey the same index at any brightness, so "
-                    "light that changes between images moves the index less than the free integer fit (held-out %.4f, "
-                    "in-sample minus held-out %.4f)",
-                    winner.held_out.iou, integer ? integer->held_out.iou : 0.0, gap(integer));
+      if (integer && integer->held_out.iou > winner.held_out.iou)
+        std::snprintf(buf, sizeof buf,
+                      "zero-sum weights won (held-out IoU %.4f): the free integer fit scored %.4f, within one standard "
+                      "error, and zero-sum weights are the simpler, brightness-invariant choice (grey has index 0 at "
+                      "any brightness)",
+                      winner.held_out.iou, integer->held_out.iou);
+      else
+        std::snprintf(buf, sizeof buf,
+                      "zero-sum weights won (held-out IoU %.4f): they give grey the same index at any brightness, so "
+                      "light that changes between images moves the index less than the free integer fit (held-out "
+                      "%.4f, in-sample minus held-out %.4f)",
+                      winner.held_out.iou, integer ? integer->held_out.iou : 0.0, gap(integer));
       why = buf;
       break;
     case FactorSource::Integer:
@@ -191,8 +198,8 @@ std::string explain(const std::vector<CandidateScore>& stage1, const CandidateSc
       break;
     case FactorSource::Preset:
       std::snprintf(buf, sizeof buf,
-                    "the preset %s won (held-out IoU %.4f): no fitted family beat it on unseen images (integer %.4f, "
-                    "zero-sum %.4f), so fitting only added variance",
+                    "the preset %s won (held-out IoU %.4f): no fitted family beat it on unseen images by more than "
+                    "one standard error (integer %.4f, zero-sum %.4f), so fitting would only add variance",
                     winner.candidate.preset.name.c_str(), winner.held_out.iou, integer ? integer->held_out.iou : 0.0,
                     zero_sum ? zero_sum->held_out.iou : 0.0);
       why = buf;
@@ -252,10 +259,49 @@ cv::Mat apply_recipe(const cv::Mat& bgr, const SegmentOptions& recipe, bool chro
   return segment_fast(chromatic_input ? chromatic_image(bgr) : bgr, recipe).mask;
 }
 
-RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images, const std::vector<cv::Mat>& class_masks,
-                             const RecipeTuneOptions& options, const Progress& progress) {
-  require(images.size() == class_masks.size(), "auto-tune got " + std::to_string(images.size()) + " images but " +
-                                                   std::to_string(class_masks.size()) + " masks");
+std::vector<cv::Mat> light_variants(const cv::Mat& bgr) {
+  require(!bgr.empty() && bgr.type() == CV_8UC3, "light variants need an 8-bit BGR image");
+  const cv::Vec3d gains[4] = {{0.6, 0.6, 0.6}, {1.5, 1.5, 1.5}, {0.7, 1.0, 1.25}, {1.3, 1.0, 0.8}};  // B, G, R
+  std::vector<cv::Mat> out;
+  for (const cv::Vec3d& g : gains) {
+    cv::Mat v;
+    cv::transform(bgr, v, cv::Matx33d(g[0], 0, 0, 0, g[1], 0, 0, 0, g[2]));
+    out.push_back(v);
+  }
+  return out;
+}
+
+RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::vector<cv::Mat>& masks_in,
+                             const RecipeTuneOptions& options_in, const Progress& progress) {
+  require(images_in.size() == masks_in.size(), "auto-tune got " + std::to_string(images_in.size()) + " images but " +
+                                                   std::to_string(masks_in.size()) + " masks");
+  if (options_in.augment_light) {
+    // Each image and its variants form one group, so folds still hold out whole images.
+    std::vector<cv::Mat> images, masks;
+    RecipeTuneOptions options = options_in;
+    options.augment_light = false;
+    options.groups.clear();
+    for (size_t i = 0; i < images_in.size(); ++i) {
+      require(images_in[i].type() == CV_8UC3, "auto-tune images must be 8-bit BGR");
+      const int group = options_in.groups.empty() ? static_cast<int>(i) : options_in.groups.at(i);
+      images.push_back(images_in[i]);
+      masks.push_back(masks_in[i]);
+      options.groups.push_back(group);
+      for (cv::Mat& v : light_variants(images_in[i])) {
+        images.push_back(std::move(v));
+        masks.push_back(masks_in[i]);
+        options.groups.push_back(group);
+      }
+    }
+    if (options_in.groups.empty() && (options.folds <= 0 || options.folds >= static_cast<int>(images_in.size())))
+      options.folds = 0;
+    RecipeTuneResult r = tune_recipe(images, masks, options, progress);
+    r.images = static_cast<int>(images_in.size());
+    return r;
+  }
+  const std::vector<cv::Mat>& images = images_in;
+  const std::vector<cv::Mat>& class_masks = masks_in;
+  const RecipeTuneOptions& options = options_in;
   Stopwatch watch;
   RecipeTuneResult result;
   result.images = static_cast<int>(images.size());

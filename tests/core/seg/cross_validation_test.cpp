@@ -92,8 +92,9 @@ struct Outcome {
   std::string chosen_preset;
 };
 
-Outcome tune_and_evaluate(const Set& tune, const Set& eval, const char* scene) {
+Outcome tune_and_evaluate(const Set& tune, const Set& eval, const char* scene, bool augment = false) {
   RecipeTuneOptions opt;
+  opt.augment_light = augment;
   opt.folds = 3;
   opt.fit.search_rounds = 2;
   const RecipeTuneResult r = tune_recipe(tune.images, tune.masks, opt);
