@@ -147,7 +147,7 @@ void add_tune(CLI::App& group, CommandContext& context) {
   cmd->add_option("--max-weight", a->max_weight, "Bound on |weight| of fitted integer factors (default 8)")
       ->check(CLI::Range(1, 42));
   cmd->add_flag("--augment-light", a->augment_light,
-                "Also score every image at exposure x0.6, x1.5 and warm and cold white balance (kept in its fold)");
+                "Also score every image at exposure x0.6, x1.5, warm and cold white balance and in shadow (kept in its fold)");
   cmd->add_flag("--factor-only", a->factor_only, "Tune the factor only (min-max + Otsu, no morphology)");
   cmd->add_option("--save-preset", a->save_preset, "Write the best recipe as a preset YAML for the robot");
   cmd->callback([&context, a] {

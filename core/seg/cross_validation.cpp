@@ -261,7 +261,8 @@ cv::Mat apply_recipe(const cv::Mat& bgr, const SegmentOptions& recipe, bool chro
 
 std::vector<cv::Mat> light_variants(const cv::Mat& bgr) {
   require(!bgr.empty() && bgr.type() == CV_8UC3, "light variants need an 8-bit BGR image");
-  const cv::Vec3d gains[4] = {{0.6, 0.6, 0.6}, {1.5, 1.5, 1.5}, {0.7, 1.0, 1.25}, {1.3, 1.0, 0.8}};  // B, G, R
+  // B, G, R gains; the last is the whole frame in a sky-lit shadow (dim and bluish).
+  const cv::Vec3d gains[5] = {{0.6, 0.6, 0.6}, {1.5, 1.5, 1.5}, {0.7, 1.0, 1.25}, {1.3, 1.0, 0.8}, {0.52, 0.45, 0.40}};
   std::vector<cv::Mat> out;
   for (const cv::Vec3d& g : gains) {
     cv::Mat v;

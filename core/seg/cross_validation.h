@@ -67,12 +67,12 @@ struct RecipeTuneOptions {
   int local_window_px = 15;       // window of the local threshold candidate
   std::vector<int> morph_kernels_px{3, 5};
   bool tune_recipe = true;        // false: stage 1 only (factor with min-max + Otsu)
-  bool augment_light = false;     // also score every image under four other lights (see light_variants)
+  bool augment_light = false;     // also score every image under five other lights (see light_variants)
 };
 
 // The image under other light, for tuning against light the tuning set does not show: exposure
-// x0.6 and x1.5, a warm white balance (R x1.25, B x0.7; about 3500 K from 6500 K) and a cold one
-// (R x0.8, B x1.3; about 11000 K), 8-bit saturated. The mask is unchanged, so with
+// x0.6 and x1.5, a warm white balance (R x1.25, B x0.7; about 3500 K from 6500 K), a cold one
+// (R x0.8, B x1.3; about 11000 K) and a sky-lit shadow (x0.45, bluish), 8-bit saturated. The mask is unchanged, so with
 // augment_light each image's variants stay in its fold and count as held-out together.
 std::vector<cv::Mat> light_variants(const cv::Mat& bgr);
 
