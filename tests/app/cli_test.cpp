@@ -95,3 +95,40 @@ TEST(Cli, BenchListsSuitesAndRejectsUnknownOnes) {
 }
 
 }  // namespace
+
+TEST(Cli, RowsPrintsARowPerCropRowAndANavLineAndTunePrintsBothIoUColumns) {
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_rows";
+  fs::remove_all(dir);
+  const CliRun s = run_furrow("synth rows --out '" + dir.string() +
+                              "' --seed 3 --offset-m 0.1,-0.05,0,0.05 --heading-deg 4,-3,0,2 --width 160 --height 90 --supersample 1");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const CliRun r = run_furrow("rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" +
+                              (dir / "truth.yaml").string() + "' --csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n000,0,"), std::string::npos) << r.output;
+  // Frame 000 stands 0.10 m right of the centre line, turned 4 degrees right.
+  const size_t nav = r.output.find("\n000,nav,");
+  ASSERT_NE(nav, std::string::npos) << r.output;
+  const std::string line = r.output.substr(nav + 1, r.output.find('\n', nav + 1) - nav - 1);
+  double v[6], lateral = 0, heading = 0;
+  ASSERT_EQ(std::sscanf(line.c_str(), "000,nav,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &lateral, &heading), 6)
+      << line;
+  EXPECT_NEAR(lateral, 0.10, 0.03) << line;
+  EXPECT_NEAR(heading, 4.0, 1.5) << line;
+
+  const CliRun t = run_furrow("segment tune --images '" + (dir / "images").string() + "' --masks '" +
+                              (dir / "masks").string() + "' --folds 2 --factor-only");
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_NE(t.output.find("IoU_in"), std::string::npos) << t.output;
+  EXPECT_NE(t.output.find("IoU_held"), std::string::npos) << t.output;
+  const size_t best = t.output.rfind("best=");
+  ASSERT_NE(best, std::string::npos) << t.output;
+  double iou = -1;
+  char spec[64] = {};
+  ASSERT_EQ(std::sscanf(t.output.c_str() + best, "best=%63s IoU=%lf", spec, &iou), 2) << t.output.substr(best);
+  EXPECT_GT(iou, 0.5);  // these renders are not anti-aliased: plants and masks agree closely
+  EXPECT_LE(iou, 1.0);
+  EXPECT_EQ(t.output.back(), '\n');
+  EXPECT_EQ(t.output.find('\n', best), t.output.size() - 1) << "best= must be the last line";
+}
