@@ -96,7 +96,8 @@ Outcome tune_and_evaluate(const Set& tune, const Set& eval, const char* scene, b
   RecipeTuneOptions opt;
   opt.augment_light = augment;
   opt.folds = 3;
-  opt.fit.search_rounds = 2;
+  opt.fit.search_rounds = 1;
+  opt.morph_kernels_px = {3, 5};
   const RecipeTuneResult r = tune_recipe(tune.images, tune.masks, opt);
   EXPECT_EQ(r.folds, 3);
   const double tuned = iou_on(eval, r.best.recipe, r.best.chromatic_input);

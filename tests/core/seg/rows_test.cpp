@@ -8,6 +8,7 @@
 #include "core/seg/rows.h"
 #include "core/seg/segment.h"
 #include "core/synth/farm_scene.h"
+#include "core/util/error.h"
 
 namespace furrow::seg {
 namespace {
@@ -148,6 +149,12 @@ TEST(Rows, GentlyCurvedRowsFollowThePlants) {
     check_frame(img, o.camera, p, o.row_spacing_m, o.curvature_per_m, ro, f, 0.03);
   }
   report("curved maize", f);
+}
+
+TEST(Rows, RefusesNanOptions) {
+  RowOptions o;
+  o.spacing_hint_m = std::nan("");
+  EXPECT_THROW(detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), o), Error);
 }
 
 TEST(Rows, NoPlantsNoLine) {
