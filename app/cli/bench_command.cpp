@@ -18,6 +18,12 @@ void add_bench_command(CLI::App& root, CommandContext& context) {
       ->check(CLI::PositiveNumber);
   cmd->add_option("--repetitions", options->repetitions, "Repetitions per case; the median and min/max are shown")
       ->check(CLI::Range(1, 1000));
+  // Suite names may equal other commands (`furrow bench features`); CLI11 would switch to the
+  // sibling command, so once `bench` is parsing its siblings are disabled.
+  cmd->preparse_callback([&root, cmd](size_t) {
+    for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; }))
+      if (sub != cmd) sub->disabled();
+  });
   cmd->callback([&context, names, list, options] {
     if (*list) {
       for (const bench::Suite& s : bench::all_suites()) std::cout << s.name << "  " << s.description << "\n";

@@ -3,6 +3,7 @@
 // the rows either side of the camera. CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,
 // heading_deg with a line per detected row (row 0 the leftmost) and one `nav` line per frame.
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -10,11 +11,10 @@
 #include <optional>
 #include <sstream>
 
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
-
 #include "app/cli/command.h"
 #include "app/cli/seg_cli_common.h"
+#include "core/dataset/image_sets.h"
+#include "core/dataset/streams.h"
 #include "core/io/atomic_file.h"
 #include "core/seg/rows.h"
 #include "core/util/error.h"
@@ -35,39 +35,13 @@ struct RowsArgs {
   double depth_m = 4.0;
 };
 
-// Frames of a folder (sorted by name, via list_images) or a video file. To be replaced by
-// core/dataset's capture reader once that is on main.
-class Frames {
- public:
-  explicit Frames(const std::string& input) {
-    require(fs::exists(input), "input not found: " + input + " (give a folder of images or a video file)");
-    if (fs::is_directory(input)) {
-      files_ = list_images(input);
-    } else {
-      video_.open(input);
-      require(video_.isOpened(), "cannot open video " + input + " (OpenCV VideoCapture failed: unknown format?)");
-    }
-  }
-  bool next(cv::Mat& frame, std::string& name) {
-    if (!video_.isOpened()) {
-      if (index_ >= files_.size()) return false;
-      frame = cv::imread(files_[index_].string(), cv::IMREAD_COLOR);
-      require(!frame.empty(), "cannot read image " + files_[index_].string());
-      name = files_[index_].stem().string();
-      ++index_;
-      return true;
-    }
-    if (!video_.read(frame) || frame.empty()) return false;
-    name = std::to_string(frame_number_++);
-    return true;
-  }
-
- private:
-  std::vector<fs::path> files_;
-  size_t index_ = 0;
-  cv::VideoCapture video_;
-  int frame_number_ = 0;
-};
+// A folder of images (sorted by name) or a video file, read through core/dataset.
+std::unique_ptr<dataset::Capture> open_input(const std::string& input) {
+  std::error_code ec;
+  require(fs::exists(input, ec), "input not found: " + input + " (give a folder of images or a video file)");
+  if (fs::is_directory(input, ec)) return std::make_unique<dataset::ImageSet>(dataset::ImageSet::from_folder(input));
+  return std::make_unique<dataset::VideoFile>(input);
+}
 
 void csv_ends(std::ostream& os, const seg::CropRow& row) {
   os << std::fixed << std::setprecision(2) << row.top_px.x << "," << row.top_px.y << "," << row.bottom_px.x << ","
@@ -103,14 +77,26 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     options.nav = a->straddle ? seg::RowNavMode::Straddle : seg::RowNavMode::Between;
     std::optional<seg::GroundCamera> calibrated;
     if (!a->calib.empty()) calibrated = seg::read_ground_camera(a->calib, a->camera_height_m, a->tilt_deg);
-    Frames frames(a->input);
+    const std::unique_ptr<dataset::Capture> source = open_input(a->input);
+    const std::optional<std::int64_t> size = source->size();
+    const bool video = source->kind() == dataset::CaptureKind::Video;
     std::ostringstream csv;
     csv << "frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg\n";
     int count = 0, found = 0;
     double sum_lat = 0, sum_lat2 = 0, sum_head = 0, sum_head2 = 0, sum_spacing = 0, sum_rows = 0, sum_ms = 0;
-    cv::Mat frame;
-    std::string name;
-    while (frames.next(frame, name)) {
+    for (std::int64_t i = 0; !size || i < *size; ++i) {
+      dataset::Frame f;
+      if (size) {
+        f = source->read(i);
+      } else {
+        try {  // a stream without a frame count: its end is the first frame that does not come
+          f = source->read(i);
+        } catch (const Error&) {
+          break;
+        }
+      }
+      const cv::Mat& frame = f.image;
+      const std::string name = video ? std::to_string(static_cast<long long>(f.index)) : f.name;
       ++count;
       const seg::GroundCamera camera =
           calibrated ? *calibrated

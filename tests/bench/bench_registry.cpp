@@ -7,6 +7,7 @@ Suite io_suite();
 Suite calibration_suite();
 Suite segmentation_suite();
 Suite projection_suite();
+Suite features_suite();
 
 std::vector<Suite> all_suites() {
   std::vector<Suite> suites;
@@ -14,6 +15,7 @@ std::vector<Suite> all_suites() {
   suites.push_back(calibration_suite());
   suites.push_back(segmentation_suite());
   suites.push_back(projection_suite());
+  suites.push_back(features_suite());
   return suites;
 }
 
