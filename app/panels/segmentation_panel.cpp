@@ -754,11 +754,10 @@ void SegmentationPanel::draw_stability(AppContext& context) {
 
 void SegmentationPanel::start_tune_job(AppContext& context) {
   const dataset::CaptureSpec spec = spec_;
-  seg::TuneOptions options;
-  options.base = options_.segment;
+  seg::RecipeTuneOptions options;  // cross-validated by image, as `furrow segment tune`
   const int generation = context.workspace_generation;
   std::weak_ptr<int> alive = alive_;
-  tune_job_ = context.jobs.submit("Auto-tune colour factor", [this, spec, options, generation, alive, &context](const Progress& p) {
+  tune_job_ = context.jobs.submit("Auto-tune recipe (cross-validated)", [this, spec, options, generation, alive, &context](const Progress& p) {
     // Only the frames that have a mask: the others cannot score a factor.
     std::vector<std::filesystem::path> with_mask, mask_files;
     for (size_t i = 0; i < spec.images.size() && i < spec.masks.size(); ++i)
@@ -776,12 +775,12 @@ void SegmentationPanel::start_tune_job(AppContext& context) {
       p.report(0.2 * static_cast<double>(i + 1) / static_cast<double>(with_mask.size()), "reading " + with_mask[i].filename().string());
     }
     require(!images.empty(), "auto-tune needs images with ground-truth masks (masks/NNN.png beside images/NNN.png)");
-    auto result = std::make_shared<seg::TuneResult>(seg::tune_factor(images, masks, options, p.sub(0.2, 1.0)));
+    auto result = std::make_shared<seg::RecipeTuneResult>(seg::tune_recipe(images, masks, options, p.sub(0.2, 1.0)));
     return JobRunner::UiContinuation([this, result, generation, alive, &context] {
       if (alive.expired() || generation != context.workspace_generation) return;
       tune_ = std::move(*result);
-      context.log.info("auto-tune: " + tune_->tuned.spec + " IoU " + fmt("%.4f", tune_->tuned.metrics.iou) + "; best " +
-                       tune_->best.spec);
+      context.log.info("auto-tune: best " + tune_->best.label + ", held-out IoU " + fmt("%.4f", tune_->best.held_out.iou) +
+                       " (in-sample " + fmt("%.4f", tune_->best.in_sample.iou) + ")");
     });
   });
 }
@@ -792,10 +791,11 @@ void SegmentationPanel::draw_autotune(AppContext& context) {
   for (const JobInfo& j : context.jobs.snapshot())
     if (j.id == tune_job_ && (j.state == JobState::Queued || j.state == JobState::Running)) job = j;
   ImGui::BeginDisabled(!have_masks || job.has_value());
-  if (ImGui::Button(ICON_FLASK "  Auto-tune factor")) start_tune_job(context);
+  if (ImGui::Button(ICON_FLASK "  Auto-tune recipe")) start_tune_job(context);
   ImGui::EndDisabled();
-  help("Fisher's linear discriminant over RGB from every image with a mask, rounded to small integer weights and "
-       "refined by the IoU of the real pipeline; every preset is scored the same way.");
+  help("Cross-validation by image: every candidate (presets, fitted integer, zero-sum and chromatic weights; range x "
+       "threshold; morphology) is fitted without the fold it is scored on. IoU held = pooled over the held-out folds, "
+       "IoU in = fitted and scored on all images; the choice is by IoU held (see docs/segmentation.md).");
   ImGui::SameLine();
   if (job) {
     ImGui::ProgressBar(static_cast<float>(job->progress), ImVec2(ui(220), 0), job->stage.c_str());
@@ -804,51 +804,58 @@ void SegmentationPanel::draw_autotune(AppContext& context) {
   } else if (!have_masks) {
     ImGui::TextDisabled("needs images with ground-truth masks");
   } else if (tune_) {
-    ImGui::TextDisabled("%d images, %.0f ms; Fisher direction (R, G, B) = (%.3f, %.3f, %.3f)", tune_->images, tune_->ms,
-                        tune_->fisher_r, tune_->fisher_g, tune_->fisher_b);
+    ImGui::TextDisabled("%d images, %d folds by image, %.0f ms", tune_->images, tune_->folds, tune_->ms);
   } else {
-    ImGui::TextDisabled("scores the %zu presets and the tuned factor over %zu images", seg::presets().size(), spec_.masks_found);
+    ImGui::TextDisabled("cross-validates presets and fitted recipes over %zu images", spec_.masks_found);
   }
   if (!tune_) return;
+  ImGui::TextWrapped("%s", tune_->why.c_str());
   const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_ScrollY |
                                 ImGuiTableFlags_SizingStretchProp;
-  if (!ImGui::BeginTable("##tune", 7, flags)) return;
+  if (!ImGui::BeginTable("##tune", 6, flags)) return;
   ImGui::TableSetupScrollFreeze(0, 1);
-  ImGui::TableSetupColumn("factor", ImGuiTableColumnFlags_WidthStretch, 2.0f);
-  for (const char* c : {"IoU", "PA", "CPA", "MPA", "MIoU"}) ImGui::TableSetupColumn(c, ImGuiTableColumnFlags_WidthStretch, 1.0f);
+  ImGui::TableSetupColumn("stage", ImGuiTableColumnFlags_WidthStretch, 1.0f);
+  ImGui::TableSetupColumn("factor | range | threshold | morphology", ImGuiTableColumnFlags_WidthStretch, 3.0f);
+  for (const char* c : {"IoU in", "IoU held", "PA held"}) ImGui::TableSetupColumn(c, ImGuiTableColumnFlags_WidthStretch, 0.8f);
   ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, ui(60));
   ImGui::TableHeadersRow();
-  std::vector<const seg::FactorScore*> rows;
-  rows.push_back(&tune_->tuned);
-  for (const seg::FactorScore& s : tune_->presets) rows.push_back(&s);
   ImFont* mono = ImGui::GetIO().Fonts->Fonts.size() > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr;
-  for (size_t i = 0; i < rows.size(); ++i) {
-    const seg::FactorScore& s = *rows[i];
+  for (size_t i = 0; i < tune_->candidates.size(); ++i) {
+    const seg::CandidateScore& s = tune_->candidates[i];
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
-    const bool best = s.spec == tune_->best.spec;
-    if (s.tuned)
-      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s  %s (tuned)", ICON_FLASK, s.spec.c_str());
+    ImGui::TextUnformatted(s.stage.c_str());
+    ImGui::TableNextColumn();
+    const bool best = s.stage == tune_->best.stage && s.label == tune_->best.label;
+    if (s.candidate.source != seg::FactorSource::Preset)
+      ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s  %s%s", ICON_FLASK, s.label.c_str(), s.chromatic_input ? " (*)" : "");
     else
-      ImGui::TextUnformatted(s.spec.c_str());
+      ImGui::TextUnformatted(s.label.c_str());
     if (best) {
       ImGui::SameLine();
       ImGui::TextColored(ImVec4(0.4f, 0.85f, 0.5f, 1), ICON_CHECK " best");
     }
     ImGui::PushFont(mono);
-    for (double v : {s.metrics.iou, s.metrics.pa, s.metrics.cpa, s.metrics.mpa, s.metrics.miou}) {
+    for (double v : {s.in_sample.iou, s.held_out.iou, s.held_out.pa}) {
       ImGui::TableNextColumn();
       ImGui::Text("%.4f", v);
     }
     ImGui::PopFont();
     ImGui::TableNextColumn();
     ImGui::PushID(static_cast<int>(i));
+    ImGui::BeginDisabled(s.chromatic_input);
     if (ImGui::SmallButton("Apply")) {
-      options_.segment.factor = s.factor;
-      options_.preset = preset_index_of(s.factor);
+      options_.segment.factor = s.recipe.factor;
+      options_.segment.range = s.recipe.range;
+      options_.segment.threshold = s.recipe.threshold;
+      options_.segment.morphology = s.recipe.morphology;
+      options_.segment.morph_kernel_px = s.recipe.morph_kernel_px;
+      options_.preset = preset_index_of(s.recipe.factor);
       dirty_ = true;
     }
-    help("Use this factor in the live view.");
+    ImGui::EndDisabled();
+    help(s.chromatic_input ? "(*) needs chromatic input r,g,b = R/(R+G+B): reported, not applicable."
+                           : "Use this recipe (factor, range, threshold, morphology) in the live view.");
     ImGui::PopID();
   }
   ImGui::EndTable();

@@ -16,7 +16,7 @@
 #include "core/seg/sequence.h"
 #include "app/shell/icons.h"
 #include "app/shell/panel.h"
-#include "core/seg/tune.h"
+#include "core/seg/cross_validation.h"
 #include "widgets/image_view.h"
 #include "widgets/plots.h"
 
@@ -64,7 +64,7 @@ class SegmentationPanel : public Panel {
   widgets::ImageView& view() { return *view_; }
   std::optional<size_t> dataset() const { return dataset_; }
   const std::optional<seg::SequenceResult>& sequence() const { return sequence_; }
-  const std::optional<seg::TuneResult>& tune_result() const { return tune_; }
+  const std::optional<seg::RecipeTuneResult>& tune_result() const { return tune_; }
   // The Stability and Auto-tune buttons: start the background jobs.
   void start_sequence_job(AppContext& context);
   void start_tune_job(AppContext& context);
@@ -129,7 +129,7 @@ class SegmentationPanel : public Panel {
   int sequence_job_ = 0;
   std::string sequence_settings_;
   // Auto-tune.
-  std::optional<seg::TuneResult> tune_;
+  std::optional<seg::RecipeTuneResult> tune_;
   int tune_job_ = 0;
   // Presets.
   char preset_name_[96] = "aisle preset";

@@ -272,8 +272,15 @@ TEST_F(SegmentationPanelTest, StabilityAndAutoTuneJobsFillTheirTabs) {
   ASSERT_TRUE(panel.tune_result().has_value()) << context.log.last().text;
   const auto& t = *panel.tune_result();
   EXPECT_EQ(t.images, 3);
-  ASSERT_EQ(t.presets.size(), furrow::seg::presets().size());
-  EXPECT_GE(t.tuned.metrics.iou + 1e-9, t.presets[0].metrics.iou) << "tuned factor worse than 4B-3R-2G";
+  EXPECT_EQ(t.folds, 3);  // leave one image out
+  // Stage 1 scores every preset and the three fitted families, each with both IoU columns.
+  ASSERT_GE(t.candidates.size(), furrow::seg::presets().size() + 3);
+  for (const auto& c : t.candidates) EXPECT_EQ(c.fold_iou.size(), 3u) << c.label;
+  EXPECT_FALSE(t.why.empty());
+  double paper = -1;
+  for (const auto& c : t.candidates)
+    if (c.stage == "factor" && c.label.rfind("4B-3R-2G |", 0) == 0) paper = c.held_out.iou;
+  EXPECT_GE(t.best.held_out.iou + 1e-9, paper) << "chosen recipe worse than 4B-3R-2G on held-out images";
 }
 
 }  // namespace
