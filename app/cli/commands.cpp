@@ -17,6 +17,8 @@ void add_features_command(CLI::App& root, CommandContext& context);     // featu
 void add_match_command(CLI::App& root, CommandContext& context);        // match
 void add_calibrate_lidar_command(CLI::App& root, CommandContext& context);  // calibrate lidar, synth lidarcal
 
+void add_rows_command(CLI::App& root, CommandContext& context);         // rows
+
 CLI::App& subcommand_group(CLI::App& root, const std::string& name, const std::string& description) {
   for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; })) {
     if (sub->get_name() == name) return *sub;
@@ -40,6 +42,8 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_features_command(root, context);
   add_match_command(root, context);
   add_calibrate_lidar_command(root, context);
+
+  add_rows_command(root, context);
 }
 
 }  // namespace furrow::app
