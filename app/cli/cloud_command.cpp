@@ -10,13 +10,14 @@
 #include "core/cloud/cloud_file.h"
 #include "core/cloud/filters.h"
 #include "core/cloud/projection.h"
+#include "core/dataset/formats.h"
 #include "core/io/atomic_file.h"
 #include "core/io/calibration_file.h"
 #include "core/io/extrinsic_file.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
-#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgcodecs.hpp>  // imencode of the overlay
 #include <opencv2/imgproc.hpp>
 
 namespace furrow::app {
@@ -126,8 +127,7 @@ void project_command(const ProjectFlags& f) {
   const cloud::PointCloud c = cloud::read_cloud(f.cloud, ro).cloud;
   const io::CalibrationRecord cal = io::read_calibration(f.intrinsics);
   const io::ExtrinsicRecord ext = io::read_extrinsic(f.extrinsic);
-  cv::Mat img = cv::imread(f.image, cv::IMREAD_COLOR);
-  require(!img.empty(), "cannot read the image " + f.image + ": missing, or not an image OpenCV decodes");
+  cv::Mat img = dataset::read_image_bgr(f.image);
   const camera::Intrinsics& k = cal.cam0.intrinsics;
   require(img.cols == k.width && img.rows == k.height,
           f.image + " is " + std::to_string(img.cols) + "x" + std::to_string(img.rows) + " but " + f.intrinsics +
