@@ -12,9 +12,12 @@ void add_synth_command(CLI::App& root, CommandContext& context);        // synth
 void add_synth_farm_commands(CLI::App& root, CommandContext& context);  // synth aisle, synth rows
 void add_segment_command(CLI::App& root, CommandContext& context);      // segment eval, segment tune
 void add_navline_command(CLI::App& root, CommandContext& context);      // navline
-void add_cloud_command(CLI::App& root, CommandContext& context);        // cloud info, cloud convert
+void add_cloud_command(CLI::App& root, CommandContext& context);        // cloud info|convert|project|ground|clusters
 void add_features_command(CLI::App& root, CommandContext& context);     // features
 void add_match_command(CLI::App& root, CommandContext& context);        // match
+void add_calibrate_lidar_command(CLI::App& root, CommandContext& context);  // calibrate lidar, synth lidarcal
+
+void add_rows_command(CLI::App& root, CommandContext& context);         // rows
 
 CLI::App& subcommand_group(CLI::App& root, const std::string& name, const std::string& description) {
   for (CLI::App* sub : root.get_subcommands([](CLI::App*) { return true; })) {
@@ -38,6 +41,9 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_cloud_command(root, context);
   add_features_command(root, context);
   add_match_command(root, context);
+  add_calibrate_lidar_command(root, context);
+
+  add_rows_command(root, context);
 }
 
 }  // namespace furrow::app

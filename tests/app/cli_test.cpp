@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <set>
 
 namespace fs = std::filesystem;
@@ -95,3 +96,92 @@ TEST(Cli, BenchListsSuitesAndRejectsUnknownOnes) {
 }
 
 }  // namespace
+
+// The cloud commands end to end on a simulated VLP-16 scan with its camera image and truth.
+TEST(Cli, CloudInfoProjectAndExtrinsicExport) {
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_cloud";
+  fs::remove_all(dir);
+  ASSERT_EQ(run_furrow("synth lidar --out '" + dir.string() + "' --seed 3 --views 1").exit_code, 0);
+  const std::string cloud = (dir / "cloud_000.pcd").string(), truth = (dir / "truth.yaml").string();
+
+  const CliRun info = run_furrow("cloud info --cloud '" + cloud + "'");
+  ASSERT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_NE(info.output.find("fields=x,y,z,intensity,ring,azimuth\n"), std::string::npos) << info.output;
+
+  // truth.yaml holds both the intrinsics and camera_from_lidar.
+  const fs::path png = dir / "overlay.png";
+  const CliRun proj = run_furrow("cloud project --cloud '" + cloud + "' --image '" + (dir / "image_000.png").string() +
+                                 "' --intrinsics '" + truth + "' --extrinsic '" + truth + "' --out '" + png.string() + "'");
+  ASSERT_EQ(proj.exit_code, 0) << proj.output;
+  const size_t at = proj.output.rfind("projected=");
+  ASSERT_NE(at, std::string::npos);
+  EXPECT_GT(std::stoul(proj.output.substr(at + 10)), 500u) << proj.output;
+  const cv::Mat before = cv::imread((dir / "image_000.png").string()), after = cv::imread(png.string());
+  ASSERT_EQ(before.size(), after.size());
+  cv::Mat diff;
+  cv::absdiff(before, after, diff);
+  cv::cvtColor(diff, diff, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(diff > 40), 1000);
+
+  // truth -> TF -> URDF -> JSON: each step is read back by the next one.
+  const fs::path tf = dir / "ext.tf", urdf = dir / "ext.urdf", json = dir / "ext.json";
+  EXPECT_EQ(run_furrow("export --in '" + truth + "' --format tf --out '" + tf.string() + "'").exit_code, 0);
+  EXPECT_EQ(run_furrow("export --in '" + tf.string() + "' --format urdf --out '" + urdf.string() + "'").exit_code, 0);
+  const CliRun j = run_furrow("export --in '" + urdf.string() + "' --format json --out '" + json.string() + "'");
+  EXPECT_EQ(j.exit_code, 0) << j.output;
+  EXPECT_TRUE(fs::exists(json));
+  const CliRun wrong = run_furrow("export --in '" + tf.string() + "' --format ros --out '" + (dir / "x.yaml").string() + "'");
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_NE(wrong.output.find("extrinsic"), std::string::npos) << wrong.output;
+}
+
+TEST(Cli, ALyingCloudHeaderIsOneErrorNamingTheFile) {
+  const fs::path f = fs::path(FURROW_TEST_OUTPUT_DIR) / "lying.pcd";
+  {
+    std::FILE* out = std::fopen(f.c_str(), "wb");
+    ASSERT_NE(out, nullptr);
+    std::fputs("VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000000000\nHEIGHT 1\nPOINTS 1000000000\nDATA binary\n"
+               "123456789012", out);
+    std::fclose(out);
+  }
+  const CliRun r = run_furrow("cloud info --cloud '" + f.string() + "'");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("lying.pcd"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+
+TEST(Cli, RowsPrintsARowPerCropRowAndANavLineAndTunePrintsBothIoUColumns) {
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_rows";
+  fs::remove_all(dir);
+  const CliRun s = run_furrow("synth rows --out '" + dir.string() +
+                              "' --seed 3 --offset-m 0.1,-0.05,0,0.05 --heading-deg 4,-3,0,2 --width 160 --height 90 --supersample 1");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const CliRun r = run_furrow("rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" +
+                              (dir / "truth.yaml").string() + "' --csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("\n000,0,"), std::string::npos) << r.output;
+  // Frame 000 stands 0.10 m right of the centre line, turned 4 degrees right.
+  const size_t nav = r.output.find("\n000,nav,");
+  ASSERT_NE(nav, std::string::npos) << r.output;
+  const std::string line = r.output.substr(nav + 1, r.output.find('\n', nav + 1) - nav - 1);
+  double v[6], lateral = 0, heading = 0;
+  ASSERT_EQ(std::sscanf(line.c_str(), "000,nav,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &lateral, &heading), 6)
+      << line;
+  EXPECT_NEAR(lateral, 0.10, 0.03) << line;
+  EXPECT_NEAR(heading, 4.0, 1.5) << line;
+
+  const CliRun t = run_furrow("segment tune --images '" + (dir / "images").string() + "' --masks '" +
+                              (dir / "masks").string() + "' --folds 2 --factor-only");
+  ASSERT_EQ(t.exit_code, 0) << t.output;
+  EXPECT_NE(t.output.find("IoU_in"), std::string::npos) << t.output;
+  EXPECT_NE(t.output.find("IoU_held"), std::string::npos) << t.output;
+  const size_t best = t.output.rfind("best=");
+  ASSERT_NE(best, std::string::npos) << t.output;
+  double iou = -1;
+  char spec[64] = {};
+  ASSERT_EQ(std::sscanf(t.output.c_str() + best, "best=%63s IoU=%lf", spec, &iou), 2) << t.output.substr(best);
+  EXPECT_GT(iou, 0.5);  // these renders are not anti-aliased: plants and masks agree closely
+  EXPECT_LE(iou, 1.0);
+  EXPECT_EQ(t.output.back(), '\n');
+  EXPECT_EQ(t.output.find('\n', best), t.output.size() - 1) << "best= must be the last line";
+}
