@@ -11,6 +11,10 @@
 #include <filesystem>
 
 #include "app/shell/icons.h"
+#include "core/board/detect.h"
+#include "core/calib/lidar_board_cloud.h"
+#include "core/calib/lidar_image.h"
+#include "core/cloud/cloud_file.h"
 #include "core/cloud/fusion.h"
 #include "core/dataset/cloud_captures.h"
 #include "core/io/calibration_file.h"
@@ -18,6 +22,7 @@
 #include "core/util/error.h"
 #include "widgets/image_view.h"
 #include "widgets/param_edit.h"
+#include "widgets/plots.h"
 #include "widgets/viewport3d.h"
 
 namespace furrow::app {
@@ -64,7 +69,7 @@ cv::Vec3b bgr_of(ImU32 c) {
 }  // namespace
 
 CameraLidarPanel::CameraLidarPanel()
-    : CalibrationPanelBase({"Camera-LiDAR", ICON_BULLSEYE, io::DatasetKind::ImageSet, "cl", 230, 0.25f, 320, 400,
+    : CalibrationPanelBase({"Camera-LiDAR", ICON_BULLSEYE, io::DatasetKind::ImageSet, "cl", 230, 0.30f, 360, 470,
                             "No camera + LiDAR captures in this workspace.",
                             "An image set whose meta names a \"clouds\" folder (one scan per image, matched by file stem) opens here.",
                             "Read the camera (meta \"intrinsics\") and camera_from_lidar (meta \"extrinsic\"), or the simulator's "
@@ -88,6 +93,7 @@ camera::Pose CameraLidarPanel::camera_from_lidar() const {
 
 void CameraLidarPanel::reset_results() {
   rig_.reset();
+  solved_.reset();
   frame_.reset();
   ++frame_serial_;
   projection_ = {};
@@ -101,9 +107,15 @@ void CameraLidarPanel::reset_results() {
 
 void CameraLidarPanel::on_selected(AppContext& context) { request_frame(context); }
 
-void CameraLidarPanel::start_solve(AppContext& context) { start_detection(context, board::Chessboard{}); }
+void CameraLidarPanel::start_solve(AppContext& context) {
+  try {
+    start_detection(context, board_of(settings_));
+  } catch (const Error& e) {
+    fail(context, e.what());
+  }
+}
 
-void CameraLidarPanel::start_detection(AppContext& context, const board::Chessboard&) {
+void CameraLidarPanel::start_detection(AppContext& context, const board::Chessboard& board) {
   if (!dataset_ || job_id_ != 0) return;
   const io::Dataset& d = context.workspace.datasets[*dataset_];
   redetect_pending_ = solve_pending_ = false;
@@ -111,22 +123,86 @@ void CameraLidarPanel::start_detection(AppContext& context, const board::Chessbo
   fs::path intrinsics = meta_file(context.workspace, d, "intrinsics"), extrinsic = meta_file(context.workspace, d, "extrinsic");
   if (intrinsics.empty()) intrinsics = spec.truth;
   if (extrinsic.empty()) extrinsic = spec.truth;
+  const double margin_m = d.meta.is_object() && d.meta.contains("board_margin_m") && d.meta["board_margin_m"].is_number()
+                              ? d.meta["board_margin_m"].get<double>() : 0.05;
+  std::vector<std::string> images, clouds;
+  for (const fs::path& p : spec.images) images.push_back(p.string());
+  for (const fs::path& p : spec.clouds) clouds.push_back(p.string());
   const std::string name = d.name;
-  // The camera-LiDAR solver (core/calib/lidar_*) replaces the extrinsic read here: the job then
-  // detects the board in every pair and solves, and the continuation below stays as it is.
-  submit(context, "Camera-LiDAR rig '" + name + "'",
-         [this, intrinsics, extrinsic, name](const Progress& progress) -> JobRunner::UiContinuation {
+  AppContext* ctx = &context;
+  submit(context, "Camera-LiDAR calibrate '" + name + "'",
+         [this, ctx, intrinsics, extrinsic, name, board, margin_m, images, clouds](const Progress& progress) -> JobRunner::UiContinuation {
            require(!intrinsics.empty(), "dataset '" + name + "' names no camera: add \"intrinsics\": \"<calibration file>\" to its meta");
-           require(!extrinsic.empty(), "dataset '" + name + "' names no extrinsic: add \"extrinsic\": \"<camera_from_lidar file>\" to its meta");
-           progress.report(0.2, "reading " + intrinsics.filename().string());
+           progress.report(0.02, "reading " + intrinsics.filename().string());
            auto rig = std::make_shared<Rig>();
-           rig->intrinsics = io::read_calibration(intrinsics).cam0.intrinsics;
-           progress.report(0.6, "reading " + extrinsic.filename().string());
-           rig->extrinsic = io::read_extrinsic(extrinsic);
-           rig->source = extrinsic.filename().string();
+           const io::CalibrationRecord cam = io::read_calibration(intrinsics);
+           rig->intrinsics = cam.cam0.intrinsics;
+           std::string extrinsic_error;
+           bool have_extrinsic = false;
+           if (!extrinsic.empty()) {
+             try {
+               rig->extrinsic = io::read_extrinsic(extrinsic);
+               rig->source = extrinsic.filename().string();
+               have_extrinsic = true;
+             } catch (const Error& e) {
+               extrinsic_error = e.what();
+             }
+           }
+           // The board in every image (chessboard corners -> camera_from_board) and in every cloud.
+           auto solved = std::make_shared<Solved>();
+           solved->target = calib::make_chessboard_target(board.cols, board.rows, board.square_size_m, margin_m);
+           solved->inputs.resize(images.size());
+           const board::DetectionSet set = board::detect_chessboard_files(images, board, board::DetectOptions{}, progress.sub(0.05, 0.6));
+           for (size_t i = 0; i < images.size() && i < clouds.size(); ++i) {
+             calib::LidarCalPoseInput& in = solved->inputs[i];
+             in.name = fs::path(images[i]).filename().string() + " + " + fs::path(clouds[i]).filename().string();
+             const board::ImageDetection& det = set.images[i];
+             if (det.found()) {
+               std::vector<Eigen::Vector2d> px;
+               for (const cv::Point2f& c : det.corners) px.emplace_back(c.x, c.y);
+               in.image = calib::board_pose_from_points(rig->intrinsics, solved->target.chessboard_corners(), px);
+             } else {
+               in.image_reason = "chessboard " + board.size_text() + " " + board::to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason);
+             }
+             progress.report(0.6 + 0.3 * static_cast<double>(i) / static_cast<double>(images.size()), "board in " + fs::path(clouds[i]).filename().string());
+             try {
+               in.lidar = calib::detect_lidar_board(cloud::read_cloud(clouds[i]).cloud, solved->target);
+             } catch (const Error& e) {
+               in.lidar.reason = e.what();
+             }
+           }
+           progress.report(0.9, "solving");
+           std::string solve_error;
+           try {
+             solved->result = calib::calibrate_camera_lidar(rig->intrinsics, cam.cam0.sigma, solved->target, solved->inputs);
+             rig->extrinsic.camera_from_lidar = solved->result.camera_from_lidar;
+             std::array<double, 6> sigma{};
+             for (int k = 0; k < 6; ++k) sigma[static_cast<size_t>(k)] = solved->result.sigma(k);
+             rig->extrinsic.sigma = sigma;
+             rig->extrinsic.lidar_range_offset_m = solved->result.range_offset_m;
+             rig->source = "the solve (" + std::to_string(solved->result.poses_used) + " poses)";
+           } catch (const Cancelled&) {
+             throw;
+           } catch (const Error& e) {
+             solve_error = e.what();
+             solved.reset();
+             // Without a solve the overlay needs an extrinsic from a file.
+             require(have_extrinsic, "calibration failed: " + solve_error +
+                                         (extrinsic_error.empty() ? "; and no extrinsic to show instead (meta \"extrinsic\")" : "; " + extrinsic_error));
+           }
            progress.report(1.0, "done");
-           return [this, rig] {
+           return [this, ctx, rig, solved, solve_error] {
              rig_ = rig;
+             solved_ = solved;
+             nudge_ = {};
+             if (!solve_error.empty()) {
+               last_error_ = "not solved: " + solve_error + " (showing " + rig->source + ")";
+               ctx->log.warn("camera-LiDAR calibration: " + solve_error);
+             } else if (solved) {
+               ctx->log.info("camera-LiDAR calibrated: " + std::to_string(solved->result.poses_used) + " poses, rotation 1 sigma " +
+                             std::to_string(solved->result.rotation_sigma_deg).substr(0, 6) + " deg, translation 1 sigma " +
+                             std::to_string(solved->result.translation_sigma_m * 1000).substr(0, 5) + " mm");
+             }
              overlay_dirty_ = true;
              scene_dirty_ = scene_reset_ = true;
            };
@@ -208,6 +284,28 @@ void CameraLidarPanel::rebuild_overlay() {
     fused_ = cloud::fuse_obstacles(frame_->cloud, frame_->obstacles, rig_->intrinsics, pose, frame_->detections);
     add_obstacles(obstacles, fused_);
   }
+  widgets::OverlayLayer& outline = view_->layer("board outline");
+  outline.clear();
+  if (!solved_ || static_cast<size_t>(selected_) >= solved_->inputs.size()) return;
+  const calib::LidarCalPoseInput& in = solved_->inputs[static_cast<size_t>(selected_)];
+  // The board's outline as the camera sees it (its pose from the corners) and as the LiDAR does
+  // (the rectangle fitted to the cloud, through camera_from_lidar): they coincide when all is right.
+  auto draw = [&](const std::vector<Eigen::Vector3d>& pts, const camera::Pose& camera_from_pts, ImU32 colour, const char* text) {
+    std::vector<float> xyz, uv(2 * pts.size());
+    std::vector<uint8_t> valid(pts.size());
+    for (const Eigen::Vector3d& q : pts) xyz.insert(xyz.end(), {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z())});
+    cloud::project_points(xyz.data(), pts.size(), rig_->intrinsics, camera_from_pts, uv.data(), valid.data());
+    std::vector<cv::Point2f> poly;
+    for (size_t k = 0; k < pts.size(); ++k)
+      if (valid[k]) poly.emplace_back(uv[2 * k], uv[2 * k + 1]);
+    if (poly.size() != pts.size()) return;
+    outline.add_polyline(poly, colour, 2.0f, true);
+    outline.add_label(poly.front(), text, colour);
+  };
+  if (in.image_reason.empty() && !in.image.object_points.empty())
+    draw(solved_->target.outline(), in.image.camera_from_board, IM_COL32(90, 230, 120, 255), "camera");
+  if (in.lidar.found)
+    draw(std::vector<Eigen::Vector3d>(in.lidar.outline.begin(), in.lidar.outline.end()), pose, IM_COL32(60, 170, 255, 255), "LiDAR");
 }
 
 std::string CameraLidarPanel::toolbar_info(const io::Dataset& d) const {
@@ -269,16 +367,16 @@ void CameraLidarPanel::draw_center(AppContext& context, const io::Dataset& d, Im
   item_tooltip("What the colour of a projected point shows: depth in the camera (viridis: near violet, far yellow), intensity, "
                "ring, or class (ground brown, obstacle red, above the height band green, noise grey, board blue).");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(110 * s);
+  ImGui::SetNextItemWidth(92 * s);
   if (ImGui::SliderFloat("##alpha", &style_.alpha, 0.05f, 1.0f, "alpha %.2f")) overlay_dirty_ = true;
   item_tooltip("Opacity of the projected points");
   ImGui::SameLine();
-  ImGui::SetNextItemWidth(110 * s);
+  ImGui::SetNextItemWidth(92 * s);
   if (ImGui::SliderFloat("##size", &style_.size_px, 0.5f, 6.0f, "size %.1f px")) overlay_dirty_ = true;
   item_tooltip("Radius of a projected point, screen pixels");
   if (style_.colouring == PointColouring::Depth) {
     ImGui::SameLine();
-    ImGui::SetNextItemWidth(110 * s);
+    ImGui::SetNextItemWidth(92 * s);
     float far = static_cast<float>(style_.far_m);
     if (ImGui::SliderFloat("##far", &far, 2.0f, 60.0f, "far %.0f m")) style_.far_m = far, overlay_dirty_ = true;
     item_tooltip("Depth at the far end of the colour scale");
@@ -342,6 +440,10 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
     ImGui::TextDisabled(job_id_ != 0 ? "reading the rig..." : "no extrinsic: press Detect + calibrate");
   }
 
+  if (solved_) {
+    draw_sigma_bars();
+    draw_pose_table(context);
+  }
   section_title(ICON_CROSSHAIRS, "Nudge (LiDAR frame)");
   ImGui::BeginDisabled(!rig_);
   if (draw_nudge_editor()) overlay_dirty_ = true, scene_dirty_ = true;
@@ -398,6 +500,68 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
   ImGui::EndChild();
 }
 
+void CameraLidarPanel::draw_sigma_bars() {
+  const calib::LidarCalResult& r = solved_->result;
+  const float w = std::floor((ImGui::GetContentRegionAvail().x - ImGui::GetStyle().ItemSpacing.x) * 0.5f);
+  const float h = 95 * ui_scale();
+  static const std::string kRot[] = {"rx", "ry", "rz"}, kTrans[] = {"tx", "ty", "tz"};
+  std::vector<double> rot, trans;
+  for (int k = 0; k < 3; ++k) {
+    rot.push_back(std::isfinite(r.sigma(k)) ? r.sigma(k) * kRadToDeg : 0.0);
+    trans.push_back(std::isfinite(r.sigma(k + 3)) ? r.sigma(k + 3) * 1000 : 0.0);
+  }
+  widgets::BarChartOptions o;
+  o.title = "1 sigma, deg";
+  o.bar_labels = kRot;
+  o.value_format = "%.4f deg";
+  widgets::bar_chart("##sigrot", rot, ImVec2(w, h), o);
+  ImGui::SameLine();
+  o.title = "1 sigma, mm";
+  o.bar_labels = kTrans;
+  o.value_format = "%.2f mm";
+  widgets::bar_chart("##sigtr", trans, ImVec2(w, h), o);
+  for (int k = 0; k < 6; ++k)
+    if (!std::isfinite(r.sigma(k))) ImGui::TextColored(ImVec4(0.95f, 0.75f, 0.3f, 1), "%s  %s unconstrained by these poses", ICON_WARNING, k < 3 ? kRot[k].c_str() : kTrans[k - 3].c_str());
+  if (!r.warnings.empty()) draw_bullets(r.warnings, ICON_WARNING, IM_COL32(240, 200, 60, 255));
+}
+
+void CameraLidarPanel::draw_pose_table(AppContext& context) {
+  const calib::LidarCalResult& r = solved_->result;
+  section_title(ICON_LIST, "Poses (click: open)");
+  const ImGuiTableFlags flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_BordersInnerH | ImGuiTableFlags_SizingFixedFit | ImGuiTableFlags_ScrollY;
+  const float h = std::min(200 * ui_scale(), (static_cast<float>(r.poses.size()) + 1.6f) * ImGui::GetTextLineHeightWithSpacing());
+  if (!ImGui::BeginTable("##clposetable", 7, flags, ImVec2(0, h))) return;
+  ImGui::TableSetupScrollFreeze(0, 1);
+  for (const char* c : {"pose", "rings", "plane mm", "size mm", "normal", "dist mm", "px"}) ImGui::TableSetupColumn(c);
+  ImGui::TableHeadersRow();
+  for (size_t i = 0; i < r.poses.size(); ++i) {
+    const calib::LidarPoseReport& p = r.poses[i];
+    ImGui::TableNextRow();
+    ImGui::TableNextColumn();
+    const StatusLook look = p.used ? (p.warnings.empty() ? StatusLook{ICON_CHECK, IM_COL32(110, 200, 90, 255)} : flagged_look()) : rejected_look();
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::ColorConvertU32ToFloat4(look.colour));
+    const std::string label = std::string(look.icon) + " " + std::to_string(i + 1) + "##pose" + std::to_string(i);
+    if (ImGui::Selectable(label.c_str(), static_cast<int>(i) == selected_, ImGuiSelectableFlags_SpanAllColumns)) select_image(context, static_cast<int>(i));
+    ImGui::PopStyleColor();
+    std::string tip = p.name + (p.used ? ": used" : ": refused: " + p.exclusion);
+    for (const std::string& w : p.warnings) tip += "\nwarning: " + w;
+    item_tooltip(without_folders(tip).c_str());
+    ImGui::TableNextColumn();
+    mono_text("%2d", p.rings);
+    ImGui::TableNextColumn();
+    mono_text("%4.1f", p.plane_rms_mm);
+    ImGui::TableNextColumn();
+    mono_text("%+4.0f", std::abs(p.width_error_mm) > std::abs(p.height_error_mm) ? p.width_error_mm : p.height_error_mm);
+    ImGui::TableNextColumn();
+    if (p.used) mono_text("%4.2f°", p.normal_angle_deg); else ImGui::TextDisabled("-");
+    ImGui::TableNextColumn();
+    if (p.used) mono_text("%4.1f", p.centroid_distance_m * 1000); else ImGui::TextDisabled("-");
+    ImGui::TableNextColumn();
+    if (p.used) mono_text("%4.1f", p.corner_reprojection_px); else ImGui::TextDisabled("-");
+  }
+  ImGui::EndTable();
+}
+
 void CameraLidarPanel::save_extrinsic(AppContext& context, io::ExtrinsicFormat format) {
   if (!rig_ || !dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
   io::ExtrinsicRecord record = rig_->extrinsic;
@@ -450,6 +614,29 @@ void CameraLidarPanel::rebuild_scene(bool reset_camera) {
     const double hfov = in.fx > 0 ? 2.0 * std::atan(in.width / (2.0 * in.fx)) * kRadToDeg : 60.0;
     const double aspect = in.height > 0 ? static_cast<double>(in.width) / in.height : 4.0 / 3.0;
     viewport_->add_frustum(camera_from_lidar().inverse().cv_matrix(), hfov, aspect, 1.0);
+  }
+  if (rig_ && solved_) {
+    // Every pose's board: the LiDAR's fitted rectangle (blue) and the camera's board pose carried
+    // into the LiDAR frame (green); the open pose drawn thicker.
+    const camera::Pose lidar_from_camera = camera_from_lidar().inverse();
+    const std::vector<Eigen::Vector3d> outline = solved_->target.outline();
+    for (size_t i = 0; i < solved_->inputs.size(); ++i) {
+      const calib::LidarCalPoseInput& in = solved_->inputs[i];
+      const float width = static_cast<int>(i) == selected_ ? 3.5f : 1.5f;
+      if (in.lidar.found) {
+        std::vector<cv::Point3f> poly;
+        for (const Eigen::Vector3d& q : in.lidar.outline) poly.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+        viewport_->add_polyline(poly, {0.25f, 0.65f, 1.0f}, width, true);
+      }
+      if (in.image_reason.empty() && !in.image.object_points.empty()) {
+        std::vector<cv::Point3f> poly;
+        for (const Eigen::Vector3d& c : outline) {
+          const Eigen::Vector3d q = lidar_from_camera * (in.image.camera_from_board * c);
+          poly.emplace_back(static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()));
+        }
+        viewport_->add_polyline(poly, {0.35f, 0.9f, 0.45f}, width, true);
+      }
+    }
   }
   if (reset_camera) {
     // Behind and above the LiDAR, looking forward: as the Point clouds panel frames a scan.

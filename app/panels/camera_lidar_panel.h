@@ -2,8 +2,10 @@
 // the LiDAR points projected onto it (coloured by depth, intensity, ring or class), a 6-DoF
 // nudge that re-projects live, the YOLO detections beside the LiDAR obstacles (distance and
 // bearing), the cloud and the camera frustum in 3-D, and "Save extrinsic" in the robot's formats.
-// The extrinsic comes from the rig job: a file named in the dataset's meta ("extrinsic") or the
-// simulator's truth; the camera-LiDAR solver plugs in as that same job. Each pose is read and
+// The Detect + calibrate job finds the board in every image and cloud and solves camera_from_lidar
+// (core/calib/lidar_solver.h); until it has, or when it cannot, the overlay uses a file named in
+// the dataset's meta ("extrinsic") or the simulator's truth. After a solve: the per-pose table,
+// the 1-sigma bars, and the board outline from both sensors in the image and in 3-D. Each pose is read and
 // its obstacles found in a job of its own.
 #pragma once
 #include <memory>
@@ -13,6 +15,7 @@
 
 #include "app/panels/calibration_base.h"
 #include "app/panels/camera_lidar_overlay.h"
+#include "core/calib/lidar_solver.h"
 #include "core/cloud/filters.h"
 #include "core/io/extrinsic_file.h"
 
@@ -35,6 +38,12 @@ class CameraLidarPanel : public CalibrationPanelBase {
     io::ExtrinsicRecord extrinsic;
     std::string source;  // "truth.yaml", "camera_from_lidar.yaml", ...
   };
+  // What the Calibrate job solved: the result and the per-pose inputs (board in the image and in the cloud).
+  struct Solved {
+    calib::LidarTarget target;
+    std::vector<calib::LidarCalPoseInput> inputs;  // one per dataset image, in order
+    calib::LidarCalResult result;
+  };
   // One pose, read and analysed off the UI thread.
   struct LoadedFrame {
     int index = -1;
@@ -50,6 +59,7 @@ class CameraLidarPanel : public CalibrationPanelBase {
 
   // ---- state, for tests (UI thread) ----
   const Rig* rig() const { return rig_.get(); }
+  const Solved* solved() const { return solved_.get(); }
   const LoadedFrame* frame() const { return frame_.get(); }
   camera::Pose camera_from_lidar() const;  // the rig's with the nudge applied
   const cloud::ProjectionResult& projection() const { return projection_; }
@@ -77,8 +87,11 @@ class CameraLidarPanel : public CalibrationPanelBase {
   void request_frame(AppContext& context);
   void rebuild_overlay();
   bool draw_nudge_editor();
+  void draw_pose_table(AppContext& context);
+  void draw_sigma_bars();
 
   std::shared_ptr<const Rig> rig_;
+  std::shared_ptr<const Solved> solved_;
   std::shared_ptr<const LoadedFrame> frame_;
   int frame_serial_ = 0;  // bumps on every pose request: older reads are dropped
   ExtrinsicNudge nudge_;

@@ -104,7 +104,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
 
   // A VLP-16 and a camera looking at a board on a stand between maize stems.
   synth::LidarSetOptions lidar;
-  lidar.views = 2;
+  lidar.views = 3;  // the fewest poses the Camera-LiDAR solver accepts
   lidar.seed = 10;
   const fs::path lidar_dir = dir / "sim-lidar";
   synth::write_lidar_set(lidar, lidar_dir, progress.sub(0.9, 1.0));
