@@ -30,7 +30,7 @@ mkdir -p "$ws"
 "$bin" synth mono --out "$ws/sim-mono" --seed 7 --views 12 --motion-blur-views 1 --partly-outside-views 1 \
   --no-board-views 1 >/dev/null
 "$bin" synth aisle --out "$ws/sim-aisle" --seed 9 --views 6 >/dev/null
-"$bin" synth lidar --out "$ws/sim-lidar" --seed 10 --views 2 >/dev/null
+"$bin" synth lidar --out "$ws/sim-lidar" --seed 10 --views 3 >/dev/null
 python3 - "$ws" "$opencv" <<'PY'
 import json, os, sys
 ws, cv = sys.argv[1], sys.argv[2]
