@@ -100,6 +100,7 @@ void CameraLidarPanel::reset_results() {
   fused_.clear();
   nudge_ = {};
   pair_labels_.clear();
+  clicks_.clear();
   overlay_dirty_ = true;
   view_->clear_image();
   view_->clear_layers();
@@ -125,13 +126,28 @@ void CameraLidarPanel::start_detection(AppContext& context, const board::Chessbo
   if (extrinsic.empty()) extrinsic = spec.truth;
   const double margin_m = d.meta.is_object() && d.meta.contains("board_margin_m") && d.meta["board_margin_m"].is_number()
                               ? d.meta["board_margin_m"].get<double>() : 0.05;
+  // The target: meta "target" (`rect:WxH` for a plain board, as `calibrate lidar --target`), else
+  // the chessboard of the settings with the backing board's margin.
+  calib::LidarTarget target;
+  try {
+    target = d.meta.is_object() && d.meta.contains("target") && d.meta["target"].is_string()
+                 ? calib::parse_lidar_target(d.meta["target"].get<std::string>())
+                 : calib::make_chessboard_target(board.cols, board.rows, board.square_size_m, margin_m);
+  } catch (const Error& e) {
+    fail(context, e.what());
+    return;
+  }
+  std::map<int, std::array<Eigen::Vector2d, 4>> clicks;
+  for (const auto& [image, pts] : clicks_)
+    if (pts.size() == 4) clicks[image] = {Eigen::Vector2d(pts[0].x, pts[0].y), Eigen::Vector2d(pts[1].x, pts[1].y),
+                                          Eigen::Vector2d(pts[2].x, pts[2].y), Eigen::Vector2d(pts[3].x, pts[3].y)};
   std::vector<std::string> images, clouds;
   for (const fs::path& p : spec.images) images.push_back(p.string());
   for (const fs::path& p : spec.clouds) clouds.push_back(p.string());
   const std::string name = d.name;
   AppContext* ctx = &context;
   submit(context, "Camera-LiDAR calibrate '" + name + "'",
-         [this, ctx, intrinsics, extrinsic, name, board, margin_m, images, clouds](const Progress& progress) -> JobRunner::UiContinuation {
+         [this, ctx, intrinsics, extrinsic, name, board, target, clicks, images, clouds](const Progress& progress) -> JobRunner::UiContinuation {
            require(!intrinsics.empty(), "dataset '" + name + "' names no camera: add \"intrinsics\": \"<calibration file>\" to its meta");
            progress.report(0.02, "reading " + intrinsics.filename().string());
            auto rig = std::make_shared<Rig>();
@@ -150,14 +166,26 @@ void CameraLidarPanel::start_detection(AppContext& context, const board::Chessbo
            }
            // The board in every image (chessboard corners -> camera_from_board) and in every cloud.
            auto solved = std::make_shared<Solved>();
-           solved->target = calib::make_chessboard_target(board.cols, board.rows, board.square_size_m, margin_m);
+           solved->target = target;
            solved->inputs.resize(images.size());
-           const board::DetectionSet set = board::detect_chessboard_files(images, board, board::DetectOptions{}, progress.sub(0.05, 0.6));
+           const bool plain = target.kind == calib::LidarTargetKind::Rectangle;
+           const board::DetectionSet set = plain ? board::DetectionSet{}
+                                                 : board::detect_chessboard_files(images, board, board::DetectOptions{}, progress.sub(0.05, 0.6));
            for (size_t i = 0; i < images.size() && i < clouds.size(); ++i) {
              calib::LidarCalPoseInput& in = solved->inputs[i];
              in.name = fs::path(images[i]).filename().string() + " + " + fs::path(clouds[i]).filename().string();
-             const board::ImageDetection& det = set.images[i];
-             if (det.found()) {
+             if (plain) {
+               const auto it = clicks.find(static_cast<int>(i));
+               if (it == clicks.end()) {
+                 in.image_reason = "no corners clicked: turn on \"click corners\" and click the board's four corners in order";
+               } else {
+                 try {
+                   in.image = calib::board_pose_from_clicks(rig->intrinsics, target, it->second);
+                 } catch (const Error& e) {
+                   in.image_reason = e.what();
+                 }
+               }
+             } else if (const board::ImageDetection& det = set.images[i]; det.found()) {
                std::vector<Eigen::Vector2d> px;
                for (const cv::Point2f& c : det.corners) px.emplace_back(c.x, c.y);
                in.image = calib::board_pose_from_points(rig->intrinsics, solved->target.chessboard_corners(), px);
@@ -284,6 +312,15 @@ void CameraLidarPanel::rebuild_overlay() {
     fused_ = cloud::fuse_obstacles(frame_->cloud, frame_->obstacles, rig_->intrinsics, pose, frame_->detections);
     add_obstacles(obstacles, fused_);
   }
+  widgets::OverlayLayer& clicked = view_->layer("clicked corners");
+  clicked.clear();
+  if (const auto it = clicks_.find(selected_); it != clicks_.end() && !it->second.empty()) {
+    for (size_t k = 0; k < it->second.size(); ++k) {
+      clicked.add_point(it->second[k], 4.0f, IM_COL32(255, 120, 220, 255));
+      clicked.add_label(it->second[k] + cv::Point2f(5, 5), std::to_string(k + 1), IM_COL32(255, 120, 220, 255));
+    }
+    clicked.add_polyline(it->second, IM_COL32(255, 120, 220, 255), 1.5f, it->second.size() == 4);
+  }
   widgets::OverlayLayer& outline = view_->layer("board outline");
   outline.clear();
   if (!solved_ || static_cast<size_t>(selected_) >= solved_->inputs.size()) return;
@@ -381,6 +418,10 @@ void CameraLidarPanel::draw_center(AppContext& context, const io::Dataset& d, Im
     if (ImGui::SliderFloat("##far", &far, 2.0f, 60.0f, "far %.0f m")) style_.far_m = far, overlay_dirty_ = true;
     item_tooltip("Depth at the far end of the colour scale");
   }
+  ImGui::SameLine();
+  ImGui::Checkbox("click corners", &clicking_);
+  item_tooltip("Plain board (dataset meta \"target\": \"rect:WxH\"): click its four corners in order around the board, "
+               "either direction, from any corner; a fifth click starts over. Then Detect + calibrate.");
   if (overlay_dirty_) rebuild_overlay();
 
   const ImGuiStyle& st = ImGui::GetStyle();
@@ -389,7 +430,9 @@ void CameraLidarPanel::draw_center(AppContext& context, const io::Dataset& d, Im
   const float avail_h = size.y - ImGui::GetCursorPosY() - st.ItemSpacing.y;
   const float toolbar_h = ImGui::GetFrameHeightWithSpacing();
   const float img_h = std::max(120.0f, std::min(avail_h - below_min, size.x * aspect + toolbar_h));
-  view_->draw("##climage", ImVec2(size.x, img_h));
+  const widgets::ImageViewEvents events = view_->draw("##climage", ImVec2(size.x, img_h));
+  if (clicking_ && events.clicked && frame_)
+    add_corner_click(selected_, cv::Point2f(static_cast<float>(events.click_image.x), static_cast<float>(events.click_image.y)));
   if (frame_ && !frame_->error.empty()) ImGui::TextColored(ImVec4(0.95f, 0.45f, 0.40f, 1), "%s  %s", ICON_WARNING, without_folders(frame_->error).c_str());
   else if (!frame_) ImGui::TextDisabled("reading the pose...");
 
@@ -498,6 +541,13 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
   ImGui::EndDisabled();
   ImGui::TextDisabled("camera_from_lidar as shown (with the nudge)");
   ImGui::EndChild();
+}
+
+void CameraLidarPanel::add_corner_click(int image, cv::Point2f pixel) {
+  std::vector<cv::Point2f>& pts = clicks_[image];
+  if (pts.size() >= 4) pts.clear();
+  pts.push_back(pixel);
+  overlay_dirty_ = true;
 }
 
 void CameraLidarPanel::draw_sigma_bars() {

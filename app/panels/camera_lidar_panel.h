@@ -8,6 +8,7 @@
 // the 1-sigma bars, and the board outline from both sensors in the image and in 3-D. Each pose is read and
 // its obstacles found in a job of its own.
 #pragma once
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -68,6 +69,11 @@ class CameraLidarPanel : public CalibrationPanelBase {
   ExtrinsicNudge& nudge() { return nudge_; }
   PointStyle& point_style() { return style_; }
   void refresh_overlay() { overlay_dirty_ = true; }
+  // A plain board (dataset meta "target": "rect:WxH"): its four image corners, clicked in order
+  // around the board (a fifth click starts over). What the image's "click corners" mode does.
+  void add_corner_click(int image, cv::Point2f pixel);
+  const std::map<int, std::vector<cv::Point2f>>& corner_clicks() const { return clicks_; }
+  void set_click_corners(bool on) { clicking_ = on; }
   // Writes the nudged extrinsic into the workspace folder as a job (the Save buttons).
   void save_extrinsic(AppContext& context, io::ExtrinsicFormat format);
 
@@ -99,7 +105,9 @@ class CameraLidarPanel : public CalibrationPanelBase {
   cloud::ProjectionResult projection_;
   std::vector<cloud::FusedObstacle> fused_;
   bool overlay_dirty_ = true;
-  std::vector<std::string> pair_labels_;  // "image_000 | cloud_000", one per pose
+  std::vector<std::string> pair_labels_;
+  std::map<int, std::vector<cv::Point2f>> clicks_;  // image index -> clicked board corners (plain board)
+  bool clicking_ = false;  // "image_000 | cloud_000", one per pose
   std::unique_ptr<widgets::ImageView> view_;
 };
 

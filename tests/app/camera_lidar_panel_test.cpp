@@ -124,7 +124,7 @@ class CameraLidarPanelTest : public ::testing::Test {
 };
 
 TEST_F(CameraLidarPanelTest, DrawsEveryProjectedPointWhereThePinholePutsItAndANudgeMovesThem) {
-  HeadlessWorkbench bench(1400, 900, dir_ / "settings.json");
+  HeadlessWorkbench bench(1000, 680, dir_ / "settings.json");
   furrow::app::Shell& shell = bench.shell();
   ASSERT_TRUE(shell.open_workspace(dir_));
   auto& ctx = shell.context();
@@ -194,6 +194,27 @@ TEST_F(CameraLidarPanelTest, DrawsEveryProjectedPointWhereThePinholePutsItAndANu
   EXPECT_EQ(panel->selected_image(), 1);
   EXPECT_EQ(panel->frame()->index, 1);
   EXPECT_TRUE(panel->frame()->detections.empty());  // no labels/001.txt
+
+  // "click corners": a click on the image lands as that image pixel; the fifth starts over.
+  panel->set_click_corners(true);
+  const cv::Point2d targets[] = {{100, 80}, {500, 90}, {510, 400}, {90, 380}, {320, 240}};
+  for (const cv::Point2d& t : targets) {
+    const ImVec2 at = panel->image_view().image_to_screen(t);
+    io.MousePos = at;
+    bench.render(1);
+    io.MouseDown[0] = true;
+    bench.render(1);
+    io.MouseDown[0] = false;
+    bench.render(1);
+  }
+  ASSERT_EQ(panel->corner_clicks().count(1), 1u);
+  const auto& clicks = panel->corner_clicks().at(1);
+  ASSERT_EQ(clicks.size(), 1u);  // four, then the fifth started over
+  // Within 1.5 screen pixels (the canvas is placed on whole pixels), in image pixels at this zoom.
+  const double tol = 1.5 / panel->image_view().scale();
+  EXPECT_NEAR(clicks[0].x, 320, tol);
+  EXPECT_NEAR(clicks[0].y, 240, tol);
+  panel->set_click_corners(false);
 
   // Save writes the nudged extrinsic; reading it back gives the pose the overlay used.
   panel->nudge().x_cm = 5;
