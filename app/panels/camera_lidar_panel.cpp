@@ -418,10 +418,6 @@ void CameraLidarPanel::draw_center(AppContext& context, const io::Dataset& d, Im
     if (ImGui::SliderFloat("##far", &far, 2.0f, 60.0f, "far %.0f m")) style_.far_m = far, overlay_dirty_ = true;
     item_tooltip("Depth at the far end of the colour scale");
   }
-  ImGui::SameLine();
-  ImGui::Checkbox("click corners", &clicking_);
-  item_tooltip("Plain board (dataset meta \"target\": \"rect:WxH\"): click its four corners in order around the board, "
-               "either direction, from any corner; a fifth click starts over. Then Detect + calibrate.");
   if (overlay_dirty_) rebuild_overlay();
 
   const ImGuiStyle& st = ImGui::GetStyle();
@@ -493,6 +489,13 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
   ImGui::EndDisabled();
 
   section_title(ICON_BAR_CHART, "This pose");
+  ImGui::Checkbox("click corners", &clicking_);
+  item_tooltip("Plain board (dataset meta \"target\": \"rect:WxH\"): click its four corners in the image in order around "
+               "the board, either direction, from any corner; a fifth click starts over. Then Detect + calibrate.");
+  if (const auto it = clicks_.find(selected_); it != clicks_.end()) {
+    ImGui::SameLine();
+    ImGui::TextDisabled("%zu of 4 clicked", it->second.size());
+  }
   if (frame_) {
     ImGui::Text("%zu of %zu points on the image", projection_.points.size(), frame_->cloud.size());
     item_tooltip("Projected inside the image; the others are behind the camera or outside its view");
