@@ -1,0 +1,7 @@
+cam0:
+  camera_model: pinhole
+  intrinsics: [915.29999999999995, 914.10000000000002, 642.70000000000005, 357.89999999999998]
+  distortion_model: radtan
+  distortion_coeffs: [-0.20999999999999999, 0.12, 0.00080000000000000004, -0.00050000000000000001]
+  resolution: [1280, 720]
+  rostopic: /cam0/image_raw
