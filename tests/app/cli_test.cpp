@@ -148,6 +148,7 @@ TEST(Cli, ALyingCloudHeaderIsOneErrorNamingTheFile) {
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_NE(r.output.find("lying.pcd"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("truncated"), std::string::npos) << r.output;
+}
 
 TEST(Cli, RowsPrintsARowPerCropRowAndANavLineAndTunePrintsBothIoUColumns) {
   const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_rows";
