@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "app/panels/calibration_base.h"
+#include "app/panels/camera_lidar_jobs.h"
 #include "app/panels/camera_lidar_overlay.h"
 #include "core/calib/lidar_solver.h"
 #include "core/cloud/filters.h"
@@ -33,30 +34,9 @@ class CameraLidarPanel : public CalibrationPanelBase {
   // Image + cloud pairs only (an image set whose meta names a "clouds" folder).
   bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
 
-  // The camera and the extrinsic the overlay uses, and where they came from.
-  struct Rig {
-    camera::Intrinsics intrinsics;
-    io::ExtrinsicRecord extrinsic;
-    std::string source;  // "truth.yaml", "camera_from_lidar.yaml", ...
-  };
-  // What the Calibrate job solved: the result and the per-pose inputs (board in the image and in the cloud).
-  struct Solved {
-    calib::LidarTarget target;
-    std::vector<calib::LidarCalPoseInput> inputs;  // one per dataset image, in order
-    calib::LidarCalResult result;
-  };
-  // One pose, read and analysed off the UI thread.
-  struct LoadedFrame {
-    int index = -1;
-    cv::Mat image;
-    cloud::PointCloud cloud;             // after detect_obstacles' filters (all finite points by default)
-    std::vector<uint8_t> point_class;    // per cloud point (cloud::PointClass); empty when the ground was not found
-    std::vector<cloud::Cluster> obstacles;
-    std::vector<io::Detection> detections;
-    std::string detections_file;         // empty when the image has none
-    std::string error;                   // why the frame (or its detections) could not be read
-    std::string obstacle_note;           // why there are no obstacles (no ground found), empty otherwise
-  };
+  using Rig = CameraLidarRig;
+  using Solved = CameraLidarSolve;
+  using LoadedFrame = CameraLidarPose;
 
   // ---- state, for tests (UI thread) ----
   const Rig* rig() const { return rig_.get(); }
