@@ -252,7 +252,12 @@ RansacReport ransac(const std::vector<cv::Point2d>& l, const std::vector<cv::Poi
         ++it;
         cv::Matx33d M;
         double offset = 0;
-        if (!drawn || !problem.fit(sample, M, offset)) continue;
+        if (!drawn || !problem.fit(sample, M, offset)) {
+          if (o.trace)
+            rep.trace.push_back({std::max(best, 0), ransac_iterations_needed(static_cast<double>(std::max(best, 0)) / N, n,
+                                                                             o.confidence, o.max_iterations)});
+          continue;
+        }
         int count = problem.classify(M, offset, nullptr);
         if (count > best) {
           // Local optimisation (Chum et al. 2003): re-fit the new best on its inliers, so the
@@ -281,6 +286,9 @@ RansacReport ransac(const std::vector<cv::Point2d>& l, const std::vector<cv::Poi
           if (o.mode == RansacMode::Adaptive)
             needed = ransac_iterations_needed(static_cast<double>(count) / N, n, o.confidence, o.max_iterations);
         }
+        if (o.trace)
+          rep.trace.push_back({std::max(best, 0), ransac_iterations_needed(static_cast<double>(std::max(best, 0)) / N, n,
+                                                                           o.confidence, o.max_iterations)});
       }
       rep.iterations = it;
       if (best >= n) {

@@ -30,6 +30,14 @@ struct RansacOptions {
   double row_tolerance_px = 2.0;
   double max_disparity_px = 0;
   bool refine = true;            // re-fit each new best on its inliers (LO-RANSAC) and the final model
+  bool trace = false;            // fill RansacReport::trace (one entry per sample; not for MAGSAC)
+};
+
+// One sample of the loop, for the iteration/inlier plot: the best model's inlier count so far
+// and the iteration count eq. 22 predicts at that inlier ratio (the loop's current target).
+struct RansacTraceEntry {
+  int best_inliers = 0;
+  long long needed_iterations = 0;
 };
 
 struct RansacReport {
@@ -45,6 +53,7 @@ struct RansacReport {
   double sampled_inlier_ratio = 0;         // w of the best (locally re-fitted) sample: what stopped the loop
   long long predicted_iterations = 0;      // eq. 22 at the final inlier ratio
   double ms = 0;
+  std::vector<RansacTraceEntry> trace;     // RansacOptions::trace: entry k after sample k + 1
 };
 
 // Eq. 22 rounded up: samples needed so that with probability p one is all inliers, at inlier

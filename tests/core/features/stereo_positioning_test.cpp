@@ -1,0 +1,179 @@
+// Stereo positioning on scenes with known depth: the exact-disparity field scene (ground with
+// crop rows plus an obstacle board) and the Middlebury Aloe pair with its ground-truth disparity.
+#include "core/features/stereo_positioning.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "core/io/calibration_file.h"
+#include "core/synth/stereo_field.h"
+#include "core/util/error.h"
+
+namespace furrow::features {
+namespace {
+
+RectifiedGeometry field_geometry(const synth::StereoField& f) {
+  RectifiedGeometry g;
+  g.focal_px = f.focal_px;
+  g.baseline_m = f.baseline_m;
+  g.cx_left_px = g.cx_right_px = f.principal_px.x;
+  g.cy_px = f.principal_px.y;
+  return g;
+}
+
+TEST(StereoPositioning, FieldSceneDepthWithinBound) {
+  const synth::StereoField field = synth::make_stereo_field({});
+  StereoMatchOptions o;
+  o.ransac.row_tolerance_px = 1.5;
+  const StereoMatchResult r = match_rectified(field.left, field.right, field_geometry(field), o);
+  ASSERT_TRUE(r.ransac.success);
+  ASSERT_GE(r.inlier_count, 100);
+  std::vector<double> disparity_errors, relative_depth_errors;
+  for (const StereoMatch& m : r.matches) {
+    if (!m.inlier) continue;
+    const int x = int(std::lround(m.left.x)), y = int(std::lround(m.left.y));
+    const double d_true = field.disparity_px.at<float>(y, x);
+    const double z_true = field.depth_m.at<float>(y, x);
+    if (!(d_true > 0.5)) continue;  // backdrop at infinity: no depth to compare
+    disparity_errors.push_back(m.disparity_px - d_true);
+    relative_depth_errors.push_back((m.depth_m - z_true) / z_true);
+  }
+  ASSERT_GE(disparity_errors.size(), 80u);
+  const ErrorCdf disp = error_cdf(disparity_errors);
+  const ErrorCdf depth = error_cdf(relative_depth_errors);
+  // Sub-pixel SURF on a 1-grey-level-noise pair: the median disparity error stays well below
+  // 0.25 px and 90 % of the inliers lie within 1 px; relative depth error median < 3 %.
+  EXPECT_LT(disp.median, 0.25);
+  EXPECT_GE(disp.fraction_within(1.0), 0.9);
+  EXPECT_LT(depth.median, 0.03);
+  RecordProperty("disparity_median_px", std::to_string(disp.median));
+  RecordProperty("depth_rel_median", std::to_string(depth.median));
+  std::printf("field: inliers=%d compared=%zu disp_median=%.3f px p90=%.3f within1px=%.3f depth_rel_median=%.4f\n",
+              r.inlier_count, disparity_errors.size(), disp.median, disp.p90, disp.fraction_within(1.0), depth.median);
+}
+
+TEST(StereoPositioning, ObstaclePositionFromBox) {
+  synth::StereoFieldOptions fo;
+  fo.obstacle_depth_m = 3.5;
+  const synth::StereoField field = synth::make_stereo_field(fo);
+  const StereoMatchResult r = match_rectified(field.left, field.right, field_geometry(field), {});
+  const auto pos = position_in_box(r.matches, cv::Rect2d(fo.obstacle_box));
+  ASSERT_TRUE(pos.has_value());
+  EXPECT_GE(pos->matches, 10);
+  // Depth within 2 %, lateral within 5 cm of the board face's centre (the median of the matched
+  // texture points, which are spread over the board, not only at its centre).
+  EXPECT_NEAR(pos->position_m[2], field.obstacle_centre_m[2], 0.02 * field.obstacle_centre_m[2]);
+  EXPECT_NEAR(pos->position_m[0], field.obstacle_centre_m[0], 0.05);
+  const auto by_mask = position_in_mask(r.matches, field.obstacle_mask);
+  ASSERT_TRUE(by_mask.has_value());
+  EXPECT_NEAR(by_mask->position_m[2], field.obstacle_centre_m[2], 0.02 * field.obstacle_centre_m[2]);
+  std::printf("obstacle: matches=%d z=%.3f (true %.3f) x=%.3f (true %.3f)\n", pos->matches, pos->position_m[2],
+              field.obstacle_centre_m[2], pos->position_m[0], field.obstacle_centre_m[0]);
+}
+
+TEST(StereoPositioning, EmptyBoxGivesNoPosition) {
+  std::vector<StereoMatch> matches(1);
+  matches[0].inlier = true;
+  matches[0].left = {10, 10};
+  matches[0].depth_m = 2;
+  matches[0].point_m = {0, 0, 2};
+  EXPECT_FALSE(position_in_box(matches, cv::Rect2d(100, 100, 5, 5)).has_value());
+  EXPECT_TRUE(position_in_box(matches, cv::Rect2d(5, 5, 10, 10)).has_value());
+}
+
+TEST(StereoPositioning, ErrorCdfQuantilesAndRefusal) {
+  const ErrorCdf c = error_cdf({-4, 1, 3, 2});
+  EXPECT_EQ(c.sorted, (std::vector<double>{1, 2, 3, 4}));
+  EXPECT_DOUBLE_EQ(c.median, 2);  // nearest rank: ceil(0.5 * 4) = 2nd
+  EXPECT_DOUBLE_EQ(c.p90, 4);
+  EXPECT_DOUBLE_EQ(c.max, 4);
+  EXPECT_DOUBLE_EQ(c.fraction_within(2.5), 0.5);
+  EXPECT_THROW(error_cdf({1, NAN}), Error);
+  EXPECT_TRUE(std::isnan(error_cdf({}).median));
+}
+
+TEST(StereoPositioning, RigFromMonoRecordRefused) {
+  io::CalibrationRecord record;
+  record.stereo = false;
+  EXPECT_THROW(stereo_rig_from_record(record), Error);
+}
+
+// Middlebury Aloe (Debian opencv-doc): aloeGT.png holds the left image's disparity in whole
+// pixels at the full 1282x1110 size (0 = unknown), as OpenCV's disparity_filtering sample reads it.
+TEST(StereoPositioning, AloeMatchesAgreeWithGroundTruthDisparity) {
+  const std::filesystem::path dir = "/usr/share/doc/opencv-doc/examples/data";
+  if (!std::filesystem::exists(dir / "aloeGT.png")) GTEST_SKIP() << "opencv-doc examples not installed";
+  const cv::Mat left = cv::imread((dir / "aloeL.jpg").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat right = cv::imread((dir / "aloeR.jpg").string(), cv::IMREAD_GRAYSCALE);
+  const cv::Mat gt = cv::imread((dir / "aloeGT.png").string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(left.empty() || right.empty() || gt.empty());
+  ASSERT_EQ(gt.size(), left.size());
+  RectifiedGeometry g;  // Aloe is rectified; f and b only scale depth, the test compares disparity
+  g.focal_px = 1000;
+  g.baseline_m = 0.16;
+  g.cx_left_px = g.cx_right_px = left.cols / 2.0;
+  g.cy_px = left.rows / 2.0;
+  StereoMatchOptions o;
+  o.detector.max_features = 3000;
+  o.min_depth_m = 0;  // no upper disparity bound
+  o.ransac.row_tolerance_px = 2.0;
+  const StereoMatchResult r = match_rectified(left, right, g, o);
+  ASSERT_TRUE(r.ransac.success);
+  std::vector<double> errors;
+  for (const StereoMatch& m : r.matches) {
+    if (!m.inlier) continue;
+    const int x = int(std::lround(m.left.x)), y = int(std::lround(m.left.y));
+    const double d_true = gt.at<uint8_t>(y, x);
+    if (d_true == 0) continue;  // unknown in the truth
+    errors.push_back(m.disparity_px - d_true);
+  }
+  ASSERT_GE(errors.size(), 200u);
+  const ErrorCdf c = error_cdf(errors);
+  const double within = c.fraction_within(1.0);
+  std::printf("aloe: matches=%zu inliers=%d compared=%zu within1px=%.3f median=%.3f p90=%.3f\n", r.matches.size(),
+              r.inlier_count, errors.size(), within, c.median, c.p90);
+  // Whole-pixel truth: an exact match is up to 0.5 px off from quantisation alone.
+  EXPECT_GE(within, 0.85);
+  EXPECT_LT(c.median, 0.6);
+}
+
+}  // namespace
+}  // namespace furrow::features
+
+namespace furrow::features {
+namespace {
+
+// The optional per-iteration trace the Features panel plots: one entry per sample, best inlier
+// count never decreasing, and the loop stops exactly when the iteration count reaches the
+// prediction of the last entry (adaptive mode).
+TEST(RansacTrace, OneEntryPerSampleAndStopsAtThePrediction) {
+  std::vector<cv::Point2d> l, r;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 600);
+  for (int i = 0; i < 200; ++i) {
+    const double x = u(rng), y = u(rng);
+    l.emplace_back(x, y);
+    if (i % 2) r.emplace_back(u(rng), u(rng));   // 50 % outliers
+    else r.emplace_back(x - 20 - 0.05 * x, y);   // inliers: same row, positive disparity
+  }
+  RansacOptions o;
+  o.model = RansacModel::Rectified;
+  o.trace = true;
+  const RansacReport rep = ransac(l, r, o);
+  ASSERT_TRUE(rep.success);
+  ASSERT_EQ(static_cast<int>(rep.trace.size()), rep.iterations);
+  for (size_t k = 1; k < rep.trace.size(); ++k) EXPECT_GE(rep.trace[k].best_inliers, rep.trace[k - 1].best_inliers);
+  EXPECT_GE(rep.iterations, rep.trace.back().needed_iterations);
+  if (rep.trace.size() >= 2) EXPECT_GT(rep.trace[rep.trace.size() - 2].needed_iterations, rep.iterations - 1);
+  RansacOptions off = o;
+  off.trace = false;
+  EXPECT_TRUE(ransac(l, r, off).trace.empty());
+}
+
+}  // namespace
+}  // namespace furrow::features
