@@ -2,6 +2,7 @@
 
 #include "app/panels/calibration_panel.h"
 #include "app/panels/cloud_panel.h"
+#include "app/panels/features_panel.h"
 #include "app/panels/images_panel.h"
 #include "app/panels/jobs_panel.h"
 #include "app/panels/log_panel.h"
@@ -18,6 +19,7 @@ std::vector<std::unique_ptr<Panel>> make_panels() {
   panels.push_back(std::make_unique<CalibrationPanel>());
   panels.push_back(std::make_unique<StereoPanel>());
   panels.push_back(std::make_unique<SegmentationPanel>());
+  panels.push_back(std::make_unique<FeaturesPanel>());
   panels.push_back(std::make_unique<ImagesPanel>());
   panels.push_back(std::make_unique<CloudPanel>());
   panels.push_back(std::make_unique<JobsPanel>());
