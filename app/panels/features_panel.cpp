@@ -29,7 +29,8 @@ constexpr ImU32 kOutlierColour = IM_COL32(235, 70, 60, 255);
 constexpr ImU32 kSelectedColour = IM_COL32(255, 210, 40, 255);
 constexpr const char* kDetectors[] = {"surf", "sift", "orb", "akaze"};
 constexpr const char* kModes[] = {"adaptive", "fixed", "magsac"};
-constexpr const char* kModels[] = {"homography", "fundamental", "rectified"};
+// "auto": rectified when the geometry is known (calibration or synthetic), else fundamental.
+constexpr const char* kModels[] = {"auto", "homography", "fundamental", "rectified"};
 
 std::string fmt(const char* f, double v) {
   char buf[64];
@@ -158,7 +159,7 @@ void FeaturesPanel::start_job(AppContext& context) {
         g.baseline_m = 1;
         g.cx_left_px = g.cx_right_px = 0.5 * left.cols;
         g.cy_px = 0.5 * left.rows;
-        out->geometry_source = "none (images taken as rectified; no depth)";
+        out->geometry_source = "none (no stereo calibration of this size in the workspace: no depth)";
       }
     }
     p.check();
@@ -177,14 +178,17 @@ void FeaturesPanel::start_job(AppContext& context) {
     o.ransac.trace = true;
     if (!out->metric) o.min_depth_m = 0;
     const auto t0 = std::chrono::steady_clock::now();
+    const features::RansacModel model = s.model == 0 ? (out->metric ? features::RansacModel::Rectified : features::RansacModel::Fundamental)
+                                                     : features::RansacModel(s.model - 1);
+    out->model = features::to_string(model);
     features::StereoMatchOptions first = o;  // MAGSAC has no rectified model: the first pass only triangulates
-    if (features::RansacModel(s.model) != features::RansacModel::Rectified) first.ransac.mode = features::RansacMode::Adaptive;
+    if (model != features::RansacModel::Rectified) first.ransac.mode = features::RansacMode::Adaptive;
     out->result = features::match_rectified(left, right, g, first);
-    if (features::RansacModel(s.model) != features::RansacModel::Rectified && out->result.matches.size() >= 2) {
+    if (model != features::RansacModel::Rectified && out->result.matches.size() >= 2) {
       // Re-run RANSAC with the chosen model on the same matches (the rectified run above is replaced).
       std::vector<cv::Point2d> lp, rp;
       for (const auto& m : out->result.matches) lp.push_back(m.left), rp.push_back(m.right);
-      o.ransac.model = features::RansacModel(s.model);
+      o.ransac.model = model;
       out->result.ransac = features::ransac(lp, rp, o.ransac);
       out->result.ransac_ms = out->result.ransac.ms;
       out->result.inlier_count = 0;
@@ -325,7 +329,7 @@ void FeaturesPanel::draw_controls(AppContext& context) {
   changed |= widgets::slider("ratio", settings_.ratio, 0.5, 1.0, "Lowe's ratio test (1 = off)", "%.2f");
   widgets::param_section("RANSAC");
   changed |= widgets::combo("mode", settings_.mode, kModes, "Adaptive: eq. 22 iteration count; fixed: N samples; magsac: OpenCV USAC");
-  changed |= widgets::combo("model", settings_.model, kModels, "Rectified: |y_l - y_r| <= threshold, positive disparity");
+  changed |= widgets::combo("model", settings_.model, kModels, "auto: rectified with a calibration (or the synthetic scene), else fundamental. Rectified: |y_l - y_r| <= threshold, positive disparity");
   changed |= widgets::slider("threshold px", settings_.threshold_px, 0.25, 10.0, "Inlier threshold in pixels (rectified: row tolerance)", "%.2f");
   changed |= widgets::slider("confidence", settings_.confidence, 0.5, 0.9999, "p of eq. 21", "%.4f");
   if (settings_.mode == 1) changed |= widgets::input("iterations", settings_.fixed_iterations, "Samples in fixed mode", 100, 1, 1000000);
@@ -352,7 +356,10 @@ void FeaturesPanel::draw_details(float width) {
   ImGui::SameLine();
   ImGui::TextColored(ImVec4(0.92f, 0.27f, 0.24f, 1), "%zu outliers", r.matches.size() - size_t(r.inlier_count));
   ImGui::Text("shown: %d in, %d out", drawn_inliers_, drawn_outliers_);
+  ImGui::TextDisabled("model: %s", c.model.c_str());
+  ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("geometry: %s", c.geometry_source.c_str());
+  ImGui::PopTextWrapPos();
   widgets::param_section("Timings (ms)");
   ImGui::Text("detect %.1f  match %.1f  ransac %.2f  3-D %.2f", r.detect_ms, r.match_ms, r.ransac_ms, r.triangulate_ms);
   ImGui::Text("iterations %d, predicted %lld", r.ransac.iterations, r.ransac.predicted_iterations);

@@ -27,7 +27,6 @@ class FeaturesPanel : public Panel {
   ~FeaturesPanel() override;
   std::string name() const override { return "Features"; }
   const char* icon() const override { return ICON_EXCHANGE; }
-  bool open_by_default() const override { return false; }
   bool can_open(const io::Workspace& workspace, const io::Dataset& d) const override;
   void open_dataset(AppContext& context, size_t dataset_index) override;
   void step(AppContext& context, int delta) override;
@@ -39,6 +38,7 @@ class FeaturesPanel : public Panel {
     int left_width = 0;
     features::StereoMatchResult result;     // matches with inlier flags of the chosen model
     bool metric = false;                    // depth in metres is meaningful (calibration or synthetic)
+    std::string model;                      // the RANSAC model used ("auto" resolved)
     std::string geometry_source;            // "synthetic field", "calibration <name>", "none"
     std::vector<double> depth_errors_m;     // synthetic: |Z - Z_true| of inliers
     std::vector<double> depths_m;           // inlier depths
@@ -58,7 +58,7 @@ class FeaturesPanel : public Panel {
     double threshold = NAN;     // detector units; NaN = default
     int max_features = 1500;
     int mode = 0;               // adaptive, fixed, magsac
-    int model = 2;              // homography, fundamental, rectified
+    int model = 0;              // auto, homography, fundamental, rectified
     double threshold_px = 2.0;  // rectified: row tolerance; others: transfer / Sampson
     double confidence = 0.99;
     int fixed_iterations = 1000;

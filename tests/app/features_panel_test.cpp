@@ -1,0 +1,112 @@
+// The Features panel driven headless: it opens the demo's stereo-pair dataset by itself and
+// matches it in a job; on the built-in synthetic field scene (exact depth) the inlier lines are
+// drawn in green on screen, a click on a match selects it, and a settings change recomputes
+// in a job rather than in the draw loop.
+#include <gtest/gtest.h>
+#include <imgui.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "app/panels/features_panel.h"
+#include "app/shell/headless.h"
+#include "app/shell/shell.h"
+#include "widgets/image_view.h"
+
+namespace fs = std::filesystem;
+using furrow::app::FeaturesPanel;
+using furrow::app::HeadlessWorkbench;
+
+namespace {
+
+class FeaturesPanelTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("furrow-featpanel-" + std::to_string(::getpid()) + "-" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    setenv("XDG_DATA_HOME", (dir_ / "data").c_str(), 1);
+    settings_ = dir_ / "settings.json";
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  static cv::Mat settle(HeadlessWorkbench& bench) {
+    cv::Mat img = bench.render(3);
+    int rounds = 0;
+    do {
+      EXPECT_TRUE(bench.shell().context().jobs.wait_idle(std::chrono::seconds(20)));
+      img = bench.render(3);
+    } while (bench.shell().context().jobs.active_count() > 0 && ++rounds < 4);
+    return img;
+  }
+  fs::path dir_, settings_;
+};
+
+// Pixels within `tolerance` of a BGR colour.
+int count_near(const cv::Mat& bgr, cv::Vec3b colour, int tolerance) {
+  cv::Mat mask;
+  cv::inRange(bgr, cv::Scalar(colour[0] - tolerance, colour[1] - tolerance, colour[2] - tolerance),
+              cv::Scalar(colour[0] + tolerance, colour[1] + tolerance, colour[2] + tolerance), mask);
+  return cv::countNonZero(mask);
+}
+
+TEST_F(FeaturesPanelTest, MatchesTheSyntheticFieldAndDrawsInlierLines) {
+  HeadlessWorkbench bench(1600, 900, settings_);
+  furrow::app::Shell& shell = bench.shell();
+  ASSERT_TRUE(shell.open_demo(/*simulate=*/false));
+  ASSERT_TRUE(shell.focus("Features"));
+  auto* panel = dynamic_cast<FeaturesPanel*>(shell.find_panel("Features"));
+  ASSERT_NE(panel, nullptr);
+  auto& ctx = shell.context();
+
+  // First: the panel picked a stereo-pair dataset of the demo and matched it in a job.
+  settle(bench);
+  ASSERT_NE(panel->computed(), nullptr);
+  EXPECT_GT(panel->computed()->result.matches.size(), 20u);
+  EXPECT_EQ(panel->computed()->geometry_source.rfind("none", 0), 0u) << "the demo has no stereo calibration result";
+
+  // Synthetic field scene: known depth, so a depth-error CDF and many inliers.
+  panel->use_synthetic_scene(ctx);
+  bench.render(2);
+  EXPECT_TRUE(panel->busy()) << "the recompute must run as a job";
+  const cv::Mat shot = settle(bench);
+  fs::create_directories(FURROW_TEST_OUTPUT_DIR);
+  cv::imwrite((fs::path(FURROW_TEST_OUTPUT_DIR) / "features_panel.png").string(), shot);
+  const FeaturesPanel::Computed* c = panel->computed();
+  ASSERT_NE(c, nullptr);
+  EXPECT_TRUE(c->metric);
+  EXPECT_GE(c->result.inlier_count, 100);
+  EXPECT_EQ(panel->drawn_inlier_lines(), c->result.inlier_count);  // no filter applied
+  ASSERT_FALSE(c->depth_errors_m.empty());
+  ASSERT_FALSE(c->result.ransac.trace.empty());
+  // The green inlier colour (BGR 90,220,60) is on screen along the lines, not just a few pixels.
+  EXPECT_GT(count_near(shot, cv::Vec3b(90, 220, 60), 30), 2000) << "no inlier lines drawn";
+
+  // Click the left end of an inlier: it becomes the selected match.
+  int target = -1;
+  for (size_t i = 0; i < c->result.matches.size() && target < 0; ++i)
+    if (c->result.matches[i].inlier) target = int(i);
+  ASSERT_GE(target, 0);
+  const ImVec2 at = panel->pair_view().image_to_screen(c->result.matches[size_t(target)].left);
+  ImGuiIO& io = bench.io();
+  io.MousePos = at;
+  bench.render(1);
+  io.MouseDown[0] = true;
+  bench.render(1);
+  io.MouseDown[0] = false;
+  bench.render(2);
+  ASSERT_GE(panel->selected_match(), 0);
+  const auto& sel = c->result.matches[size_t(panel->selected_match())];
+  EXPECT_LT(std::hypot(sel.left.x - c->result.matches[size_t(target)].left.x,
+                       sel.left.y - c->result.matches[size_t(target)].left.y),
+            15.0 / panel->pair_view().scale() + 1e-9);
+}
+
+}  // namespace
