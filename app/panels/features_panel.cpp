@@ -204,7 +204,7 @@ void FeaturesPanel::start_job(AppContext& context) {
       if (!truth_depth.empty()) {
         const int x = int(std::lround(m.left.x)), y = int(std::lround(m.left.y));
         const double z = truth_depth.at<float>(std::clamp(y, 0, truth_depth.rows - 1), std::clamp(x, 0, truth_depth.cols - 1));
-        if (std::isfinite(z)) out->depth_errors_m.push_back(std::abs(m.depth_m - z));
+        if (std::isfinite(z)) out->depth_errors_pct.push_back(100.0 * std::abs(m.depth_m - z) / z);
       }
     }
     p.report(0.95, "composing the view");
@@ -384,13 +384,17 @@ void FeaturesPanel::draw_details(float width) {
   if (c.metric && !c.depths_m.empty()) {
     std::vector<widgets::PlotSeries> cdfs;
     widgets::LinePlotOptions lo;
-    if (!c.depth_errors_m.empty()) {
-      cdfs.push_back(widgets::cdf_series("|Z - Z_true|", c.depth_errors_m));
+    if (!c.depth_errors_pct.empty()) {
+      // Relative error: far ground points near the horizon have metre-sized errors that say
+      // nothing about the matching; the x range stops at the 98th percentile for the same reason.
+      cdfs.push_back(widgets::cdf_series("|Z - Z_true| / Z_true", c.depth_errors_pct));
       lo.title = "depth error CDF";
-      lo.x_label = "m";
-      const features::ErrorCdf e = features::error_cdf(c.depth_errors_m);
+      lo.x_label = "%";
+      const features::ErrorCdf e = features::error_cdf(c.depth_errors_pct);
+      lo.x_min = 0;
+      lo.x_max = std::max(1e-3, e.quantile(0.98));
       widgets::cdf_plot("##depthcdf", cdfs, ImVec2(width, plot_h), lo);
-      ImGui::Text("median %.3f m, p90 %.3f m", e.median, e.p90);
+      ImGui::Text("median %.2f %%, p90 %.2f %% (%zu inliers)", e.median, e.p90, e.sorted.size());
     } else {
       cdfs.push_back(widgets::cdf_series("depth", c.depths_m));
       lo.title = "inlier depth CDF";

@@ -40,7 +40,7 @@ class FeaturesPanel : public Panel {
     bool metric = false;                    // depth in metres is meaningful (calibration or synthetic)
     std::string model;                      // the RANSAC model used ("auto" resolved)
     std::string geometry_source;            // "synthetic field", "calibration <name>", "none"
-    std::vector<double> depth_errors_m;     // synthetic: |Z - Z_true| of inliers
+    std::vector<double> depth_errors_pct;   // synthetic: 100 |Z - Z_true| / Z_true of inliers
     std::vector<double> depths_m;           // inlier depths
     double total_ms = 0;
   };

@@ -84,7 +84,10 @@ TEST_F(FeaturesPanelTest, MatchesTheSyntheticFieldAndDrawsInlierLines) {
   EXPECT_TRUE(c->metric);
   EXPECT_GE(c->result.inlier_count, 100);
   EXPECT_EQ(panel->drawn_inlier_lines(), c->result.inlier_count);  // no filter applied
-  ASSERT_FALSE(c->depth_errors_m.empty());
+  ASSERT_FALSE(c->depth_errors_pct.empty());
+  // Same scene and settings as the core test (StereoPositioning.FieldSceneDepthWithinBound,
+  // median 1.5 %) except the 2 px row tolerance: the panel's depth CDF must show that accuracy.
+  EXPECT_LT(furrow::features::error_cdf(c->depth_errors_pct).median, 3.0);
   ASSERT_FALSE(c->result.ransac.trace.empty());
   // The green inlier colour (BGR 90,220,60) is on screen along the lines, not just a few pixels.
   EXPECT_GT(count_near(shot, cv::Vec3b(90, 220, 60), 30), 2000) << "no inlier lines drawn";
