@@ -363,12 +363,24 @@ void FeaturesPanel::draw_details(float width) {
   widgets::param_section("Timings (ms)");
   ImGui::Text("detect %.1f  match %.1f  ransac %.2f  3-D %.2f", r.detect_ms, r.match_ms, r.ransac_ms, r.triangulate_ms);
   ImGui::Text("iterations %d, predicted %lld", r.ransac.iterations, r.ransac.predicted_iterations);
-  const float plot_h = 150;
+  // The clicked match comes before the plots, so its patches are in view without scrolling.
+  if (selected_ >= 0 && size_t(selected_) < r.matches.size()) {
+    const auto& m = r.matches[size_t(selected_)];
+    widgets::param_section("Selected match");
+    ImGui::Text("distance %.4g  %s", double(m.distance), m.inlier ? "inlier" : "outlier");
+    ImGui::Text("disparity %.2f px, dy %.2f px", m.disparity_px, m.left.y - m.right.y);
+    if (c.metric && std::isfinite(m.depth_m)) ImGui::Text("depth %.2f m", m.depth_m);
+    const float s = std::min(130.0f, 0.5f * (width - ImGui::GetStyle().ItemSpacing.x));
+    patch_left_->draw("##pl", ImVec2(s, s));
+    ImGui::SameLine();
+    patch_right_->draw("##pr", ImVec2(s, s));
+  } else {
+    ImGui::TextDisabled("click a match to see its patches");
+  }
+  const float plot_h = 130;
   if (!r.ransac.trace.empty()) {
     widgets::PlotSeries best;
     best.name = "best inliers";
-    widgets::PlotSeries target;
-    target.name = "inliers at which eq. 22 stops here";
     for (size_t k = 0; k < r.ransac.trace.size(); ++k) {
       best.x.push_back(double(k + 1));
       best.y.push_back(r.ransac.trace[k].best_inliers);
@@ -401,19 +413,6 @@ void FeaturesPanel::draw_details(float width) {
       lo.x_label = "m";
       widgets::cdf_plot("##depthcdf", cdfs, ImVec2(width, plot_h), lo);
     }
-  }
-  if (selected_ >= 0 && size_t(selected_) < r.matches.size()) {
-    const auto& m = r.matches[size_t(selected_)];
-    widgets::param_section("Selected match");
-    ImGui::Text("distance %.4g  %s", double(m.distance), m.inlier ? "inlier" : "outlier");
-    ImGui::Text("disparity %.2f px, dy %.2f px", m.disparity_px, m.left.y - m.right.y);
-    if (c.metric && std::isfinite(m.depth_m)) ImGui::Text("depth %.2f m", m.depth_m);
-    const float s = std::min(130.0f, 0.5f * (width - ImGui::GetStyle().ItemSpacing.x));
-    patch_left_->draw("##pl", ImVec2(s, s));
-    ImGui::SameLine();
-    patch_right_->draw("##pr", ImVec2(s, s));
-  } else {
-    ImGui::TextDisabled("click a match to see its patches");
   }
 }
 

@@ -104,7 +104,8 @@ TEST_F(FeaturesPanelTest, MatchesTheSyntheticFieldAndDrawsInlierLines) {
   io.MouseDown[0] = true;
   bench.render(1);
   io.MouseDown[0] = false;
-  bench.render(2);
+  const cv::Mat clicked = bench.render(2);
+  cv::imwrite((fs::path(FURROW_TEST_OUTPUT_DIR) / "features_panel_selected.png").string(), clicked);
   ASSERT_GE(panel->selected_match(), 0);
   const auto& sel = c->result.matches[size_t(panel->selected_match())];
   EXPECT_LT(std::hypot(sel.left.x - c->result.matches[size_t(target)].left.x,
