@@ -3,13 +3,20 @@
 // [--mask M] --out MATCHES.csv`: matches with their RANSAC inlier flag (columns
 // xl,yl,xr,yr,distance,inlier); the last line printed is
 // `matches=N inliers=M iterations=K predicted_iterations=P ms=T`.
+// With --depth-csv F (needs --calib; images already rectified) each match's disparity, depth and
+// 3-D point in the rectified left camera frame go to F; with --truth-disparity GT.png the
+// inliers' disparity error against it (and with --calib the depth error) is printed.
 #include <cmath>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "app/cli/command.h"
+#include <opencv2/imgcodecs.hpp>
+
 #include "core/features/detector.h"
+#include "core/features/stereo_positioning.h"
 #include "core/features/image_input.h"
 #include "core/features/matcher.h"
 #include "core/features/ransac.h"
@@ -24,6 +31,8 @@ namespace {
 struct MatchArgs {
   std::string left, right, detector = "surf", ransac = "adaptive", model = "homography", calib, mask, out;
   std::string matcher = "bf";
+  std::string depth_csv, truth_disparity;
+  double truth_scale = 1.0;
   double ratio = 0.8, threshold = NAN, ransac_threshold_px = 2.0, confidence = 0.99;
   double row_tolerance_px = 2.0, min_depth_m = 1.0;
   int max_features = 0;
@@ -80,6 +89,13 @@ void add_match_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--mask", a->mask, "Mask image (size of both images): detect only where nonzero");
   cmd->add_option("--seed", a->seed, "RANSAC sampler seed");
   cmd->add_option("--out", a->out, "Output CSV: xl,yl,xr,yr,distance,inlier")->required();
+  cmd->add_option("--depth-csv", a->depth_csv,
+                  "With --calib (rectified images): per-match CSV xl,yl,xr,yr,disparity_px,depth_m,x_m,y_m,z_m,inlier");
+  cmd->add_option("--truth-disparity", a->truth_disparity,
+                  "Ground-truth disparity image of the left view (8/16-bit PNG, 0 = unknown; Middlebury style): "
+                  "prints the inliers' disparity error");
+  cmd->add_option("--truth-scale", a->truth_scale, "Truth pixel value per pixel of disparity (Middlebury full size: 1)")
+      ->check(CLI::PositiveNumber);
   cmd->callback([&context, a] {
     Stopwatch total;
     features::RansacOptions ro;
@@ -135,6 +151,59 @@ void add_match_command(CLI::App& root, CommandContext& context) {
       csv << cv::format("%.3f,%.3f,%.3f,%.3f,%.5g,%d\n", pl[i].x, pl[i].y, pr[i].x, pr[i].y, m.matches[i].distance,
                         static_cast<int>(r.inliers[i]));
     io::write_file_atomic(a->out, csv.str());
+    // Depth per match: d = (x_l - x_r) - (cx_l - cx_r), Z = f b / d, in the rectified left frame.
+    std::optional<features::RectifiedGeometry> geometry;
+    if (!a->calib.empty()) geometry = features::rectified_geometry(io::read_calibration(a->calib).rectification);
+    require(a->depth_csv.empty() || geometry, "--depth-csv needs --calib STEREO.yaml (the focal length and baseline)");
+    auto disparity_of = [&](size_t i) {
+      return (pl[i].x - pr[i].x) - (geometry ? geometry->cx_left_px - geometry->cx_right_px : 0.0);
+    };
+    if (!a->depth_csv.empty()) {
+      const features::RectifiedGeometry& g = *geometry;
+      std::ostringstream dc;
+      dc << "xl,yl,xr,yr,disparity_px,depth_m,x_m,y_m,z_m,inlier\n";
+      for (size_t i = 0; i < m.matches.size(); ++i) {
+        const double d = disparity_of(i);
+        if (d > 0) {
+          const double z = g.focal_px * g.baseline_m / d;
+          dc << cv::format("%.3f,%.3f,%.3f,%.3f,%.4f,%.5f,%.5f,%.5f,%.5f,%d\n", pl[i].x, pl[i].y, pr[i].x, pr[i].y, d, z,
+                           (pl[i].x - g.cx_left_px) * z / g.focal_px, (pl[i].y - g.cy_px) * z / g.focal_px, z,
+                           static_cast<int>(r.inliers[i]));
+        } else {  // no finite depth: empty depth columns, not a made-up number
+          dc << cv::format("%.3f,%.3f,%.3f,%.3f,%.4f,,,,,%d\n", pl[i].x, pl[i].y, pr[i].x, pr[i].y, d,
+                           static_cast<int>(r.inliers[i]));
+        }
+      }
+      io::write_file_atomic(a->depth_csv, dc.str());
+      std::cout << "wrote " << a->depth_csv << "\n";
+    }
+    if (!a->truth_disparity.empty()) {
+      const cv::Mat gt = cv::imread(a->truth_disparity, cv::IMREAD_UNCHANGED);
+      require(!gt.empty(), "--truth-disparity " + a->truth_disparity + ": cannot read the image");
+      require(gt.type() == CV_8UC1 || gt.type() == CV_16UC1,
+              "--truth-disparity " + a->truth_disparity + ": expected an 8- or 16-bit single-channel disparity image");
+      require(gt.size() == left.size(), "--truth-disparity " + a->truth_disparity + ": its size differs from the left image's");
+      std::vector<double> disp_err, depth_err;
+      for (size_t i = 0; i < m.matches.size(); ++i) {
+        if (!r.inliers[i]) continue;
+        const int x = static_cast<int>(std::lround(pl[i].x)), y = static_cast<int>(std::lround(pl[i].y));
+        if (x < 0 || y < 0 || x >= gt.cols || y >= gt.rows) continue;
+        const double raw = gt.type() == CV_8UC1 ? gt.at<uint8_t>(y, x) : gt.at<uint16_t>(y, x);
+        if (raw == 0) continue;  // unknown in the truth
+        const double d_true = raw / a->truth_scale, d = disparity_of(i);
+        disp_err.push_back(d - d_true);
+        if (geometry && d > 0) {
+          const double fb = geometry->focal_px * geometry->baseline_m;
+          depth_err.push_back(fb / d - fb / d_true);
+        }
+      }
+      require(!disp_err.empty(), "--truth-disparity " + a->truth_disparity + ": no inlier lands on a known truth pixel");
+      const features::ErrorCdf c = features::error_cdf(disp_err);
+      std::cout << cv::format("truth: compared=%zu disparity_error_median_px=%.3f p90_px=%.3f within_1px=%.4f", c.sorted.size(),
+                              c.median, c.p90, c.fraction_within(1.0));
+      if (!depth_err.empty()) std::cout << cv::format(" depth_error_median_m=%.4f", features::error_cdf(depth_err).median);
+      std::cout << "\n";
+    }
     std::cout << cv::format("keypoints left=%zu right=%zu detect_ms=%.2f+%.2f match_ms=%.2f ransac_ms=%.2f\n",
                             fl.keypoints.size(), fr.keypoints.size(), fl.detect_ms + fl.describe_ms,
                             fr.detect_ms + fr.describe_ms, m.ms, r.ms);
