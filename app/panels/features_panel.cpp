@@ -51,12 +51,6 @@ cv::Mat read_image(const std::filesystem::path& p) {
   return m;
 }
 
-// The first stereo calibration of the workspace whose left camera has the images' size.
-struct RigChoice {
-  std::optional<features::StereoRig> rig;
-  std::string name;
-};
-
 }  // namespace
 
 FeaturesPanel::FeaturesPanel()

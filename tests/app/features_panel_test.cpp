@@ -6,7 +6,9 @@
 #include <imgui.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include <opencv2/imgcodecs.hpp>
@@ -15,6 +17,8 @@
 #include "app/panels/features_panel.h"
 #include "app/shell/headless.h"
 #include "app/shell/shell.h"
+#include "core/io/calibration_file.h"
+#include "core/synth/stereo_field.h"
 #include "widgets/image_view.h"
 
 namespace fs = std::filesystem;
@@ -111,6 +115,69 @@ TEST_F(FeaturesPanelTest, MatchesTheSyntheticFieldAndDrawsInlierLines) {
   EXPECT_LT(std::hypot(sel.left.x - c->result.matches[size_t(target)].left.x,
                        sel.left.y - c->result.matches[size_t(target)].left.y),
             15.0 / panel->pair_view().scale() + 1e-9);
+}
+
+// A stereo-pair dataset with a stereo calibration result of its size in the workspace: the
+// panel rectifies with it, takes f and b from it and shows metric depth (the inlier depths match
+// the synthetic scene's known depth).
+TEST_F(FeaturesPanelTest, UsesTheWorkspaceStereoCalibrationForDepth) {
+  const furrow::synth::StereoField f = furrow::synth::make_stereo_field({});
+  cv::imwrite((dir_ / "left_000.png").string(), f.left);
+  cv::imwrite((dir_ / "right_000.png").string(), f.right);
+  furrow::io::CalibrationRecord rec;
+  rec.stereo = true;
+  const cv::Matx33d K(f.focal_px, 0, f.principal_px.x, 0, f.focal_px, f.principal_px.y, 0, 0, 1);
+  for (furrow::io::CameraRecord* c : {&rec.cam0, &rec.cam1})
+    c->intrinsics = furrow::camera::Intrinsics::from_opencv(furrow::camera::Model::Pinhole, f.left.cols, f.left.rows, K,
+                                                            cv::Mat::zeros(1, 5, CV_64F));
+  rec.cam0.name = "left";
+  rec.cam1.name = "right";
+  rec.T = cv::Vec3d(-f.baseline_m, 0, 0);
+  rec.rectification.R1 = rec.rectification.R2 = cv::Matx33d::eye();
+  rec.rectification.P1 = cv::Matx34d(f.focal_px, 0, f.principal_px.x, 0, 0, f.focal_px, f.principal_px.y, 0, 0, 0, 1, 0);
+  rec.rectification.P2 = rec.rectification.P1;
+  rec.rectification.P2(0, 3) = -f.focal_px * f.baseline_m;
+  rec.rectification.size = f.left.size();
+  furrow::io::write_calibration(rec, furrow::io::Format::OpenCv, dir_ / "field_stereo.yaml");
+
+  HeadlessWorkbench bench(1400, 850, settings_);
+  furrow::app::Shell& shell = bench.shell();
+  ASSERT_TRUE(shell.open_demo(/*simulate=*/false));
+  auto& ctx = shell.context();
+  furrow::io::Dataset d;
+  d.name = "field pair";
+  d.kind = furrow::io::DatasetKind::StereoPairs;
+  d.files = {(dir_ / "left_000.png").string()};
+  d.right_files = {(dir_ / "right_000.png").string()};
+  const size_t index = ctx.workspace.datasets.size();
+  ctx.workspace.add_dataset(d);
+  furrow::io::ResultItem item;
+  item.name = "field rig";
+  item.kind = furrow::io::ResultKind::StereoCalibration;
+  item.file = (dir_ / "field_stereo.yaml").string();
+  ctx.workspace.add_result(item);
+  ASSERT_TRUE(shell.focus("Features"));
+  auto* panel = dynamic_cast<FeaturesPanel*>(shell.find_panel("Features"));
+  ASSERT_NE(panel, nullptr);
+  panel->open_dataset(ctx, index);
+  settle(bench);
+  const FeaturesPanel::Computed* c = panel->computed();
+  ASSERT_NE(c, nullptr);
+  EXPECT_EQ(c->geometry_source, "calibration field rig");
+  EXPECT_TRUE(c->metric);
+  EXPECT_EQ(c->model, "rectified");
+  ASSERT_GE(c->depths_m.size(), 100u);
+  // Inlier depths against the truth at their left pixels: median relative error under 3 %.
+  std::vector<double> rel;
+  for (const auto& m : c->result.matches) {
+    if (!m.inlier || !std::isfinite(m.depth_m)) continue;
+    const int x = std::clamp(int(std::lround(m.left.x)), 0, f.left.cols - 1), y = std::clamp(int(std::lround(m.left.y)), 0, f.left.rows - 1);
+    const double z = f.depth_m.at<float>(y, x);
+    if (std::isfinite(z)) rel.push_back(std::abs(m.depth_m - z) / z);
+  }
+  ASSERT_GE(rel.size(), 100u);
+  std::nth_element(rel.begin(), rel.begin() + long(rel.size() / 2), rel.end());
+  EXPECT_LT(rel[rel.size() / 2], 0.03);
 }
 
 }  // namespace

@@ -111,7 +111,7 @@ TEST(MatchDepthCli, DepthCsvOnTheSyntheticFieldMatchesTheKnownDepth) {
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
     if (cols.size() != 10 || cols[9] != "1" || cols[5].empty()) continue;
-    const int x = int(std::lround(std::stod(cols[0]))), y = int(std::lround(std::stod(cols[1])));
+    const int x = std::clamp(int(std::lround(std::stod(cols[0]))), 0, f.left.cols - 1), y = std::clamp(int(std::lround(std::stod(cols[1]))), 0, f.left.rows - 1);
     const double z_true = f.depth_m.at<float>(y, x);
     if (!std::isfinite(z_true) || f.disparity_px.at<float>(y, x) < 0.5) continue;
     rel.push_back(std::abs(std::stod(cols[5]) - z_true) / z_true);

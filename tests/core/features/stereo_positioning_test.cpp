@@ -46,7 +46,7 @@ TEST(StereoPositioning, FieldSceneDepthWithinBound) {
   std::vector<double> disparity_errors, relative_depth_errors, signed_errors;
   for (const StereoMatch& m : r.matches) {
     if (!m.inlier) continue;
-    const int x = int(std::lround(m.left.x)), y = int(std::lround(m.left.y));
+    const int x = std::clamp(int(std::lround(m.left.x)), 0, field.left.cols - 1), y = std::clamp(int(std::lround(m.left.y)), 0, field.left.rows - 1);
     // Only where the truth is smooth: not across the obstacle's outline or the horizon.
     if (field.disparity_px.at<float>(y, x) < 0.5 || field.obstacle_mask.at<uint8_t>(y, x) !=
         field.obstacle_mask.at<uint8_t>(std::min(y + 1, field.left.rows - 1), x))
@@ -149,7 +149,7 @@ TEST(StereoPositioning, AloeMatchesAgreeWithGroundTruthDisparity) {
   std::vector<double> errors;
   for (const StereoMatch& m : r.matches) {
     if (!m.inlier) continue;
-    const int x = int(std::lround(m.left.x)), y = int(std::lround(m.left.y));
+    const int x = std::clamp(int(std::lround(m.left.x)), 0, gt.cols - 1), y = std::clamp(int(std::lround(m.left.y)), 0, gt.rows - 1);
     const double d_true = gt.at<uint8_t>(y, x);
     if (d_true == 0) continue;  // unknown in the truth
     errors.push_back(m.disparity_px - d_true);
