@@ -94,7 +94,7 @@ TEST(StereoPositioning, ObstaclePositionFromBox) {
   const auto by_mask = position_in_mask(r.matches, field.obstacle_mask);
   ASSERT_TRUE(by_mask.has_value());
   EXPECT_NEAR(by_mask->position_m[2], field.obstacle_centre_m[2], 0.02 * field.obstacle_centre_m[2]);
-  std::printf("obstacle: matches=%d z=%.3f (true %.3f) x=%.3f (true %.3f)\n", pos->matches, pos->position_m[2],
+  std::printf("obstacle: matches=%d z=%.3f (true %.3f) x=%.3f (board centre %.3f)\n", pos->matches, pos->position_m[2],
               field.obstacle_centre_m[2], pos->position_m[0], field.obstacle_centre_m[0]);
 }
 
@@ -197,6 +197,31 @@ TEST(RansacTrace, OneEntryPerSampleAndStopsAtThePrediction) {
   RansacOptions off = o;
   off.trace = false;
   EXPECT_TRUE(ransac(l, r, off).trace.empty());
+}
+
+}  // namespace
+}  // namespace furrow::features
+
+namespace furrow::features {
+namespace {
+
+// A rig that is already rectified (identity rotation, no distortion): rectify_stereo keeps the
+// focal length and baseline, and rectify_pair refuses images of another size than calibrated.
+TEST(StereoPositioning, RectifyPairOfAnIdealRigKeepsGeometryAndRefusesWrongSizes) {
+  io::CalibrationRecord rec;
+  rec.stereo = true;
+  const cv::Matx33d K(500, 0, 319.5, 0, 500, 239.5, 0, 0, 1);
+  for (io::CameraRecord* c : {&rec.cam0, &rec.cam1})
+    c->intrinsics = camera::Intrinsics::from_opencv(camera::Model::Pinhole, 640, 480, K, cv::Mat::zeros(1, 5, CV_64F));
+  rec.T = cv::Vec3d(-0.12, 0, 0);
+  const StereoRig rig = stereo_rig_from_record(rec);
+  const RectifiedGeometry g = rectified_geometry(rig.rectification);
+  EXPECT_NEAR(g.baseline_m, 0.12, 1e-9);
+  EXPECT_NEAR(g.focal_px, 500, 500 * 0.05);  // alpha 0 may zoom slightly; an ideal rig needs none
+  const cv::Mat img = cv::Mat(480, 640, CV_8U, cv::Scalar(128));
+  const RectifiedPair p = rectify_pair(rig, img, img);
+  EXPECT_EQ(p.left.size(), cv::Size(640, 480));
+  EXPECT_THROW(rectify_pair(rig, cv::Mat(400, 640, CV_8U, cv::Scalar(0)), img), Error);
 }
 
 }  // namespace
