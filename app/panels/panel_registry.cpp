@@ -3,6 +3,7 @@
 #include "app/panels/calibration_panel.h"
 #include "app/panels/camera_lidar_panel.h"
 #include "app/panels/cloud_panel.h"
+#include "app/panels/features_panel.h"
 #include "app/panels/images_panel.h"
 #include "app/panels/jobs_panel.h"
 #include "app/panels/log_panel.h"
@@ -20,6 +21,7 @@ std::vector<std::unique_ptr<Panel>> make_panels() {
   panels.push_back(std::make_unique<CalibrationPanel>());
   panels.push_back(std::make_unique<StereoPanel>());
   panels.push_back(std::make_unique<SegmentationPanel>());
+  panels.push_back(std::make_unique<FeaturesPanel>());
   panels.push_back(std::make_unique<ImagesPanel>());
   panels.push_back(std::make_unique<CloudPanel>());
   panels.push_back(std::make_unique<JobsPanel>());
