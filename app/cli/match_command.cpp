@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "app/cli/command.h"
+#include "core/dataset/formats.h"
 #include <opencv2/imgcodecs.hpp>
 
 #include "core/features/detector.h"
@@ -178,8 +179,7 @@ void add_match_command(CLI::App& root, CommandContext& context) {
       std::cout << "wrote " << a->depth_csv << "\n";
     }
     if (!a->truth_disparity.empty()) {
-      const cv::Mat gt = cv::imread(a->truth_disparity, cv::IMREAD_UNCHANGED);
-      require(!gt.empty(), "--truth-disparity " + a->truth_disparity + ": cannot read the image");
+      const cv::Mat gt = dataset::read_image_unchanged(a->truth_disparity, "ground-truth disparity");
       require(gt.type() == CV_8UC1 || gt.type() == CV_16UC1,
               "--truth-disparity " + a->truth_disparity + ": expected an 8- or 16-bit single-channel disparity image");
       require(gt.size() == left.size(), "--truth-disparity " + a->truth_disparity + ": its size differs from the left image's");

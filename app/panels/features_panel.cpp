@@ -2,6 +2,8 @@
 // paths and hands back an immutable Computed; the draw loop only filters and draws it.
 #include "app/panels/features_panel.h"
 
+#include "core/dataset/formats.h"
+
 #include <imgui.h>
 
 #include <algorithm>
@@ -45,11 +47,7 @@ cv::Mat to_grey(const cv::Mat& m) {
   return g;
 }
 
-cv::Mat read_image(const std::filesystem::path& p) {
-  const cv::Mat m = cv::imread(p.string(), cv::IMREAD_GRAYSCALE);
-  if (m.empty()) throw Error("cannot read image " + p.string() + " (missing or not an image)");
-  return m;
-}
+cv::Mat read_image(const std::filesystem::path& p) { return dataset::read_image_gray(p, "image"); }
 
 }  // namespace
 

@@ -101,4 +101,10 @@ cv::Mat read_image_gray(const fs::path& file, const std::string& what) {
   return m;
 }
 
+cv::Mat read_image_unchanged(const fs::path& file, const std::string& what) {
+  cv::Mat m = cv::imread(file.string(), cv::IMREAD_UNCHANGED);
+  require(!m.empty(), unreadable_message(what, file));
+  return m;
+}
+
 }  // namespace furrow::dataset

@@ -42,5 +42,8 @@ std::string empty_folder_message(const std::string& what, const std::filesystem:
 cv::Mat read_image_bgr(const std::filesystem::path& file);
 // Decodes an image file as 8-bit grey (masks, board detection). Throws unreadable_message(what).
 cv::Mat read_image_gray(const std::filesystem::path& file, const std::string& what = "image");
+// Decodes an image file as stored (8- or 16-bit, any channels): ground-truth disparity and depth
+// maps. Throws unreadable_message.
+cv::Mat read_image_unchanged(const std::filesystem::path& file, const std::string& what);
 
 }  // namespace furrow::dataset
