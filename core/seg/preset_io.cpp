@@ -1,6 +1,7 @@
 // Preset YAML writer and reader.
 #include "core/seg/preset_io.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <string>
@@ -116,6 +117,14 @@ SegmentOptions decode_preset(const std::string& text, const std::string& source)
   const std::string where = "preset " + source;
   // OpenCV's in-memory parser reads past the end on embedded NUL bytes; a YAML preset has none.
   require(text.find('\0') == std::string::npos, where + " holds NUL bytes: not a YAML preset");
+  // A preset nests one flow list (weights_rgb: [r, g, b]). Deeper bracket nesting is refused before
+  // OpenCV sees it: its YAML parser spins for minutes on some nested flow input (found by fuzzing).
+  int depth = 0, deepest = 0;
+  for (char c : text) {
+    if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
+    else if ((c == ']' || c == '}') && depth > 0) --depth;
+  }
+  require(deepest <= 2, where + " nests brackets " + std::to_string(deepest) + " deep: not a segmentation preset");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
