@@ -125,6 +125,10 @@ SegmentOptions decode_preset(const std::string& text, const std::string& source)
     else if ((c == ']' || c == '}') && depth > 0) --depth;
   }
   require(deepest <= 2, where + " nests brackets " + std::to_string(deepest) + " deep: not a segmentation preset");
+  // One document: OpenCV's parser also spins on a second %YAML directive (found by fuzzing).
+  const size_t directive = text.find("%YAML");
+  require(directive == std::string::npos || (directive == 0 && text.find("%YAML", 1) == std::string::npos),
+          where + " holds more than one YAML document: not a segmentation preset");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
