@@ -146,6 +146,9 @@ CalibrationRecord decode_calibration(const std::string& text, const std::string&
   // (a SEGV found by fuzzing decode_calibration), so they are refused before any parser sees them.
   require(text.find('\0') == std::string::npos,
           "'" + source + "' holds NUL bytes at offset " + std::to_string(text.find('\0')) + ": not a text calibration file");
+  // One document: OpenCV's YAML parser spins on a second %YAML directive (found fuzzing presets).
+  require(text.find("%YAML", text.find("%YAML") == first ? first + 1 : 0) == std::string::npos,
+          "'" + source + "' holds more than one YAML document: not a calibration file");
   CalibrationRecord r;
   bool known = true;
   try {
