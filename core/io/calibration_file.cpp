@@ -149,6 +149,9 @@ CalibrationRecord decode_calibration(const std::string& text, const std::string&
   // One document: OpenCV's YAML parser spins on a second %YAML directive (found fuzzing presets).
   require(text.find("%YAML", text.find("%YAML") == first ? first + 1 : 0) == std::string::npos,
           "'" + source + "' holds more than one YAML document: not a calibration file");
+  size_t markers = text.rfind("---", 0) == 0 ? 1 : 0;
+  for (size_t at = text.find("\n---"); at != std::string::npos; at = text.find("\n---", at + 1)) ++markers;
+  require(markers <= 1, "'" + source + "' holds more than one YAML document marker (---): not a calibration file");
   CalibrationRecord r;
   bool known = true;
   try {

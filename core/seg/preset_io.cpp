@@ -129,6 +129,9 @@ SegmentOptions decode_preset(const std::string& text, const std::string& source)
   const size_t directive = text.find("%YAML");
   require(directive == std::string::npos || (directive == 0 && text.find("%YAML", 1) == std::string::npos),
           where + " holds more than one YAML document: not a segmentation preset");
+  size_t markers = text.rfind("---", 0) == 0 ? 1 : 0;
+  for (size_t at = text.find("\n---"); at != std::string::npos; at = text.find("\n---", at + 1)) ++markers;
+  require(markers <= 1, where + " holds more than one YAML document marker (---): not a segmentation preset");
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);
