@@ -291,6 +291,9 @@ ExtrinsicRecord decode_extrinsic(const std::string& text, const std::string& sou
   return r;
 }
 
-ExtrinsicRecord read_extrinsic(const std::filesystem::path& path) { return decode_extrinsic(read_file(path), path.string()); }
+// Bounded read: an extrinsic is a few hundred bytes; a huge file is refused before it is read whole.
+ExtrinsicRecord read_extrinsic(const std::filesystem::path& path) {
+  return decode_extrinsic(read_file(path, std::uint64_t(1) << 20), path.string());
+}
 
 }  // namespace furrow::io

@@ -2,6 +2,8 @@
 // with clicked corners calibrates to the truth and ends with the summary line; bad inputs give
 // one clear error and a non-zero exit.
 #include <gtest/gtest.h>
+
+#include "tests/app/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -15,23 +17,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = "env -u DISPLAY '" FURROW_BINARY "' " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using furrow::test::CliRun;
+CliRun run(const std::string& args) { return furrow::test::run_furrow(args); }
 
 std::string files(const fs::path& dir, const char* prefix, const char* ext, int n) {
   std::string s;

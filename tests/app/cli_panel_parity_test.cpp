@@ -3,6 +3,8 @@
 // and `furrow calibrate mono|stereo` against the Calibration and Stereo panels' jobs. The CLI is
 // the real executable; the panels run headless on a workspace listing the same files.
 #include <gtest/gtest.h>
+
+#include "tests/app/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -30,23 +32,8 @@ using furrow::app::HeadlessWorkbench;
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run_furrow(const std::string& args) {
-  const std::string cmd = "env -u DISPLAY XDG_DATA_HOME= XDG_CONFIG_HOME= '" FURROW_BINARY "' " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using furrow::test::CliRun;
+using furrow::test::run_furrow;
 
 // CSV rows as name -> columns (the header names the columns).
 std::vector<std::map<std::string, std::string>> read_csv(const fs::path& file) {

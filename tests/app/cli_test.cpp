@@ -1,5 +1,7 @@
 // Runs the real furrow executable the way a user or a script does.
 #include <gtest/gtest.h>
+
+#include "tests/app/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,26 +16,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
-
-CliRun run_furrow(const std::string& args) {
-  const fs::path home = fs::temp_directory_path() / ("furrow-cli-home-" + std::to_string(::getpid()));
-  fs::create_directories(home);
-  const std::string cmd = "env -u DISPLAY HOME=" + home.string() + " XDG_DATA_HOME= XDG_CONFIG_HOME= '" FURROW_BINARY "' " +
-                          args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using furrow::test::CliRun;
+using furrow::test::run_furrow;
 
 size_t distinct_colours(const cv::Mat& bgr) {
   std::set<int> colours;

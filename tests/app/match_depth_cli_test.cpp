@@ -2,6 +2,8 @@
 // error against aloeGT.png), and --depth-csv with --calib on the exact-disparity synthetic field,
 // whose per-match depths are checked against the scene's known depth.
 #include <gtest/gtest.h>
+
+#include "tests/app/cli_runner.h"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,23 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct CliRun {
-  int exit_code = -1;
-  std::string output;
-};
-
-CliRun furrow(const std::string& args) {
-  const std::string cmd = "env -u DISPLAY '" FURROW_BINARY "' " + args + " 2>&1";
-  CliRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) r.output.append(buf.data(), n);
-  const int status = pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using furrow::test::CliRun;
+CliRun furrow(const std::string& args) { return furrow::test::run_furrow(args); }
 
 double value_after(const std::string& text, const std::string& key) {
   const size_t at = text.find(key + "=");
