@@ -2,6 +2,7 @@
 #include "core/calib/lidar_image.h"
 
 #include <cmath>
+#include <cstdint>
 
 #include <nlohmann/json.hpp>
 #include <opencv2/calib3d.hpp>
@@ -97,9 +98,8 @@ std::map<std::string, std::array<Eigen::Vector2d, 4>> parse_image_corners(const 
 }
 
 std::map<std::string, std::array<Eigen::Vector2d, 4>> read_image_corners(const std::filesystem::path& path) {
-  const std::string text = io::read_file(path);
-  require(text.size() < (64u << 20), path.string() + ": image corner file larger than 64 MB");
-  return parse_image_corners(text, path.string());
+  // Bounded before reading: four corners per image need a few dozen bytes, 16 MiB is ~100k images.
+  return parse_image_corners(io::read_file(path, std::uint64_t(16) << 20), path.string());
 }
 
 }  // namespace furrow::calib

@@ -1,6 +1,7 @@
 // yaml-cpp parsing and field access with messages naming the file and the key.
 #include "core/io/yaml_fields.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <new>
@@ -70,8 +71,12 @@ std::string YamlField::str() const {
 double YamlField::number() const {
   const std::string s = str();
   // from_chars over the whole scalar, independent of the locale: "12abc" and "" are refused; NaN
-  // and infinities (".nan", "inf") are refused below.
+  // and infinities (".nan", "inf") are refused.
   const size_t skip = !s.empty() && s[0] == '+' ? 1 : 0;
+  // YAML spells NaN and infinity .nan and .inf; from_chars knows only nan and inf.
+  std::string lower;
+  for (char c : s.substr(0, 8)) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower == ".nan" || lower == ".inf" || lower == "-.inf" || lower == "+.inf") fail("is " + s + ": it must be a finite number");
   double v = 0;
   const auto [end, ec] = std::from_chars(s.data() + skip, s.data() + s.size(), v);
   if (ec == std::errc::result_out_of_range) fail("is " + s + ": it must be a finite number");

@@ -1,6 +1,6 @@
 # libFuzzer targets, one executable per reader: fuzz_<name>, built by `cmake --preset fuzz`.
 # Seeds live in tests/fuzz/corpus/<name>/; tests/fuzz/run.sh runs each target for a bounded time.
-set(FURROW_FUZZ_TARGETS pcd ply kitti cloud yolo calibration workspace preset extrinsic)
+set(FURROW_FUZZ_TARGETS pcd ply kitti cloud yolo calibration workspace preset extrinsic image_corners)
 add_library(furrow_fuzz_entries STATIC ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_entries.cpp)
 target_include_directories(furrow_fuzz_entries PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(furrow_fuzz_entries PUBLIC furrow_core PRIVATE furrow_warnings)

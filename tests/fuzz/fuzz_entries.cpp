@@ -3,6 +3,7 @@
 
 #include <string_view>
 
+#include "core/calib/lidar_image.h"
 #include "core/cloud/cloud_file.h"
 #include "core/cloud/pcd_io.h"
 #include "core/cloud/ply_io.h"
@@ -65,6 +66,9 @@ void extrinsic(const std::uint8_t* d, std::size_t n) {
       io::decode_extrinsic(io::encode_extrinsic(r, f), "round trip");
   });
 }
+void image_corners(const std::uint8_t* d, std::size_t n) {
+  guarded([&] { calib::parse_image_corners(std::string(view(d, n)), "fuzz-corners.json"); });
+}
 
 }  // namespace
 
@@ -79,6 +83,7 @@ const std::vector<Target>& targets() {
       {"workspace", workspace},
       {"preset", preset},
       {"extrinsic", extrinsic},
+      {"image_corners", image_corners},
   };
   return kTargets;
 }

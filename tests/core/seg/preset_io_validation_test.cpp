@@ -47,18 +47,18 @@ TEST(PresetIoValidation, TheBaseReads) {
   EXPECT_EQ(o.threshold.window_cols, 9);
 }
 
-// The NUL case guards OpenCV 4.6's in-memory parser, which read past the end on such bytes.
+// NUL bytes are refused outright (OpenCV 4.6's in-memory parser, the reader before, read past the end on them).
 TEST(PresetIoValidation, WrongTypesAndValuesNameTheKey) {
   expect_refused(with(kPreset, "morph_kernel_px: 7", "morph_kernel_px: seven"), "morph_kernel_px must be an integer");
   expect_refused(with(kPreset, "morph_kernel_px: 7", "morph_kernel_px: 0"), "morph_kernel_px is 0, outside 1..255");
-  expect_refused(with(kPreset, "offset: 0.", "offset: .nan"), "offset must be a finite number");
-  expect_refused(with(kPreset, "[ -3., -3., 5. ]", "[ -3., \"x\", 5. ]"), "weights_rgb must be a list of 3 numbers");
+  expect_refused(with(kPreset, "offset: 0.", "offset: .nan"), "offset is .nan: it must be a finite number");
+  expect_refused(with(kPreset, "[ -3., -3., 5. ]", "[ -3., \"x\", 5. ]"), "weights_rgb[1] must be a number");
   expect_refused(with(kPreset, "[ -3., -3., 5. ]", "[ -3., 5. ]"), "weights_rgb must be a list of 3 numbers");
   expect_refused(with(kPreset, "\"local:9x9:1.5\"", "\"local:9y9\""), "threshold is wrong");
-  expect_refused(with(kPreset, "threshold: \"local:9x9:1.5\"", "threshold: 128"), "threshold must be a string");
+  expect_refused(with(kPreset, "threshold: \"local:9x9:1.5\"", "threshold: 128"), "threshold is wrong");
   expect_refused(with(kPreset, "range: clamp", "range: stretch"), "range is wrong");
-  expect_refused(with(kPreset, "kind: linear", "kind: 3"), "kind must be a string");
-  expect_refused("%YAML:1.0\nfoo: [1, 2\n", "is not OpenCV YAML");
+  expect_refused(with(kPreset, "kind: linear", "kind: 3"), "kind must be linear or green_dominant, got 3");
+  expect_refused("%YAML:1.0\nfoo: [1, 2\n", "cannot parse 'my-preset.yaml' as YAML: line 3");
   expect_refused("%YAML:1.0\nweights_rgb: [1, 2, 3]\n", "has no furrow_preset key");
   const char nul[] = "%YAML:1.0\nfurrow_preset: 1\n\0\0";
   expect_refused(std::string(nul, sizeof nul - 1), "holds NUL bytes");
