@@ -10,11 +10,7 @@
 
 namespace furrow::synth {
 
-using farm::fbm;
-using farm::hash01;
-using farm::mix;
-using farm::Rgb;
-using farm::Vec3;
+using namespace farm;  // the renderer's vectors, colours and noise
 
 cv::Matx33d FarmCamera::camera_matrix() const {
   const double pi = 3.14159265358979323846;
@@ -214,9 +210,7 @@ FarmImage render_aisle(const AisleOptions& options, const FarmPose& pose, uint64
   require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the aisle");
   AisleShader shader{options, seed, 0.5 * options.road_width_m};
   return farm::render(options.camera, pose, options.light, options.supersample, options.noise_sigma,
-                      farm::hash3(seed, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
-                                  std::llround(pose.heading_deg * 1e6)),
-                      shader);
+                      farm::view_noise_seed(seed, pose), shader);
 }
 
 }  // namespace furrow::synth

@@ -10,11 +10,7 @@
 
 namespace furrow::synth {
 
-using farm::fbm;
-using farm::hash01;
-using farm::mix;
-using farm::Rgb;
-using farm::Vec3;
+using namespace farm;  // the renderer's vectors, colours and noise
 
 namespace {
 
@@ -77,15 +73,8 @@ struct BedsShader {
 
   farm::Shade operator()(const Vec3& c, const Vec3& d) const {
     farm::Shade s;
-    if (d.z >= -1e-9) {
-      s.colour = Rgb{0.72, 0.80, 0.92};
-      return s;
-    }
-    const double t = -c.z / d.z;
-    const double x = c.x + t * d.x, y = c.y + t * d.y;
-    s.on_floor = true;
-    s.floor_x = x;
-    s.floor_y = y;
+    if (!farm::hit_floor(c, d, Rgb{0.72, 0.80, 0.92}, s)) return s;  // sky
+    const double x = s.floor_x, y = s.floor_y;
     Rgb col;
     if (head_at(x, y, col) || weed_at(x, y, col)) {
       s.colour = col;
@@ -102,16 +91,9 @@ struct BedsShader {
 }  // namespace
 
 FarmImage render_beds(const BedsOptions& options, const FarmPose& pose, uint64_t seed) {
-  require(options.camera.width >= 16 && options.camera.height >= 16, "beds image must be at least 16x16 pixels");
   require(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.1, "bed row spacing must exceed 0.2 m, plant spacing 0.1 m");
-  require(std::abs(pose.lateral_offset_m) < 0.5 * options.row_spacing_m,
-          "lateral offset must keep the camera between the two rows (|offset| < half the row spacing)");
-  require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
-  BedsShader shader{options, seed};
-  return farm::render(options.camera, pose, options.light, options.supersample, options.noise_sigma,
-                      farm::hash3(seed + 7, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
-                                  std::llround(pose.heading_deg * 1e6)),
-                      shader);
+  return farm::render_between_rows("beds", options.camera, options.row_spacing_m, pose, options.light, options.supersample,
+                                   options.noise_sigma, seed + 7, BedsShader{options, seed});
 }
 
 }  // namespace furrow::synth

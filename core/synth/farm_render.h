@@ -4,11 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include <opencv2/core.hpp>
 
 #include "core/synth/farm_noise.h"
 #include "core/synth/farm_scene.h"
+#include "core/util/error.h"
 
 namespace furrow::synth::farm {
 
@@ -66,6 +68,26 @@ struct Shade {
   bool on_floor = false;  // the ray ended on the floor at (floor_x, floor_y): cast shadows apply
   double floor_x = 0, floor_y = 0;
 };
+
+// Where the ray from c along d meets the floor z = 0 (on_floor and the floor point set in s);
+// false, with the sky colour in s, for a ray at or above the horizon.
+inline bool hit_floor(const Vec3& c, const Vec3& d, const Rgb& sky, Shade& s) {
+  if (d.z >= -1e-9) {
+    s.colour = sky;
+    return false;
+  }
+  const double t = -c.z / d.z;
+  s.on_floor = true;
+  s.floor_x = c.x + t * d.x;
+  s.floor_y = c.y + t * d.y;
+  return true;
+}
+
+// Sensor-noise seed of one view: the scene seed and the pose, so every pose has its own noise.
+inline uint64_t view_noise_seed(uint64_t seed, const FarmPose& pose) {
+  return hash3(seed, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
+               std::llround(pose.heading_deg * 1e6));
+}
 
 // White point of a black body at `kelvin` (Tanner Helland's fit), 0..1 per channel.
 inline Rgb black_body(double kelvin) {
@@ -134,6 +156,19 @@ FarmImage render(const FarmCamera& cam, const FarmPose& pose, const FarmLight& l
   });
   out.nav_line_px = pc.centre_line();
   return out;
+}
+
+// The crop scenes (maize rows, vegetable beds): the camera stands between two rows, so the pose
+// must keep it there; then the shared render. `scene` names the scene in the messages.
+template <typename ShadeFn>
+FarmImage render_between_rows(const std::string& scene, const FarmCamera& camera, double row_spacing_m, const FarmPose& pose,
+                              const FarmLight& light, int supersample, double noise_sigma, uint64_t noise_seed,
+                              ShadeFn&& shade) {
+  require(camera.width >= 16 && camera.height >= 16, scene + " image must be at least 16x16 pixels");
+  require(std::abs(pose.lateral_offset_m) < 0.5 * row_spacing_m,
+          "lateral offset must keep the camera between the two rows (|offset| < half the row spacing)");
+  require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
+  return render(camera, pose, light, supersample, noise_sigma, view_noise_seed(noise_seed, pose), shade);
 }
 
 }  // namespace furrow::synth::farm

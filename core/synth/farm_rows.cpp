@@ -9,11 +9,7 @@
 
 namespace furrow::synth {
 
-using farm::fbm;
-using farm::hash01;
-using farm::mix;
-using farm::Rgb;
-using farm::Vec3;
+using namespace farm;  // the renderer's vectors, colours and noise
 
 namespace {
 
@@ -81,12 +77,8 @@ struct RowsShader {
 
   farm::Shade operator()(const Vec3& c, const Vec3& d) const {
     farm::Shade s;
-    if (d.z >= -1e-9) {  // sky
-      s.colour = Rgb{0.70, 0.78, 0.90};
-      return s;
-    }
-    const double t = -c.z / d.z;
-    const double x = c.x + t * d.x, y = c.y + t * d.y;
+    if (!farm::hit_floor(c, d, Rgb{0.70, 0.78, 0.90}, s)) return s;  // sky
+    const double x = s.floor_x, y = s.floor_y;
     const double light = 0.85 + 0.25 * fbm(seed + 70, x * 0.3, y * 0.3, 2);  // passing clouds
     double leaf_shade = 1;
     const int leaf = leaf_at(x, y, leaf_shade);
@@ -94,17 +86,11 @@ struct RowsShader {
       const Rgb blade{0.24, 0.50, 0.11}, rib{0.45, 0.66, 0.28};
       s.colour = (leaf == 2 ? rib : blade) * (leaf_shade * light);
       s.is_class = true;
-      s.on_floor = true;
-      s.floor_x = x;
-      s.floor_y = y;
       return s;
     }
     double ignored = 1;
     const bool shadowed = leaf_at(x - 0.035, y + 0.025, ignored) != 0;
     s.colour = soil_colour(x, y) * (light * (shadowed ? 0.6 : 1.0));
-    s.on_floor = true;
-    s.floor_x = x;
-    s.floor_y = y;
     return s;
   }
 };
@@ -112,16 +98,9 @@ struct RowsShader {
 }  // namespace
 
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed) {
-  require(options.camera.width >= 16 && options.camera.height >= 16, "rows image must be at least 16x16 pixels");
   require(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05, "row spacing must exceed 0.2 m, plant spacing 0.05 m");
-  require(std::abs(pose.lateral_offset_m) < 0.5 * options.row_spacing_m,
-          "lateral offset must keep the camera between the two rows (|offset| < half the row spacing)");
-  require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
-  RowsShader shader{options, seed};
-  return farm::render(options.camera, pose, options.light, options.supersample, options.noise_sigma,
-                      farm::hash3(seed, std::llround(pose.along_m * 1e6), std::llround(pose.lateral_offset_m * 1e6),
-                                  std::llround(pose.heading_deg * 1e6)),
-                      shader);
+  return farm::render_between_rows("rows", options.camera, options.row_spacing_m, pose, options.light, options.supersample,
+                                   options.noise_sigma, seed, RowsShader{options, seed});
 }
 
 }  // namespace furrow::synth

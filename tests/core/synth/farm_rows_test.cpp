@@ -1,7 +1,9 @@
-// Maize-row renderer: plants where the rows are, excess green separates them, determinism.
+// Maize-row renderer: plants where the rows are, excess green separates them, determinism; the
+// farm scenes render the same bytes as before their shared parts moved to farm_render.h.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 
 #include "core/seg/metrics.h"
 #include "core/seg/segment.h"
@@ -25,6 +27,45 @@ TEST(FarmRows, PlantsSitOnTheRowsAndExgFindsThem) {
   EXPECT_GT(m.iou, 0.6);
   const FarmImage again = render_rows(o, {0, 0, 0.3}, 2);
   EXPECT_EQ(cv::countNonZero(img.image_bgr.reshape(1) != again.image_bgr.reshape(1)), 0);
+}
+
+namespace {
+uint64_t fnv1a(const cv::Mat& m, uint64_t h) {
+  for (int y = 0; y < m.rows; ++y) {
+    const uint8_t* p = m.ptr<uint8_t>(y);
+    for (size_t i = 0; i < m.cols * m.elemSize(); ++i) h = (h ^ p[i]) * 1099511628211ULL;
+  }
+  return h;
+}
+uint64_t hash_of(const FarmImage& img) { return fnv1a(img.mask, fnv1a(img.image_bgr, 1469598103934665603ULL)); }
+}  // namespace
+
+TEST(FarmScenes, SameBytesAsBeforeTheSharedCropSceneHelper) {
+  // Hashes of image and mask rendered by main at adf44b6, before render_between_rows, hit_floor
+  // and view_noise_seed were factored out of farm_rows.cpp, farm_beds.cpp and farm_aisle.cpp:
+  // light, curvature, pose and seed all off their defaults so every path of the shaders runs.
+  FarmLight l;
+  l.exposure = 0.8;
+  l.colour_temperature_k = 4000;
+  l.shadow_strength = 0.5;
+  l.shadow_seed = 7;
+  RowsOptions ro;
+  ro.camera.width = 64;
+  ro.camera.height = 48;
+  ro.curvature_per_m = 0.02;
+  ro.light = l;
+  BedsOptions bo;
+  bo.camera.width = 64;
+  bo.camera.height = 48;
+  bo.curvature_per_m = 0.02;
+  bo.light = l;
+  AisleOptions ao;
+  ao.camera.width = 64;
+  ao.camera.height = 48;
+  ao.light = l;
+  EXPECT_EQ(hash_of(render_rows(ro, {0.1, 5.0, 3.3}, 9)), 0x3a9e0c4c95099498ULL);
+  EXPECT_EQ(hash_of(render_beds(bo, {-0.08, -4.0, 7.1}, 12)), 0x6918b1f6a4acb89bULL);
+  EXPECT_EQ(hash_of(render_aisle(ao, {0.1, 4.0, 2.2}, 5)), 0x2c17d64f3119cf71ULL);
 }
 
 }  // namespace furrow::synth
