@@ -32,6 +32,13 @@ ImU32 method_colour(seg::NavMethod m) {
 constexpr ImU32 kTriangleColour = IM_COL32(255, 235, 80, 255);
 constexpr ImU32 kBoundaryColour = IM_COL32(255, 255, 255, 200);
 constexpr ImU32 kTruthColour = IM_COL32(160, 160, 160, 255);
+// Crop rows: cyan rows, the navigation line between them in orange-red (apart from the green
+// mask, the grey truth line and each other).
+constexpr ImU32 kRowColour = IM_COL32(40, 230, 255, 255);
+constexpr ImU32 kRowNavColour = IM_COL32(255, 80, 30, 255);
+
+const char* series_label(const seg::SequenceSeries& s);
+ImU32 series_colour(const seg::SequenceSeries& s);
 
 const char* method_label(seg::NavMethod m) {
   switch (m) {
@@ -51,6 +58,9 @@ std::vector<seg::NavMethod> methods_of(LineChoice c) {
   }
   return {seg::NavMethod::Triangle, seg::NavMethod::LeastSquares, seg::NavMethod::Hough};
 }
+
+const char* series_label(const seg::SequenceSeries& s) { return s.rows ? "Crop rows" : method_label(s.method); }
+ImU32 series_colour(const seg::SequenceSeries& s) { return s.rows ? kRowNavColour : method_colour(s.method); }
 
 double now_s() { return ImGui::GetTime(); }
 
@@ -124,13 +134,16 @@ std::string SegmentationPanel::settings_key() const {
   const seg::SegmentOptions& so = options_.segment;
   return seg::factor_to_string(so.factor) + "|" + seg::to_string(so.range) + "|" + seg::to_string(so.threshold) + "|" +
          seg::to_string(so.morphology) + std::to_string(so.morph_kernel_px) + "|" + std::to_string(int(options_.lines)) +
-         "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg);
+         "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg) + "|" +
+         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav));
 }
 
 seg::SequenceOptions SegmentationPanel::analysis_options() const {
   seg::SequenceOptions a;
   a.segment = options_.segment;
   a.methods = methods_of(options_.lines);
+  a.navigation = options_.navigation;
+  a.rows.nav = options_.row_nav;
   a.camera_height_m = options_.camera_height_m;
   a.tilt_deg = options_.tilt_deg;
   a.max_width_px = std::min(options_.max_width_px, live_max_width_px_);
@@ -167,6 +180,11 @@ void SegmentationPanel::open_source(AppContext& context, const dataset::CaptureS
   true_lines_.clear();
   for (const seg::TruePose& p : seg::read_true_poses(spec.truth))
     if (p.has_line) true_lines_[p.stem] = p.nav_line_px;
+  // A simulated scene says what it is: crop rows or an aisle, and where its camera sits.
+  if (const std::optional<seg::SceneSetup> scene = seg::read_scene_setup(spec.truth)) {
+    options_.navigation = scene->navigation();
+    if (scene->camera_height_m > 0) options_.camera_height_m = scene->camera_height_m, options_.tilt_deg = scene->tilt_deg;
+  }
   reader_->open(spec);
   current_ = 0;
   requested_ = -1;
@@ -280,6 +298,22 @@ void SegmentationPanel::update_overlays() {
   lines.clear();
   lines.visible = options_.show_lines;
   const float bottom = static_cast<float>(a.image.rows) - 0.5f;
+  if (a.rows) {
+    // Each row as its polyline with its index (0 = leftmost) at the near end; the navigation
+    // line thicker, in its own colour.
+    for (size_t k = 0; k < a.rows->rows.size(); ++k) {
+      const seg::CropRow& row = a.rows->rows[k];
+      std::vector<cv::Point2f> pts(row.polyline_px.begin(), row.polyline_px.end());
+      lines.add_polyline(pts, kRowColour, 2.0f);
+      const float lx = std::clamp(float(row.bottom_px.x) + 3.0f, 0.0f, float(a.image.cols) - 12.0f);
+      const float ly = std::clamp(float(row.bottom_px.y) - 16.0f, 0.0f, float(a.image.rows) - 14.0f);
+      lines.add_label({lx, ly}, std::to_string(k), kRowColour);
+    }
+    if (a.rows->found) {
+      std::vector<cv::Point2f> nav(a.rows->nav.polyline_px.begin(), a.rows->nav.polyline_px.end());
+      lines.add_polyline(nav, kRowNavColour, 3.5f);
+    }
+  }
   for (const seg::MethodLine& ml : a.lines) {
     const seg::NavLineResult& r = ml.line;
     if (!r.found) continue;
@@ -555,6 +589,36 @@ void SegmentationPanel::draw_measurements(AppContext&) {
     ImGui::TextDisabled("lateral");
     ImGui::TableNextColumn();
     ImGui::TextDisabled("heading");
+    if (a.rows) {
+      // Crop rows: one navigation line, between the rows either side of the camera (or along one).
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      const ImVec2 p = ImGui::GetCursorScreenPos();
+      const float h = ImGui::GetTextLineHeight();
+      ImGui::GetWindowDrawList()->AddRectFilled(ImVec2(p.x, p.y + h * 0.3f), ImVec2(p.x + h * 0.9f, p.y + h * 0.7f),
+                                                kRowNavColour, 2);
+      ImGui::Dummy(ImVec2(h, h));
+      ImGui::SameLine();
+      ImGui::TextUnformatted("Crop rows");
+      ImGui::TableNextColumn();
+      if (a.rows->found) {
+        ImGui::PushFont(ImGui::GetIO().Fonts->Fonts.size() > 1 ? ImGui::GetIO().Fonts->Fonts[1] : nullptr);
+        ImGui::Text("%+.3f m", a.rows->ground.lateral_m);
+        help("lateral_m");
+        ImGui::TableNextColumn();
+        ImGui::Text("%+.2f deg", a.rows->ground.heading_deg);
+        help("heading_deg");
+        ImGui::PopFont();
+      } else {
+        ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.35f, 1), "no line");
+        help(a.rows->reason.c_str());
+        ImGui::TableNextColumn();
+      }
+    } else if (options_.navigation == seg::Navigation::Rows) {
+      ImGui::TableNextRow();
+      ImGui::TableNextColumn();
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.35f, 1), "crop rows need a camera model");
+    }
     for (const seg::MethodLine& ml : a.lines) {
       ImGui::TableNextRow();
       ImGui::TableNextColumn();
@@ -580,6 +644,16 @@ void SegmentationPanel::draw_measurements(AppContext&) {
       }
     }
     ImGui::EndTable();
+  }
+  if (a.rows && !a.rows->rows.empty()) {
+    const seg::RowsResult& r = *a.rows;
+    if (r.left_row >= 0 && r.left_row == r.right_row)
+      ImGui::TextDisabled("%d rows, spacing %.3f m; along row %d", int(r.rows.size()), r.spacing_m, r.left_row);
+    else if (r.left_row >= 0)
+      ImGui::TextDisabled("%d rows, spacing %.3f m; between rows %d and %d", int(r.rows.size()), r.spacing_m, r.left_row,
+                          r.right_row);
+    else
+      ImGui::TextDisabled("%d rows, spacing %.3f m", int(r.rows.size()), r.spacing_m);
   }
   ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: camera turned right of it");
@@ -630,6 +704,8 @@ void SegmentationPanel::draw_measurements(AppContext&) {
            .c_str());
   std::vector<std::pair<std::string, double>> stages;
   for (const seg::StageTiming& t : a.segment.timings) stages.push_back({t.stage, t.ms});
+  if (a.rows)
+    for (const seg::StageTiming& t : a.rows->timings) stages.push_back({"rows: " + t.stage, t.ms});
   if (!a.lines.empty()) {
     std::map<std::string, double> nav;  // summed over the methods shown
     std::vector<std::string> order;
@@ -710,16 +786,15 @@ void SegmentationPanel::draw_stability(AppContext& context) {
     const seg::StabilityStats st = seg::stability_stats(s);
     if (st.on_floor > 0)
       ImGui::TextDisabled("%s: line in %d of %d frames; lateral %.4f +- %.4f m, heading %.3f +- %.3f deg",
-                          method_label(s.method), st.found, st.frames, st.lateral_mean_m, st.lateral_std_m,
+                          series_label(s), st.found, st.frames, st.lateral_mean_m, st.lateral_std_m,
                           st.heading_mean_deg, st.heading_std_deg);
     else
-      ImGui::TextDisabled("%s: line in %d of %d frames; none reaches the floor", method_label(s.method), st.found,
-                          st.frames);
+      ImGui::TextDisabled("%s: line in %d of %d frames; none reaches the floor", series_label(s), st.found, st.frames);
   }
   std::vector<widgets::PlotSeries> lat, head;
   for (const seg::SequenceSeries& s : sequence_->series) {
-    lat.push_back({method_label(s.method), sequence_->frame, s.lateral_m, method_colour(s.method)});
-    head.push_back({method_label(s.method), sequence_->frame, s.heading_deg, method_colour(s.method)});
+    lat.push_back({series_label(s), sequence_->frame, s.lateral_m, series_colour(s)});
+    head.push_back({series_label(s), sequence_->frame, s.heading_deg, series_colour(s)});
   }
   if (!sequence_->true_lateral_m.empty()) {
     lat.push_back({"truth", sequence_->frame, sequence_->true_lateral_m, kTruthColour, 1.2f});
@@ -991,14 +1066,32 @@ void SegmentationPanel::draw_controls(AppContext& context) {
   ImGui::EndDisabled();
 
   section("NAVIGATION LINE");
-  row_label("Method");
-  int lc = static_cast<int>(options_.lines);
-  if (ImGui::Combo("##method", &lc, "triangle (paper)\0least squares\0Hough\0all three overlaid\0")) {
-    options_.lines = static_cast<LineChoice>(lc);
+  row_label("Navigation");
+  int nav = options_.navigation == seg::Navigation::Rows ? 1 : 0;
+  if (ImGui::Combo("##navigation", &nav, "aisle (one road)\0crop rows\0")) {
+    options_.navigation = nav == 1 ? seg::Navigation::Rows : seg::Navigation::Aisle;
     changed = true;
   }
-  help("Triangle: minimum enclosing triangle of the largest region; the line through its apex with the mean slope of "
-       "the left and right boundaries (poultry-house paper). Least squares and Hough fit the row midpoints.");
+  help("Aisle: the line of one road region between two boundaries. Crop rows: every row from the mask on the floor, "
+       "the line between the rows either side of the camera. Set from the scene of a simulated dataset.");
+  if (options_.navigation == seg::Navigation::Rows) {
+    row_label("Follow");
+    int rn = options_.row_nav == seg::RowNavMode::Straddle ? 1 : 0;
+    if (ImGui::Combo("##rownav", &rn, "between two rows\0along one row (straddle)\0")) {
+      options_.row_nav = rn == 1 ? seg::RowNavMode::Straddle : seg::RowNavMode::Between;
+      changed = true;
+    }
+    help("Between: centre line of the nearest rows left and right of the camera. Straddle: the row nearest the camera.");
+  } else {
+    row_label("Method");
+    int lc = static_cast<int>(options_.lines);
+    if (ImGui::Combo("##method", &lc, "triangle (paper)\0least squares\0Hough\0all three overlaid\0")) {
+      options_.lines = static_cast<LineChoice>(lc);
+      changed = true;
+    }
+    help("Triangle: minimum enclosing triangle of the largest region; the line through its apex with the mean slope of "
+         "the left and right boundaries (poultry-house paper). Least squares and Hough fit the row midpoints.");
+  }
   row_label("Height");
   float hm = static_cast<float>(options_.camera_height_m);
   if (ImGui::SliderFloat("##camh", &hm, 0.10f, 3.0f, "%.3f m")) options_.camera_height_m = hm, changed = true;
@@ -1007,8 +1100,13 @@ void SegmentationPanel::draw_controls(AppContext& context) {
   float tilt = static_cast<float>(options_.tilt_deg);
   if (ImGui::SliderFloat("##tilt", &tilt, -10.0f, 60.0f, "%.1f deg")) options_.tilt_deg = tilt, changed = true;
   help("Optical axis below the horizontal, degrees (default 8 deg).");
-  if (ImGui::SmallButton("Defaults##cam")) options_.camera_height_m = 0.45, options_.tilt_deg = 8.0, changed = true;
-  help("Camera height 0.45 m, tilt 8 deg.");
+  const bool rows_mode = options_.navigation == seg::Navigation::Rows;
+  if (ImGui::SmallButton("Defaults##cam")) {
+    options_.camera_height_m = rows_mode ? 1.0 : 0.45;  // the simulator's maize camera, or the aisle's
+    options_.tilt_deg = rows_mode ? 25.0 : 8.0;
+    changed = true;
+  }
+  help(rows_mode ? "Camera height 1.0 m, tilt 25 deg (as `furrow rows`)." : "Camera height 0.45 m, tilt 8 deg.");
 
   section("VIEW AND OVERLAY");
   row_label("Show");

@@ -29,7 +29,9 @@ enum class LineChoice { Triangle, LeastSquares, Hough, All };
 struct SegPanelOptions {
   seg::SegmentOptions segment;      // factor, range handling, threshold, morphology (the preset)
   int preset = 0;                   // index into seg::preset_names(); -1 = free a, b, c weights
-  LineChoice lines = LineChoice::Triangle;
+  seg::Navigation navigation = seg::Navigation::Aisle;  // set from a synth truth.yaml's scene on open
+  LineChoice lines = LineChoice::Triangle;          // Navigation::Aisle: which methods
+  seg::RowNavMode row_nav = seg::RowNavMode::Between;  // Navigation::Rows: between two rows or along one
   double camera_height_m = 0.45;    // optical centre above the floor
   double tilt_deg = 8.0;            // optical axis below the horizontal
   bool show_mask = true;            // mask overlay on the image

@@ -61,7 +61,8 @@ ScaledFrameAnalysis analyse_scaled_frame(const cv::Mat& frame, const cv::Mat& tr
   FrameAnalysisOptions fo;
   fo.segment = o.segment;
   fo.nav = o.nav;
-  fo.methods = o.methods;
+  const bool rows = o.navigation == Navigation::Rows;
+  fo.methods = rows ? std::vector<NavMethod>{} : o.methods;
   if (camera) {
     GroundCamera ground;
     ground.camera_matrix = camera->camera_matrix;
@@ -96,6 +97,10 @@ ScaledFrameAnalysis analyse_scaled_frame(const cv::Mat& frame, const cv::Mat& tr
     a.metrics = *r.metrics;
     a.has_truth = true;
   }
+  if (rows && fo.camera) {
+    a.rows = detect_rows(a.segment.mask, *fo.camera, o.rows);
+    a.nav_ms += a.rows->total_ms;
+  }
   a.total_ms = total.elapsed_ms();
   return a;
 }
@@ -122,12 +127,39 @@ std::vector<TruePose> read_true_poses(const fs::path& truth_file) {
   return out;
 }
 
+std::string to_string(Navigation navigation) { return navigation == Navigation::Rows ? "rows" : "aisle"; }
+
+std::optional<SceneSetup> read_scene_setup(const fs::path& truth_file) {
+  if (truth_file.empty()) return std::nullopt;
+  try {
+    cv::FileStorage f(truth_file.string(), cv::FileStorage::READ);
+    if (!f.isOpened() || !f["scene"].isString()) return std::nullopt;
+    SceneSetup s;
+    s.scene = static_cast<std::string>(f["scene"]);
+    s.camera_height_m = (f["camera_height_m"].isReal() || f["camera_height_m"].isInt()) ? static_cast<double>(f["camera_height_m"]) : 0.0;
+    s.tilt_deg = (f["tilt_deg"].isReal() || f["tilt_deg"].isInt()) ? static_cast<double>(f["tilt_deg"]) : 0.0;
+    // A pose that cannot be a camera over the floor is no pose: keep the viewer's own.
+    if (!std::isfinite(s.camera_height_m) || s.camera_height_m <= 0 || !std::isfinite(s.tilt_deg) ||
+        std::abs(s.tilt_deg) >= 89)
+      s.camera_height_m = s.tilt_deg = 0;
+    return s;
+  } catch (const cv::Exception&) {
+    return std::nullopt;  // not a synth truth file
+  }
+}
+
 SequenceResult analyse_sequence(dataset::Capture& capture, const fs::path& calib_file, const SequenceOptions& options,
                                 int max_frames, const Progress& progress) {
   require(capture.kind() != dataset::CaptureKind::Camera,
           "stability needs a folder of images or a video (a live camera has no fixed sequence)");
   SequenceResult r;
-  for (NavMethod m : options.methods) r.series.push_back({m, {}, {}, {}, {}, {}});
+  const bool rows = options.navigation == Navigation::Rows;
+  if (rows) {
+    r.series.emplace_back();
+    r.series.back().rows = true;
+  } else {
+    for (NavMethod m : options.methods) r.series.emplace_back().method = m;
+  }
   const double nan = std::numeric_limits<double>::quiet_NaN();
   std::map<std::string, TruePose> truth;
   for (const TruePose& p : read_true_poses(calib_file)) truth[p.stem] = p;
@@ -169,6 +201,15 @@ SequenceResult analyse_sequence(dataset::Capture& capture, const fs::path& calib
       s.ms.push_back(a.segment.total_ms + ml.line.total_ms);
       s.found.push_back(ml.line.found ? 1 : 0);
       s.reason.push_back(ok ? std::string() : (ml.line.found ? ml.ground.reason : ml.line.reason));
+    }
+    if (rows) {
+      SequenceSeries& s = r.series.front();
+      const bool ok = a.rows && a.rows->found;
+      s.lateral_m.push_back(ok ? a.rows->ground.lateral_m : nan);
+      s.heading_deg.push_back(ok ? a.rows->ground.heading_deg : nan);
+      s.ms.push_back(a.segment.total_ms + (a.rows ? a.rows->total_ms : 0.0));
+      s.found.push_back(ok ? 1 : 0);
+      s.reason.push_back(ok ? std::string() : a.rows ? a.rows->reason : "no camera model: give a calibration file");
     }
     r.iou.push_back(a.has_truth ? a.metrics.iou : nan);
     auto t = truth.find(f.name);

@@ -1,6 +1,7 @@
 // Segmentation and navigation lines over a frame as the panel shows it (the frame reduced when
 // wide, the camera model scaled to match) and over a whole capture (lateral deviation and
-// heading per method, their stability statistics, IoU where masks exist). The Segmentation
+// heading per method, their stability statistics, IoU where masks exist). The navigation line
+// comes from one road region (the aisle methods of navline.h) or from crop rows (rows.h). The Segmentation
 // panel, `furrow navline` and the tests call these, so they compute the same numbers.
 #pragma once
 #include <filesystem>
@@ -13,13 +14,21 @@
 #include "core/dataset/capture.h"
 #include "core/seg/metrics.h"
 #include "core/seg/navline.h"
+#include "core/seg/rows.h"
 #include "core/seg/segment.h"
 #include "core/util/progress.h"
 
 namespace furrow::seg {
 
+// Where the navigation line comes from: one road region between two boundaries (a poultry-house
+// aisle), or the crop rows either side of the camera (maize, vegetables).
+enum class Navigation { Aisle, Rows };
+std::string to_string(Navigation navigation);  // "aisle" | "rows"
+
 struct SequenceOptions {
   SegmentOptions segment;                      // factor, range, threshold, morphology
+  Navigation navigation = Navigation::Aisle;   // Rows: detect_rows() instead of the methods below
+  RowOptions rows;                             // Navigation::Rows: row search and navigation mode
   std::vector<NavMethod> methods{NavMethod::Triangle};  // navigation lines to fit
   NavOptions nav;                              // region/Hough settings (method is set per entry)
   double camera_height_m = 0.45;               // optical centre above the floor
@@ -40,7 +49,9 @@ struct ScaledFrameAnalysis {
   cv::Mat image;                 // the analysed image (the frame, reduced when wider than max_width_px)
   double scale = 1.0;            // analysed image pixels per frame pixel
   SegmentResult segment;         // mask, histogram, threshold, stage timings
-  std::vector<MethodLine> lines; // one per requested method, in order
+  std::vector<MethodLine> lines; // Navigation::Aisle: one per requested method, in order
+  std::optional<RowsResult> rows;  // Navigation::Rows: rows and their navigation line (image pixels
+                                   // of the analysed image); empty without a camera model
   bool has_truth = false;
   Metrics metrics;               // against the ground truth (reduced like the image)
   double nav_ms = 0;             // all line fits
@@ -65,7 +76,8 @@ ScaledFrameAnalysis analyse_scaled_frame(const cv::Mat& frame, const cv::Mat& tr
 
 // Per-frame lateral deviation and heading per method over a whole capture (NaN where no line).
 struct SequenceSeries {
-  NavMethod method = NavMethod::Triangle;
+  NavMethod method = NavMethod::Triangle;  // Navigation::Aisle
+  bool rows = false;                       // the crop-row navigation line (method unused)
   std::vector<double> lateral_m, heading_deg;
   std::vector<double> ms;            // segmentation + this line's fit, per frame
   std::vector<int> found;            // 1 where a line was fitted
@@ -106,5 +118,14 @@ struct TruePose {
   cv::Vec4d nav_line_px;  // the true centre line in pixels: floor points 1 m and 5 m ahead (x1, y1, x2, y2)
 };
 std::vector<TruePose> read_true_poses(const std::filesystem::path& truth_file);
+
+// The scene a synth truth.yaml describes ("aisle", "rows", "beds") and its camera pose on the
+// floor; nullopt for any other file (a calibration, nothing). Lets a viewer pick the navigation.
+struct SceneSetup {
+  std::string scene;
+  double camera_height_m = 0, tilt_deg = 0;
+  Navigation navigation() const { return scene == "rows" || scene == "beds" ? Navigation::Rows : Navigation::Aisle; }
+};
+std::optional<SceneSetup> read_scene_setup(const std::filesystem::path& truth_file);
 
 }  // namespace furrow::seg

@@ -1,5 +1,5 @@
 // Sequence analysis over a capture: the stability statistics on hand-made series, and over a
-// small rendered aisle whose true lateral offsets are known.
+// small rendered aisle and maize field whose true lateral offsets and headings are known.
 #include "core/seg/sequence.h"
 
 #include <gtest/gtest.h>
@@ -62,6 +62,52 @@ TEST(Sequence, FollowsTheTrueOffsetOfARenderedAisle) {
   EXPECT_EQ(n.frames, 2);
   EXPECT_TRUE(std::isnan(n.series[0].lateral_m[0]));
   EXPECT_EQ(n.series[0].found[0], 1);
+  fs::remove_all(d);
+}
+
+TEST(Sequence, CropRowNavigationFollowsTheTruePoseOfRenderedMaize) {
+  const fs::path d = fs::temp_directory_path() / ("furrow-sequence-rows-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  synth::FarmDatasetOptions o;
+  o.kind = synth::FarmSceneKind::Rows;
+  o.rows.camera.width = 160;
+  o.rows.camera.height = 90;
+  o.rows.supersample = 1;
+  o.seed = 3;
+  o.poses = synth::pair_poses({-0.12, 0.05, 0.10}, {4.0, -6.0, 0.0}, 0, 3, 2.0);
+  const synth::FarmDatasetReport rep = synth::write_farm_dataset(d, o);
+  const std::optional<SceneSetup> setup = read_scene_setup(rep.truth_path);
+  ASSERT_TRUE(setup.has_value());
+  EXPECT_EQ(setup->scene, "rows");
+  EXPECT_EQ(setup->navigation(), Navigation::Rows);
+  EXPECT_DOUBLE_EQ(setup->camera_height_m, o.rows.camera.height_m);
+  EXPECT_DOUBLE_EQ(setup->tilt_deg, o.rows.camera.tilt_deg);
+  EXPECT_FALSE(read_scene_setup({}).has_value());
+
+  dataset::ImageMaskSet set = dataset::ImageMaskSet::from_folders(d / "images", d / "masks");
+  SequenceOptions so;
+  so.segment.factor = parse_factor("2G-R-B");
+  so.navigation = Navigation::Rows;
+  so.camera_height_m = setup->camera_height_m;
+  so.tilt_deg = setup->tilt_deg;
+  const SequenceResult r = analyse_sequence(set, rep.truth_path, so, 0, Progress{});
+  ASSERT_EQ(r.frames, 3);
+  ASSERT_EQ(r.series.size(), 1u);
+  EXPECT_TRUE(r.series[0].rows);
+  ASSERT_EQ(r.true_lateral_m.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    ASSERT_EQ(r.series[0].found[i], 1) << r.series[0].reason[i];
+    EXPECT_NEAR(r.series[0].lateral_m[i], r.true_lateral_m[i], 0.02) << i;
+    EXPECT_NEAR(r.series[0].heading_deg[i], r.true_heading_deg[i], 1.0) << i;
+  }
+  // The frame analysis carries the rows (left to right) and the line between rows -1 and 0.
+  const dataset::Frame f = set.read(0);
+  const ScaledFrameAnalysis a = analyse_scaled_frame(f.image, f.truth, so, floor_camera_for(rep.truth_path, f.image.size()));
+  ASSERT_TRUE(a.rows.has_value());
+  ASSERT_TRUE(a.rows->found) << a.rows->reason;
+  EXPECT_TRUE(a.lines.empty());
+  ASSERT_GE(a.rows->rows.size(), 2u);
+  for (size_t k = 1; k < a.rows->rows.size(); ++k) EXPECT_LT(a.rows->rows[k - 1].bottom_px.x, a.rows->rows[k].bottom_px.x);
   fs::remove_all(d);
 }
 
