@@ -20,6 +20,7 @@ struct FarmArgs {
   double noise_sigma = 2.5;
   int supersample = 2;
   double exposure = 1.0, colour_temperature_k = 6500, shadow_strength = 0;
+  double along_m = 0;
 };
 
 void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSceneKind kind) {
@@ -52,6 +53,9 @@ void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSc
       ->check(CLI::Range(1000.0, 40000.0));
   cmd->add_option("--shadows", a->shadow_strength, "Light: cast-shadow strength 0..0.95 (default 0)")
       ->check(CLI::Range(0.0, 0.95));
+  cmd->add_option("--along-m", a->along_m,
+                  "Start the views this far along the aisle or rows, m (default 0): the same field (seed), other plants")
+      ->check(CLI::Range(-1e4, 1e4));
   cmd->callback([&context, a, kind, aisle, beds] {
     synth::FarmDatasetOptions o;
     o.kind = kind;
@@ -73,6 +77,7 @@ void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSc
                                 aisle  ? o.aisle.lamp_spacing_m
                                 : beds ? 4 * o.beds.plant_spacing_m
                                        : 4 * o.rows.plant_spacing_m);
+    for (synth::FarmPose& p : o.poses) p.along_m += a->along_m;
     const synth::FarmDatasetReport r = synth::write_farm_dataset(a->out, o);
     std::cout << "wrote " << r.images_written << " images, masks and " << r.truth_path.string() << " in "
               << static_cast<int>(r.ms) << " ms\n";

@@ -28,10 +28,12 @@ synth::FarmLight light(double exposure, double kelvin, double shadow, uint64_t s
 
 // Tuning half: moderate, varied light. Evaluation half: light outside that range (dim and warm,
 // bright and cold, strong cast shadows) and other poses on another stretch of the same field
-// (20 m on: other plants, stones and debris). The same field, because what is being judged is
-// light: on beds another scene seed is another crop mix (which rows carry red lettuce), and a
-// factor fitted to catch red heads is then judged on a field with few of them (seed 51 tuned,
-// 52 evaluated: 0.5184 against ExG-ExR 0.5443, while 51 under the tuning light scores 0.7096).
+// (20 m on: other plants, stones and debris). The same field, so that light is what changes: on
+// beds another seed is another crop mix (which rows carry red lettuce). Tuned on seed 51 the
+// fitted factor scores 0.5184 on seed 52 under the evaluation light against ExG-ExR 0.5443;
+// 0.7403 against 0.5731 on seed 52 under the tuning light; 0.5652 against 0.3101 on seed 51
+// under the evaluation light. Not a guarantee: at 320 x 180 with the strong cast shadows of
+// docs/segmentation.md's split the tuned beds factor loses on the same field too (see there).
 const synth::FarmLight kTuneLights[] = {light(1.0, 6500, 0.0, 1), light(0.85, 5200, 0.3, 2), light(1.15, 7800, 0.0, 3),
                                         light(0.95, 6000, 0.4, 4), light(1.05, 7000, 0.2, 5), light(0.9, 5600, 0.0, 6)};
 const synth::FarmLight kEvalLights[] = {light(0.6, 3400, 0.6, 11), light(1.45, 11000, 0.0, 12), light(0.75, 4000, 0.5, 13),
