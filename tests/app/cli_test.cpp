@@ -170,3 +170,23 @@ TEST(Cli, RowsPrintsARowPerCropRowAndANavLineAndTunePrintsBothIoUColumns) {
   EXPECT_EQ(t.output.back(), '\n');
   EXPECT_EQ(t.output.find('\n', best), t.output.size() - 1) << "best= must be the last line";
 }
+
+TEST(Cli, SynthAlongMovesTheViewsAlongTheSameField) {
+  // Same seed and poses, 20 m further on: the same field's other plants (a split where only the
+  // light need change), recorded in truth.yaml.
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_along";
+  fs::remove_all(dir);
+  const std::string common = " --seed 3 --offset-m 0.05 --heading-deg 2 --width 64 --height 48 --supersample 1";
+  ASSERT_EQ(run_furrow("synth beds --out '" + (dir / "a").string() + "'" + common).exit_code, 0);
+  const CliRun s = run_furrow("synth beds --out '" + (dir / "b").string() + "'" + common + " --along-m 20");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  cv::FileStorage a((dir / "a" / "truth.yaml").string(), cv::FileStorage::READ), b((dir / "b" / "truth.yaml").string(),
+                                                                                   cv::FileStorage::READ);
+  const double along_a = static_cast<double>(a["images"][0]["along_m"]), along_b = static_cast<double>(b["images"][0]["along_m"]);
+  EXPECT_NEAR(along_b - along_a, 20.0, 1e-9);
+  EXPECT_DOUBLE_EQ(static_cast<double>(b["images"][0]["lateral_offset_m"]), 0.05);
+  const cv::Mat ia = cv::imread((dir / "a" / "images" / "000.png").string()), ib = cv::imread((dir / "b" / "images" / "000.png").string());
+  ASSERT_FALSE(ia.empty());
+  ASSERT_EQ(ia.size(), ib.size());
+  EXPECT_GT(cv::norm(ia, ib, cv::NORM_L1), 0.0);
+}
