@@ -30,7 +30,7 @@ void add_features_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--detector", a->detector, "surf | sift | orb | akaze")->default_val("surf");
   cmd->add_option("--max", a->max_features, "Keep the strongest N keypoints (0: all)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--threshold", a->threshold,
-                  "Detector threshold: SURF Hessian (OpenCV units, 100), SIFT contrast (0.04), ORB FAST (20), AKAZE (0.001)")
+                  "Detector threshold: SURF Hessian (OpenCV units, 400), SIFT contrast (0.04), ORB FAST (20), AKAZE (0.001)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--mask", a->mask, "Mask image of the same size: detect only where nonzero");
   cmd->add_flag("--extended", a->extended, "SURF: 128-value descriptors");

@@ -19,7 +19,7 @@ struct DetectorOptions {
   DetectorKind kind = DetectorKind::Surf;
   int max_features = 0;     // > 0: the strongest N only (ORB: OpenCV's default 500 when 0)
   // Detector threshold in the detector's own units; NaN: its default. SURF: Hessian response
-  // (OpenCV hessianThreshold units, default 100); SIFT: contrastThreshold (0.04); ORB:
+  // (OpenCV hessianThreshold units, default 400); SIFT: contrastThreshold (0.04); ORB:
   // fastThreshold (20); AKAZE: threshold (0.001).
   double threshold = NAN;
   cv::Mat mask;             // optional CV_8UC1 of the image size: detect only where nonzero

@@ -15,11 +15,15 @@ namespace furrow::features {
 struct SurfOptions {
   // Minimum Hessian response, in OpenCV's hessianThreshold units: the determinant of the
   // area-normalised box responses (intensities 0..255) times (81/15)^2, which equals OpenCV
-  // contrib's value for a blob (Dxy = 0) at the 9x9 filter. OpenCV's default is 100.
-  double hessian_threshold = 100;
+  // contrib's value for a blob (Dxy = 0) at the 9x9 filter. 400: the middle of the 300-500 that
+  // OpenCV's SURF documentation calls a good value (its create() default, 100, keeps about twice
+  // SIFT's keypoints, and the weak ones are the least repeatable: docs/features.md, Repeatability).
+  double hessian_threshold = 400;
   int octaves = 4;               // paper: filter sides 9-15-21-27, 15-27-39-51, 27-51-75-99, 51-99-147-195
   int initial_step_px = 2;       // sampling step of octave 0, doubled per octave (SURF binary/OpenSURF: 2; OpenCV: 1)
-  bool finest_layer = false;      // add a side-3 layer below octave 0 so side 9 is searched too (not in the paper)
+  // A side-3 layer below octave 0 so side 9 is searched too (not in the paper, which starts at
+  // side 15): on zoomed pairs the second image's finest keypoints otherwise have no partner.
+  bool finest_layer = true;
   int max_features = 0;          // > 0: keep only the strongest N (by response) before describing
   bool extended = false;         // 128 values instead of 64
   bool upright = false;          // U-SURF: no orientation, angle 0

@@ -86,7 +86,7 @@ Suite features_suite() {
   };
   s.summary = [state](const std::vector<Measured>&) {
     std::vector<std::string> lines;
-    lines.push_back(cv::format("image: synthetic texture (seed 3); SURF 64 values, threshold 100, initial step 2; "
+    lines.push_back(cv::format("image: synthetic texture (seed 3); SURF 64 values, threshold 400, initial step 2, side-3 layer; "
                                "SIFT OpenCV defaults; threads 1 and %d (cv::setNumThreads, both detectors)",
                                state->all_threads));
     std::map<std::string, double> med;

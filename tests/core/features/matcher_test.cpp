@@ -27,10 +27,54 @@ TEST(Matcher, SelfMatchesAreIdentityForEveryMatcher) {
   }
 }
 
+// Hand-made descriptors: left a = 0.0 and b = 0.3, right c = 0.1 and d = 0.9 (one dimension,
+// padded with zeros). Both left points have c as their nearest, but c's nearest is a, so the
+// cross-check keeps a-c only; Laplacian gating with b and d on the other sign pairs b with d.
+TEST(Matcher, CrossCheckKeepsOnlyMutualBestAndGatingSplitsBySign) {
+  auto set = [](std::vector<float> v, std::vector<int> laplacian) {
+    FeatureSet f;
+    f.descriptors = cv::Mat::zeros(static_cast<int>(v.size()), 8, CV_32F);
+    for (size_t i = 0; i < v.size(); ++i) {
+      f.descriptors.at<float>(static_cast<int>(i), 0) = v[i];
+      Keypoint k;
+      k.x = 10.0f * static_cast<float>(i);
+      k.laplacian = laplacian[i];
+      f.keypoints.push_back(k);
+    }
+    return f;
+  };
+  for (const MatcherKind mk : {MatcherKind::BruteForce, MatcherKind::Flann}) {
+    const FeatureSet left = set({0.0f, 0.3f}, {1, 1}), right = set({0.1f, 0.9f}, {1, 1});
+    MatchOptions o;
+    o.matcher = mk;
+    o.ratio = 1.0;
+    o.laplacian_gating = false;
+    const MatchResult plain = match_features(left, right, o);
+    ASSERT_EQ(plain.matches.size(), 2u);
+    EXPECT_EQ(plain.matches[1].right, 0) << "b's nearest is c";
+    o.cross_check = true;
+    const MatchResult mutual = match_features(left, right, o);
+    ASSERT_EQ(mutual.matches.size(), 1u);
+    EXPECT_EQ(mutual.matches[0].left, 0);
+    EXPECT_EQ(mutual.matches[0].right, 0);
+    EXPECT_NEAR(mutual.matches[0].distance, 0.1f, 1e-6);
+    // b and d dark, a and c bright: with gating b may only meet d, however far.
+    const FeatureSet lg = set({0.0f, 0.3f}, {1, -1}), rg = set({0.1f, 0.9f}, {1, -1});
+    o.cross_check = false;
+    o.laplacian_gating = true;
+    const MatchResult gated = match_features(lg, rg, o);
+    ASSERT_EQ(gated.matches.size(), 2u);
+    EXPECT_EQ(gated.matches[0].right, 0);
+    EXPECT_EQ(gated.matches[1].right, 1);
+    EXPECT_NEAR(gated.matches[1].distance, 0.6f, 1e-6);
+  }
+}
+
 TEST(Matcher, GatingAndRatioOnAShiftedPair) {
   const cv::Mat img = make_textured_image({360, 260}, 32);
   const cv::Mat left = img(cv::Rect(0, 0, 320, 240)).clone(), right = img(cv::Rect(17, 9, 320, 240)).clone();
   DetectorOptions d;
+  d.threshold = 100;  // enough keypoints for the counts below
   const FeatureSet a = detect_features(left, d), b = detect_features(right, d);
   for (const MatcherKind mk : {MatcherKind::BruteForce, MatcherKind::Flann}) {
     MatchOptions o;

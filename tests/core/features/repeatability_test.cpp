@@ -38,45 +38,25 @@ RepeatabilityReport evaluate(const HomographyPair& pair, const DetectorOptions& 
   return r;
 }
 
-// SURF's Hessian threshold that gives at most `count` keypoints on `image` (bisection in log
-// threshold), so that SURF and SIFT are compared at similar region counts, as Mikolajczyk et al.
-// compare detectors.
-double threshold_for_count(const cv::Mat& image, DetectorOptions o, size_t count) {
-  double lo = 10, hi = 100000;
-  for (int i = 0; i < 10; ++i) {
-    o.threshold = std::sqrt(lo * hi);
-    if (detect_features(image, o).keypoints.size() > count)
-      lo = o.threshold;
-    else
-      hi = o.threshold;
-  }
-  return hi;
-}
-
 void run_cell(const Cell& cell) {
   const cv::Mat first = make_textured_image({512, 384}, 21);
   const HomographyPair pair = make_homography_pair(first, cell.pair);
   DetectorOptions sift;
   sift.kind = DetectorKind::Sift;
   const RepeatabilityReport rs = evaluate(pair, sift, cell.name, "sift");
-  const size_t sift_count = detect_features(pair.first, sift).keypoints.size();
-
-  // SURF as published, defaults (threshold 100): reported, and guarded against regressions.
+  // SURF at Furrow's defaults (side-3 layer, threshold 400): issue 11's criterion.
   const RepeatabilityReport rd = evaluate(pair, DetectorOptions{}, cell.name, "surf_default");
-  // SURF with the side-3 layer (so side 9 is searched, as SIFT's doubled first octave searches
-  // fine scales) at the threshold that matches SIFT's keypoint count on the first image.
-  DetectorOptions surf;
-  surf.surf.finest_layer = true;
-  surf.threshold = threshold_for_count(pair.first, surf, sift_count);
-  std::printf("%s surf threshold %.0f for <= %zu keypoints\n", cell.name, surf.threshold, sift_count);
-  const RepeatabilityReport rm = evaluate(pair, surf, cell.name, "surf_fine_count_matched");
+  // The paper's layout (first searched side 15) at OpenCV's create() threshold, 100: reported
+  // beside it, and guarded at the level it reached (docs/features.md, "Repeatability").
+  DetectorOptions published;
+  published.threshold = 100;
+  published.surf.finest_layer = false;
+  const RepeatabilityReport rp = evaluate(pair, published, cell.name, "surf_published_t100");
   ASSERT_GT(rs.correspondences, 20);
-  ASSERT_GT(rm.correspondences, 20);
-  EXPECT_GT(rm.matching_score, 0.5);
-  EXPECT_GE(rm.repeatability, 0.9 * rs.repeatability) << "SURF " << rm.repeatability << " vs SIFT " << rs.repeatability;
-  // The published layout at OpenCV's default threshold stays below 0.9x on the zoom-2 cell
-  // (docs/features.md, "Repeatability"); this bound guards the level it reached.
-  EXPECT_GE(rd.repeatability, 0.7 * rs.repeatability) << "SURF default " << rd.repeatability;
+  ASSERT_GT(rd.correspondences, 20);
+  EXPECT_GT(rd.matching_score, 0.5);
+  EXPECT_GE(rd.repeatability, 0.9 * rs.repeatability) << "SURF " << rd.repeatability << " vs SIFT " << rs.repeatability;
+  EXPECT_GE(rp.repeatability, 0.7 * rs.repeatability) << "SURF published, threshold 100: " << rp.repeatability;
 }
 
 TEST(Repeatability, Rotate20Scale1_5Blur) { run_cell({"rot20_scale1.5", {20, 1.5, 0, 1.0, 2.0, 1}}); }

@@ -81,6 +81,7 @@ TEST(Surf, FindsGaussianBlobsAtTheirPositionAndScale) {
 TEST(Surf, FinestLayerFindsSmallBlobs) {
   const cv::Mat img = blob_image({120, 120}, {{60.4, 59.7, 1.8, -90}});
   SurfOptions published, fine;
+  published.finest_layer = false;
   fine.finest_layer = true;
   auto near_blob = [](const FeatureSet& f) {
     int n = 0;
@@ -100,6 +101,7 @@ TEST(Surf, FinestLayerFindsSmallBlobs) {
 TEST(Surf, MaskRestrictsDetectionAndStrongestN) {
   const cv::Mat img = make_textured_image({320, 240}, 5);
   SurfOptions o;
+  o.hessian_threshold = 100;  // enough keypoints for the counts below (the default 400 gives 83)
   const FeatureSet all = surf_detect_and_describe(img, o);
   ASSERT_GT(all.keypoints.size(), 100u);
   cv::Mat mask(img.size(), CV_8U, cv::Scalar(0));
@@ -108,7 +110,8 @@ TEST(Surf, MaskRestrictsDetectionAndStrongestN) {
   const FeatureSet left = surf_detect_and_describe(img, o);
   ASSERT_GT(left.keypoints.size(), 20u);
   for (const Keypoint& k : left.keypoints) EXPECT_LT(std::lround(k.x), 160);
-  SurfOptions top;
+  SurfOptions top = o;
+  top.mask = cv::Mat();
   top.max_features = 50;
   const FeatureSet best = surf_detect_and_describe(img, top);
   ASSERT_EQ(best.keypoints.size(), 50u);
@@ -163,16 +166,19 @@ std::vector<Pair> corresponding(const FeatureSet& a, const FeatureSet& b, const 
   return out;
 }
 
-TEST(Surf, OrientationAndDescriptorFollowARotation) {
+struct RotationBounds {
+  double median_deg, p80_deg, nearest_true;
+};
+
+void check_rotation(const SurfOptions& o, const RotationBounds& bound, const char* label) {
   const cv::Mat img = make_textured_image({400, 400}, 11);
   const double alpha = 37.0;  // anticlockwise on screen
   const cv::Matx23d M(cv::getRotationMatrix2D({199.5f, 199.5f}, alpha, 1.0));
   cv::Mat rot;
   cv::warpAffine(img, rot, cv::Mat(M), img.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(128));
-  SurfOptions o;
   const FeatureSet a = surf_detect_and_describe(img, o), b = surf_detect_and_describe(rot, o);
   const std::vector<Pair> pairs = corresponding(a, b, M, 1.0);
-  ASSERT_GT(pairs.size(), 80u);
+  ASSERT_GT(pairs.size(), 80u) << label;
   std::vector<double> errors;
   int nearest_is_true = 0;
   for (const Pair& p : pairs) {
@@ -185,11 +191,25 @@ TEST(Surf, OrientationAndDescriptorFollowARotation) {
     nearest_is_true += d_true < d_other;
   }
   std::sort(errors.begin(), errors.end());
-  // Measured: median 5.3 degrees, 80th percentile 14 degrees, nearest neighbour true for 83 %
-  // (a wrong sign or a missing rotation would put the median near 37 or 74 degrees).
-  EXPECT_LT(errors[errors.size() / 2], 7.0) << "median orientation error, degrees";
-  EXPECT_LT(errors[errors.size() * 8 / 10], 18.0) << "80th percentile orientation error, degrees";
-  EXPECT_GT(static_cast<double>(nearest_is_true) / pairs.size(), 0.78) << "descriptor nearest neighbour is the true one";
+  const double share = static_cast<double>(nearest_is_true) / pairs.size();
+  std::printf("%s: pairs %zu orientation error median %.2f p80 %.2f degrees, nearest neighbour true %.3f\n", label,
+              pairs.size(), errors[errors.size() / 2], errors[errors.size() * 8 / 10], share);
+  // A wrong sign or a missing rotation would put the median near 37 or 74 degrees.
+  EXPECT_LT(errors[errors.size() / 2], bound.median_deg) << label << ": median orientation error, degrees";
+  EXPECT_LT(errors[errors.size() * 8 / 10], bound.p80_deg) << label << ": 80th percentile orientation error, degrees";
+  EXPECT_GT(share, bound.nearest_true) << label << ": descriptor nearest neighbour is the true one";
+}
+
+TEST(Surf, OrientationAndDescriptorFollowARotation) {
+  // The paper's layout at threshold 100, measured: median 5.1 degrees, 80th percentile 13.6,
+  // nearest neighbour true for 86 %.
+  SurfOptions published;
+  published.hessian_threshold = 100;
+  published.finest_layer = false;
+  check_rotation(published, {7.0, 18.0, 0.78}, "published t100");
+  // The defaults (side-3 layer, threshold 400), measured: median 6.2, 80th percentile 18.7, 84 %:
+  // the side-9 keypoints' orientation window (radius 6s = 7.2 px) is coarser, so the tail is wider.
+  check_rotation(SurfOptions{}, {7.5, 21.0, 0.78}, "default");
 }
 
 TEST(Surf, DescriptorIgnoresBrightnessAndContrast) {
