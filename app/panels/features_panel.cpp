@@ -11,10 +11,13 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "app/shell/demo_stereo_field.h"
+#include "core/calib/stereo.h"
 #include "core/io/calibration_file.h"
 #include "core/synth/stereo_field.h"
 #include "core/util/error.h"
@@ -48,6 +51,37 @@ cv::Mat to_grey(const cv::Mat& m) {
 }
 
 cv::Mat read_image(const std::filesystem::path& p) { return dataset::read_image_gray(p, "image"); }
+
+// The dataset's truth depth of pair `index` (meta "truth_depth": one 16-bit PNG per left image,
+// "truth_depth_per_m" units per metre, 0 = unknown) as CV_32F metres with NaN where unknown;
+// empty when the dataset has none. Throws naming the file when it is unusable.
+cv::Mat read_truth_depth(const std::filesystem::path& file, double per_m, cv::Size size) {
+  const cv::Mat raw = dataset::read_image_unchanged(file, "truth depth");
+  require(raw.type() == CV_16UC1, "truth depth " + file.string() + ": expected a 16-bit single-channel PNG");
+  require(raw.size() == size, "truth depth " + file.string() + ": its size differs from the left image's");
+  require(std::isfinite(per_m) && per_m > 0, "truth depth " + file.string() + ": truth_depth_per_m must be > 0");
+  cv::Mat z(size, CV_32F);
+  for (int y = 0; y < size.height; ++y)
+    for (int x = 0; x < size.width; ++x) {
+      const uint16_t v = raw.at<uint16_t>(y, x);
+      z.at<float>(y, x) = v == 0 ? NAN : float(v / per_m);
+    }
+  return z;
+}
+
+// A stereo dataset whose meta names a calibration result of the workspace (the demo's field
+// scene): the Features panel opens it first, as it can show depth there.
+std::optional<size_t> calibrated_stereo_dataset(const io::Workspace& w) {
+  for (size_t i = 0; i < w.datasets.size(); ++i) {
+    const io::Dataset& d = w.datasets[i];
+    if (d.kind != io::DatasetKind::StereoPairs || !d.meta.contains(kCalibrationKey) || !d.meta[kCalibrationKey].is_string())
+      continue;
+    const std::string name = d.meta[kCalibrationKey].get<std::string>();
+    for (const io::ResultItem& r : w.results)
+      if (r.kind == io::ResultKind::StereoCalibration && r.name == name) return i;
+  }
+  return std::nullopt;
+}
 
 }  // namespace
 
@@ -88,7 +122,9 @@ void FeaturesPanel::step(AppContext& context, int delta) {
 void FeaturesPanel::start_job(AppContext& context) {
   dirty_ = false;
   error_.clear();
-  std::filesystem::path left_path, right_path;
+  std::filesystem::path left_path, right_path, truth_path;
+  double truth_per_m = 0;
+  std::string preferred_calibration;
   std::string title = "Features: synthetic field";
   if (!synthetic_) {
     if (!dataset_ || *dataset_ >= context.workspace.datasets.size()) return;
@@ -100,11 +136,21 @@ void FeaturesPanel::start_job(AppContext& context) {
     left_path = context.workspace.resolve(d.files[current_]);
     right_path = context.workspace.resolve(d.right_files[current_]);
     title = "Features: " + left_path.filename().string();
+    if (d.meta.contains(kCalibrationKey) && d.meta[kCalibrationKey].is_string())
+      preferred_calibration = d.meta[kCalibrationKey].get<std::string>();
+    if (d.meta.contains(kTruthDepthKey) && d.meta[kTruthDepthKey].is_array() && current_ < d.meta[kTruthDepthKey].size() &&
+        d.meta[kTruthDepthKey][current_].is_string()) {
+      truth_path = context.workspace.resolve(d.meta[kTruthDepthKey][current_].get<std::string>());
+      truth_per_m = d.meta.value(kTruthDepthScaleKey, 0.0);
+    }
   }
   // Stereo calibrations of the workspace, as files (read in the job).
   std::vector<std::pair<std::string, std::filesystem::path>> calibrations;
   for (const io::ResultItem& r : context.workspace.results)
     if (r.kind == io::ResultKind::StereoCalibration) calibrations.emplace_back(r.name, context.workspace.resolve(r.file));
+  // The calibration the dataset names goes first.
+  std::stable_partition(calibrations.begin(), calibrations.end(),
+                        [&](const auto& c) { return !preferred_calibration.empty() && c.first == preferred_calibration; });
   const MatchSettings s = settings_;
   const bool synthetic = synthetic_;
   const int generation = context.workspace_generation;
@@ -129,6 +175,7 @@ void FeaturesPanel::start_job(AppContext& context) {
       p.report(0.05, "reading images");
       left = read_image(left_path);
       right = read_image(right_path);
+      if (!truth_path.empty()) truth_depth = read_truth_depth(truth_path, truth_per_m, left.size());
       for (const auto& [name, file] : calibrations) {
         try {
           const io::CalibrationRecord rec = io::read_calibration(file);
@@ -140,6 +187,25 @@ void FeaturesPanel::start_job(AppContext& context) {
           g = features::rectified_geometry(rig.rectification);
           out->metric = true;
           out->geometry_source = "calibration " + name;
+          if (!truth_depth.empty()) {
+            // The truth is depth along the left camera's z axis at its pixels: carried into the
+            // rectified image by the same map. Only a rectification that does not rotate the
+            // left camera keeps z (and so the truth) unchanged.
+            if (cv::norm(cv::Mat(rig.rectification.R1), cv::Mat(cv::Matx33d::eye()), cv::NORM_INF) < 1e-9) {
+              calib::StereoResult s;
+              s.left_intrinsics = rig.left;
+              s.right_intrinsics = rig.right;
+              s.rectification = rig.rectification;
+              const calib::RectificationMaps maps = calib::rectification_maps(s);
+              cv::Mat remapped;
+              cv::remap(truth_depth, remapped, maps.left_x, maps.left_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(NAN));
+              truth_depth = remapped;
+              out->geometry_source += ", truth depth " + truth_path.filename().string();
+            } else {
+              truth_depth.release();
+              out->geometry_source += " (its rectification rotates the left camera: truth depth not comparable)";
+            }
+          }
           break;
         } catch (const Error&) {
           continue;  // a calibration of another rig or an unreadable file: try the next
@@ -152,6 +218,7 @@ void FeaturesPanel::start_job(AppContext& context) {
         g.cx_left_px = g.cx_right_px = 0.5 * left.cols;
         g.cy_px = 0.5 * left.rows;
         out->geometry_source = "none (no stereo calibration of this size in the workspace: no depth)";
+        truth_depth.release();  // no triangulated depth to compare
       }
     }
     p.check();
@@ -309,13 +376,13 @@ void FeaturesPanel::draw_controls(AppContext& context) {
   changed |= widgets::combo("detector", settings_.detector, kDetectors, "Feature detector; SURF is Furrow's own, the others OpenCV's");
   bool default_threshold = std::isnan(settings_.threshold);
   if (widgets::checkbox("default threshold", default_threshold, "Use the detector's own default threshold")) {
-    settings_.threshold = default_threshold ? NAN : (settings_.detector == 0 ? 100.0 : settings_.detector == 1 ? 0.04
+    settings_.threshold = default_threshold ? NAN : (settings_.detector == 0 ? 400.0 : settings_.detector == 1 ? 0.04
                                                      : settings_.detector == 2 ? 20.0 : 0.001);
     changed = true;
   }
   if (!default_threshold)
     changed |= widgets::input("threshold", settings_.threshold,
-                              "Detector threshold in its own units: SURF Hessian (100), SIFT contrast (0.04), ORB FAST (20), AKAZE (0.001)",
+                              "Detector threshold in its own units: SURF Hessian (400), SIFT contrast (0.04), ORB FAST (20), AKAZE (0.001)",
                               0, "%.4g", 0, 1e6);
   changed |= widgets::slider("max features", settings_.max_features, 0, 5000, "Keep the strongest N per image (0 = all)");
   changed |= widgets::slider("ratio", settings_.ratio, 0.5, 1.0, "Lowe's ratio test (1 = off)", "%.2f");
@@ -418,7 +485,12 @@ void FeaturesPanel::draw(AppContext& context) {
     view_->clear_layers();
     dirty_ = true;
   }
-  if (!dataset_ && !synthetic_ && !open_first_dataset(context)) synthetic_ = true;
+  if (!dataset_ && !synthetic_) {
+    if (const std::optional<size_t> calibrated = calibrated_stereo_dataset(context.workspace))
+      open_dataset(context, *calibrated);
+    else if (!open_first_dataset(context))
+      synthetic_ = true;
+  }
   // A failed job leaves no continuation: pick up its message here.
   if (job_ >= 0)
     for (const JobInfo& j : context.jobs.snapshot())

@@ -3,8 +3,9 @@
 // response and scale, detector and RANSAC settings applied live (recomputed in a background job,
 // never in the draw loop), a clicked match's two patches zoomed with its distance, per-stage
 // timings, the RANSAC best-inlier-count vs iteration plot with the eq. 22 prediction, and the
-// depth CDF when a stereo calibration is in the workspace (the depth-error CDF on the built-in
-// synthetic field scene, whose depth is known exactly).
+// depth CDF when a stereo calibration is in the workspace: against truth where the dataset has a
+// truth depth per pair (the demo's "simulated stereo field", opened first because its meta names
+// its calibration) and on the built-in synthetic field scene, whose depth is known exactly.
 #pragma once
 #include <memory>
 #include <optional>

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "app/shell/demo_stereo_field.h"
 #include "core/io/workspace.h"
 #include "core/synth/capture_set.h"
 #include "core/synth/farm_dataset.h"
@@ -14,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when the demo's contents change so old copies are regenerated.
-constexpr int kDemoVersion = 2;
+constexpr int kDemoVersion = 3;
 constexpr const char* kOpencvData = "/usr/share/doc/opencv-doc/examples/data";
 
 bool demo_is_current(const fs::path& dir) {
@@ -165,6 +166,12 @@ void ensure_demo_workspace(const fs::path& dir, Log& log) {
     empty.name = "no demo images";
     empty.meta = {{"demo_version", kDemoVersion}};
     w.add_dataset(empty);
+  }
+  // Rectified field pairs with exact depth and their rig's calibration (Features panel depth CDF).
+  try {
+    add_stereo_field_demo(w, dir / "sim-field", kDemoVersion);
+  } catch (const std::exception& e) {
+    log.warn(std::string("the demo has no stereo field scene: ") + e.what());
   }
   w.save();
   log.info("wrote the demo workspace to " + dir.string());

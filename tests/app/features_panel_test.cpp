@@ -70,11 +70,19 @@ TEST_F(FeaturesPanelTest, MatchesTheSyntheticFieldAndDrawsInlierLines) {
   ASSERT_NE(panel, nullptr);
   auto& ctx = shell.context();
 
-  // First: the panel picked a stereo-pair dataset of the demo and matched it in a job.
-  settle(bench);
+  // First: the panel picked the demo's calibrated stereo field (its meta names the demo's stereo
+  // calibration result), rectified and triangulated it, and compared the inlier depths with the
+  // pair's truth depth file: the depth CDF against truth on the demo itself.
+  const cv::Mat demo_shot = settle(bench);
+  fs::create_directories(FURROW_TEST_OUTPUT_DIR);
+  cv::imwrite((fs::path(FURROW_TEST_OUTPUT_DIR) / "features_panel_demo.png").string(), demo_shot);
   ASSERT_NE(panel->computed(), nullptr);
   EXPECT_GT(panel->computed()->result.matches.size(), 20u);
-  EXPECT_EQ(panel->computed()->geometry_source.rfind("none", 0), 0u) << "the demo has no stereo calibration result";
+  EXPECT_EQ(panel->computed()->geometry_source, "calibration simulated field rig (truth), truth depth field_000_depth.png");
+  EXPECT_EQ(panel->computed()->model, "rectified");
+  ASSERT_GE(panel->computed()->depth_errors_pct.size(), 100u);
+  // The field scene of the core test (median 2.0 % at the default threshold), 1 mm truth steps.
+  EXPECT_LT(furrow::features::error_cdf(panel->computed()->depth_errors_pct).median, 3.0);
 
   // Synthetic field scene: known depth, so a depth-error CDF and many inliers.
   panel->use_synthetic_scene(ctx);
@@ -151,6 +159,9 @@ TEST_F(FeaturesPanelTest, UsesTheWorkspaceStereoCalibrationForDepth) {
   d.right_files = {(dir_ / "right_000.png").string()};
   const size_t index = ctx.workspace.datasets.size();
   ctx.workspace.add_dataset(d);
+  // Only this calibration: the panel must find it by image size (the dataset names none), not
+  // take the demo's own field rig.
+  ctx.workspace.results.clear();
   furrow::io::ResultItem item;
   item.name = "field rig";
   item.kind = furrow::io::ResultKind::StereoCalibration;

@@ -1,0 +1,23 @@
+// The demo's calibrated stereo scene: rectified pairs of the textured crop-row field (core/synth/
+// stereo_field.h) with their exact depth, and the rig's stereo calibration as a workspace result,
+// so the Features panel shows triangulated depth against truth on the built-in demo.
+#pragma once
+#include <filesystem>
+
+#include "core/io/workspace.h"
+
+namespace furrow::app {
+
+// Keys of the dataset's meta: "truth_depth" lists one 16-bit PNG per left image (depth along the
+// left camera's z axis, `truth_depth_per_m` units per metre, 0 = unknown or beyond 65 m), and
+// "calibration" names the stereo calibration result that belongs to the pairs.
+inline constexpr const char* kTruthDepthKey = "truth_depth";
+inline constexpr const char* kTruthDepthScaleKey = "truth_depth_per_m";
+inline constexpr const char* kCalibrationKey = "calibration";
+
+// Writes field_NNN_{left,right,depth}.png and rig_stereo.yaml into `folder` (inside the
+// workspace) and adds the "simulated stereo field" dataset and the "simulated field rig (truth)"
+// stereo calibration result to `workspace`. Deterministic; well under a second.
+void add_stereo_field_demo(io::Workspace& workspace, const std::filesystem::path& folder, int demo_version);
+
+}  // namespace furrow::app
