@@ -60,8 +60,8 @@ TEST(StereoPositioning, FieldSceneDepthWithinBound) {
   ASSERT_GE(disparity_errors.size(), 80u);
   const ErrorCdf disp = error_cdf(disparity_errors);
   const ErrorCdf depth = error_cdf(relative_depth_errors);
-  // Measured (seed 1): median |error| 0.24 px, signed median -0.01 px (no bias), 91.6 % within
-  // 1 px, relative depth median 1.5 %. Bounds: median < 0.35 px, >= 88 % within 1 px, depth < 3 %;
+  // Measured (seed 1, SURF defaults): median |error| 0.23 px, 90.4 % within 1 px, relative depth
+  // median 2.0 % (threshold 100 without the side-3 layer: 0.24 px, 91.6 %, 1.5 %). Bounds: median < 0.35 px, >= 88 % within 1 px, depth < 3 %;
   // a half-pixel bias in the disparity convention or a wrong principal point fails all three.
   EXPECT_LT(disp.median, 0.35);
   EXPECT_GE(disp.fraction_within(1.0), 0.88);
@@ -72,6 +72,57 @@ TEST(StereoPositioning, FieldSceneDepthWithinBound) {
   RecordProperty("depth_rel_median", std::to_string(depth.median));
   std::printf("field: inliers=%d compared=%zu disp_median=%.3f px p90=%.3f within1px=%.3f depth_rel_median=%.4f\n",
               r.inlier_count, disparity_errors.size(), disp.median, disp.p90, disp.fraction_within(1.0), depth.median);
+}
+
+// The rectified model's near bound, 0 < d <= f b / Z_min, taken from min_depth_m: with the board
+// at 2.5 m (d = 24 px) and Z_min = 3 m (bound 20 px) neither the board nor the ground below row
+// 306 (d > 20 px) may be an inlier, whereas at the default Z_min = 0.3 m many are. The bound is on
+// the disparity corrected for the principal points: a right image shifted 16 px left with
+// cx_right 16 px smaller gives the same disparities and the same verdicts (16 px: a whole
+// sample of every octave's grid, so SURF finds the same keypoints, moved).
+TEST(StereoPositioning, MinimumDepthBoundsTheDisparityOfInliers) {
+  synth::StereoFieldOptions fo;
+  fo.obstacle_depth_m = 2.5;
+  const synth::StereoField field = synth::make_stereo_field(fo);
+  const RectifiedGeometry g = field_geometry(field);
+  StereoMatchOptions o;
+  o.ransac.row_tolerance_px = 1.5;
+  const StereoMatchResult near = match_rectified(field.left, field.right, g, o);
+  int beyond = 0;
+  for (const StereoMatch& m : near.matches) beyond += m.inlier && m.disparity_px > 20.5;
+  ASSERT_GT(beyond, 50) << "the scene must have inliers nearer than 3 m for the bound to matter";
+  o.min_depth_m = 3.0;
+  const double bound_px = field.focal_px * field.baseline_m / o.min_depth_m;  // 20 px
+  const StereoMatchResult far = match_rectified(field.left, field.right, g, o);
+  ASSERT_GE(far.inlier_count, 100);
+  for (const StereoMatch& m : far.matches)
+    if (m.inlier) {
+      EXPECT_GT(m.disparity_px, 0);
+      EXPECT_LE(m.disparity_px, bound_px + 1e-9);
+      EXPECT_GE(m.depth_m, o.min_depth_m - 1e-9);
+    }
+  cv::Mat shifted;
+  const cv::Matx23d left_by_16(1, 0, -16, 0, 1, 0);
+  cv::warpAffine(field.right, shifted, cv::Mat(left_by_16), field.right.size(), cv::INTER_NEAREST, cv::BORDER_REPLICATE);
+  RectifiedGeometry gs = g;
+  gs.cx_right_px -= 16;
+  const StereoMatchResult offset = match_rectified(field.left, shifted, gs, o);
+  int agree = 0, inliers = 0;
+  for (const StereoMatch& m : offset.matches)
+    if (m.inlier) {
+      ++inliers;
+      EXPECT_LE(m.disparity_px, bound_px + 1e-9);
+      for (const StereoMatch& n : far.matches)
+        if (n.inlier && n.left == m.left) {
+          agree += std::abs(n.disparity_px - m.disparity_px) < 1e-3;
+          break;
+        }
+    }
+  ASSERT_GE(inliers, 100);
+  // Every right keypoint moves by exactly 16 px, except near the borders.
+  EXPECT_GE(agree, int(0.9 * inliers));
+  // A bound on the uncorrected x_l - x_r would keep only d <= 4 px here: far fewer inliers.
+  EXPECT_NEAR(inliers, far.inlier_count, 0.1 * far.inlier_count);
 }
 
 TEST(StereoPositioning, ObstaclePositionFromBox) {
