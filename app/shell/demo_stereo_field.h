@@ -17,7 +17,8 @@ inline constexpr const char* kCalibrationKey = "calibration";
 
 // Writes field_NNN_{left,right,depth}.png and rig_stereo.yaml into `folder` (inside the
 // workspace) and adds the "simulated stereo field" dataset and the "simulated field rig (truth)"
-// stereo calibration result to `workspace`. Deterministic; well under a second.
+// stereo calibration result to `workspace`. Deterministic; two 640x480 renders and six PNG
+// writes, so it runs with the demo manifest rather than in the simulation job.
 void add_stereo_field_demo(io::Workspace& workspace, const std::filesystem::path& folder, int demo_version);
 
 }  // namespace furrow::app
