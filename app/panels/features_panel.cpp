@@ -448,6 +448,9 @@ void FeaturesPanel::draw_details(float width) {
     lo.title = "RANSAC: best model's inliers";
     lo.x_label = "iteration";
     lo.marker_x = double(r.ransac.predicted_iterations);  // eq. 22 at the final ratio
+    // Room past both the last sample and the prediction, so the marker is never on the frame.
+    lo.x_min = 0;
+    lo.x_max = 1.08 * double(std::max<long long>(static_cast<long long>(r.ransac.trace.size()), r.ransac.predicted_iterations)) + 1;
     const widgets::PlotSeries series[] = {best};
     widgets::line_plot("##trace", series, ImVec2(width, plot_h), lo);
     ImGui::TextDisabled("vertical line: eq. 22 prediction (%lld)", r.ransac.predicted_iterations);
