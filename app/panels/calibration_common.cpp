@@ -11,6 +11,7 @@
 
 #include <opencv2/calib3d.hpp>
 
+#include "app/shell/help_button.h"
 #include "app/shell/icons.h"
 #include "core/util/error.h"
 #include "widgets/viewport3d.h"
@@ -203,7 +204,7 @@ void draw_parameter_table(const char* id, const std::vector<calib::Parameter>& p
   ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 30 * ui_scale());
   ImGui::TableSetupColumn("value", ImGuiTableColumnFlags_WidthStretch);
   ImGui::TableSetupColumn("1 sigma", ImGuiTableColumnFlags_WidthStretch);
-  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 34 * ui_scale());
+  ImGui::TableSetupColumn("", ImGuiTableColumnFlags_WidthFixed, 58 * ui_scale());  // the % or a warning and its "?"
   ImGui::TableHeadersRow();
   for (const calib::Parameter& p : parameters) {
     ImGui::TableNextRow();
@@ -227,6 +228,9 @@ void draw_parameter_table(const char* id, const std::vector<calib::Parameter>& p
     if (!warning.empty()) {
       ImGui::TextColored(ImVec4(0.95f, 0.78f, 0.25f, 1), ICON_WARNING);
       item_tooltip(warning.c_str());
+      ImGui::PushID(p.name.c_str());
+      help_button(warning);
+      ImGui::PopID();
     } else if (std::isfinite(p.sigma) && p.value != 0) {
       // Relative uncertainty, as a quick read of how well the parameter is observed.
       const double rel = 100.0 * p.sigma / std::abs(p.value);
@@ -267,11 +271,14 @@ std::string without_folders(const std::string& text) {
 
 void draw_bullets(const std::vector<std::string>& lines, const char* icon, ImU32 colour) {
   ImGui::PushTextWrapPos(0.0f);
-  for (const std::string& raw : lines) {
-    const std::string l = without_folders(raw);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const std::string l = without_folders(lines[i]);
     ImGui::PushStyleColor(ImGuiCol_Text, colour);
     ImGui::TextUnformatted(icon);
     ImGui::PopStyleColor();
+    ImGui::PushID(static_cast<int>(i));
+    help_button(lines[i]);  // "?" to the guide's paragraph, when the line is a known warning
+    ImGui::PopID();
     ImGui::SameLine();
     ImGui::TextWrapped("%s", l.c_str());
   }

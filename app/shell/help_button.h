@@ -1,0 +1,16 @@
+// The "?" after a warning: hovering it shows the user guide's paragraph for that warning, a click
+// opens the guide page with the desktop's viewer (as F1 does for a panel). Drawn by the shared
+// warning list (draw_bullets), the parameter table and the Log panel, so panels need no change.
+#pragma once
+#include <string_view>
+
+namespace furrow::app {
+
+class Log;
+
+// After the last item, on the same line: a small "?" when `message` has a warning topic
+// (help_links.h); nothing otherwise. A click opens the page (not when `headless`) and, with a log,
+// says which page in it. Push an ImGui id per row around it. Returns whether it was clicked.
+bool help_button(std::string_view message, Log* log = nullptr, bool headless = false);
+
+}  // namespace furrow::app
