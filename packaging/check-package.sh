@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # CI check of the Debian package as a user gets it: builds the .deb with CPack from an existing
 # build folder, checks it with lintian (no error allowed) and appstreamcli, unpacks it with
-# `dpkg-deb -x` into a temporary folder and runs the unpacked binary: --version, a headless
-# screenshot (checked not blank) and a mono calibration of opencv-doc's left01..left14.jpg.
+# `dpkg-deb -x` into a temporary folder and runs the unpacked binary: --version, docs/cli.md
+# against its --help, a headless screenshot (checked not blank), every panel through
+# docs/render-screenshots.sh (none blank, each with its guide page) and a mono calibration of
+# opencv-doc's left01..left14.jpg.
 # Any failure exits non-zero with a line saying what broke.
 # Usage: packaging/check-package.sh [BUILD_DIR]   (default: build/ci, else build/release)
 set -euo pipefail
@@ -77,6 +79,10 @@ while IFS= read -r panel; do
   [ -s "$root/$page" ] || fail "panel '$panel' has no user-guide page $page in the package"
 done < <("$bin" screenshot --list)
 step "$pages man pages, a guide page per panel, copyright, changelog, desktop entry: present"
+# The guide's CLI reference is the --help of this very binary (docs/cli.md cannot drift).
+"$src/docs/make-cli-reference.sh" --check "$bin" >"$tmp/cli.txt" 2>&1 \
+  || { tail -40 "$tmp/cli.txt" >&2; fail "docs/cli.md differs from the binary's --help: run docs/make-cli-reference.sh"; }
+step "docs/cli.md matches the binary's --help"
 
 metainfo=$(find "$root/usr/share/metainfo" -name '*.metainfo.xml' | head -1)
 [ -n "$metainfo" ] || fail "no AppStream metainfo in usr/share/metainfo"
@@ -113,6 +119,13 @@ shot=$tmp/calibration.png
 sd=$(/usr/bin/identify -format '%[fx:standard_deviation]' "$shot") || fail "cannot read the screenshot $shot"
 awk -v s="$sd" 'BEGIN { exit !(s > 0.05) }' || fail "the screenshot is blank (standard deviation $sd <= 0.05)"
 step "headless screenshot of the Calibration panel: 1024x640, standard deviation $sd"
+
+# Every panel, as the user guide's screenshots are made: the one script that renders them, run on
+# the unpacked binary into a scratch folder (docs/panels/images is left alone). It fails when a
+# panel renders blank or has no page in docs/panels.
+FURROW_DOCS_WORKSPACE=$tmp/docs-ws "$src/docs/render-screenshots.sh" "$bin" "$tmp/shots" >"$tmp/shots.txt" 2>&1 \
+  || { cat "$tmp/shots.txt" >&2; fail "docs/render-screenshots.sh on the unpacked binary"; }
+step "$(tail -1 "$tmp/shots.txt")"
 
 "$bin" calibrate mono --board 9x6 --square 0.025 --out "$tmp/left.yaml" "$data"/left[0-9][0-9].jpg >"$tmp/calib.txt" 2>&1 \
   || { cat "$tmp/calib.txt" >&2; fail "furrow calibrate mono on opencv-doc's left images"; }
