@@ -2,6 +2,9 @@
 // guide page with a paragraph, every place the code emits a warning has an id, and every marker the
 // registry matches on still occurs in the code. Reads the source tree, not the build.
 #include <gtest/gtest.h>
+#include <imgui.h>
+#include <imgui_internal.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
@@ -12,7 +15,9 @@
 #include <string>
 #include <vector>
 
+#include "app/shell/headless.h"
 #include "app/shell/help_links.h"
+#include "app/shell/shell.h"
 
 namespace fs = std::filesystem;
 using namespace furrow::app;
@@ -221,6 +226,38 @@ TEST(HelpLinks, ParagraphOfATableRowAndOfAParagraph) {
   EXPECT_EQ(help_paragraph_of(md, "x.row"), "only N views: capture more, see the guide");
   EXPECT_EQ(help_paragraph_of(md, "x.para"), "A paragraph on two lines.");
   EXPECT_EQ(help_paragraph_of(md, "x.none"), "");
+}
+
+TEST(HelpLinks, TheLogPanelsQuestionMarkOpensTheWarningsParagraph) {
+  const fs::path dir = fs::temp_directory_path() / ("furrow-help-links-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  HeadlessWorkbench bench(800, 400, dir / "settings.json");
+  Log& log = bench.shell().context().log;
+  log.clear();
+  log.warn("only 5 views used: 10-20 recommended");
+  bench.render(3, "Log");
+  // The first row of the message list starts at the list's cursor start; its "?" follows the time.
+  ImGuiWindow* list = nullptr;
+  for (ImGuiWindow* w : ImGui::GetCurrentContext()->Windows)
+    if (std::string(w->Name).find("##log") != std::string::npos) list = w;
+  ASSERT_NE(list, nullptr);
+  const ImVec2 row = list->DC.CursorStartPos;
+  ImGuiIO& io = bench.io();
+  std::string opened;
+  for (float x = row.x; x < row.x + 160 && opened.empty(); x += 3) {
+    io.MousePos = ImVec2(x, row.y + 0.5f * ImGui::GetFontSize());
+    bench.render(1, "Log");
+    io.MouseDown[0] = true;
+    bench.render(1, "Log");
+    io.MouseDown[0] = false;
+    bench.render(1, "Log");
+    if (log.last().text.rfind("help: opening ", 0) == 0) opened = log.last().text;
+  }
+  ASSERT_FALSE(opened.empty()) << "no '?' to click on the warning's row";
+  // The page of the id's registry entry, with the id as its fragment (headless: nothing launched).
+  EXPECT_NE(opened.find((fs::path("panels") / "calibration.md").string() + "#calib.few-views"), std::string::npos) << opened;
+  fs::remove_all(dir);
 }
 
 }  // namespace
