@@ -22,7 +22,7 @@ constexpr std::string_view kLog = "panels/log.md";
 // the part of one between the numbers), long enough to match nothing else. Stereo comes before
 // mono because "stereo uncertainty could not be computed" contains the mono message; the mono
 // warnings of each camera arrive as "left: ..." / "right: ..." and match their mono topic.
-const std::array<WarningTopic, 24> kTopics = {{
+const std::array<WarningTopic, 26> kTopics = {{
     {"stereo.no-uncertainty", kStereo, {"stereo uncertainty could not be computed"}},
     {"stereo.pair-excluded", kStereo, {"' not used: "}},
     {"stereo.baseline", kStereo, {"baseline poorly determined"}},
@@ -46,6 +46,9 @@ const std::array<WarningTopic, 24> kTopics = {{
     {"io.rational-as-plumb-bob", "formats.md", {"read rational_polynomial with k4 = k5 = k6 = 0 as plumb_bob"}},
     {"workspace.autosave-recovered", kWorkspace, {"recovered unsaved changes from the autosave of "}},
     {"workspace.autosave-failed", kWorkspace, {"autosave failed: "}},
+    // Shown by the Segmentation panel itself (its status lines), not through a shared list yet.
+    {"seg.stale", "panels/segmentation.md", {"settings changed since: compute again"}},
+    {"seg.assumed-fov", "panels/segmentation.md", {"assumed 78 deg diagonal FOV"}},
     {"shell.settings", kLog, {"settings not saved: ", "); using defaults", "opencv-doc is not installed"}},
 }};
 
