@@ -1130,7 +1130,8 @@ void SegmentationPanel::draw_controls(AppContext& context) {
                                    int(options_.mask_colour[2] * 255), 255),
                           options_.mask_alpha);
   ImGui::Checkbox("Lines and triangle", &options_.show_lines);
-  help("Navigation line(s), the minimum enclosing triangle and the left/right boundaries.");
+  help("Navigation line(s), the minimum enclosing triangle and the left/right boundaries; for crop rows every "
+       "detected row with its index (0 leftmost) and the navigation line between them.");
   ImGui::SameLine();
   ImGui::Checkbox("Region", &options_.show_region);
   help("Outline of the largest region the line is fitted to.");

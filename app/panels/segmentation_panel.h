@@ -1,6 +1,7 @@
 // Segmentation panel (issue #5): live tuning of the colour-index segmentation and the
 // navigation line on a folder, video or camera — sliders for every parameter, the index
-// histogram with a draggable threshold, mask and line overlays, floor deviation, per-stage
+// histogram with a draggable threshold, mask and line overlays (one road, or crop rows and the
+// line between them, issue #12), floor deviation, per-stage
 // timings, metrics against ground-truth masks, playback, sequence stability, auto-tune and
 // preset YAML for the robot. The fast path runs synchronously on every change (it takes a few
 // ms a frame); decoding, sequences and tuning run off the UI thread.
