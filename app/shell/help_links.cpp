@@ -50,6 +50,7 @@ const std::array<WarningTopic, 26> kTopics = {{
     {"seg.stale", "panels/segmentation.md", {"settings changed since: compute again"}},
     {"seg.assumed-fov", "panels/segmentation.md", {"assumed 78 deg diagonal FOV"}},
     {"shell.settings", kLog, {"settings not saved: ", "); using defaults", "opencv-doc is not installed"}},
+    {"shell.demo-scene", kLog, {"the demo has no stereo field scene: "}},
 }};
 
 // Markdown markup a technician does not need in a tooltip: anchors and other tags, `code`,
