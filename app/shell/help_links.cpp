@@ -22,7 +22,7 @@ constexpr std::string_view kLog = "panels/log.md";
 // the part of one between the numbers), long enough to match nothing else. Stereo comes before
 // mono because "stereo uncertainty could not be computed" contains the mono message; the mono
 // warnings of each camera arrive as "left: ..." / "right: ..." and match their mono topic.
-const std::array<WarningTopic, 26> kTopics = {{
+const std::array<WarningTopic, 27> kTopics = {{
     {"stereo.no-uncertainty", kStereo, {"stereo uncertainty could not be computed"}},
     {"stereo.pair-excluded", kStereo, {"' not used: "}},
     {"stereo.baseline", kStereo, {"baseline poorly determined"}},
