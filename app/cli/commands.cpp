@@ -16,6 +16,7 @@ void add_cloud_command(CLI::App& root, CommandContext& context);        // cloud
 void add_features_command(CLI::App& root, CommandContext& context);     // features
 void add_match_command(CLI::App& root, CommandContext& context);        // match
 void add_calibrate_lidar_command(CLI::App& root, CommandContext& context);  // calibrate lidar, synth lidarcal
+void add_refine_command(CLI::App& root, CommandContext& context);       // refine lidar, synth lidarscene
 
 void add_rows_command(CLI::App& root, CommandContext& context);         // rows
 
@@ -42,6 +43,7 @@ void add_all_commands(CLI::App& root, CommandContext& context) {
   add_features_command(root, context);
   add_match_command(root, context);
   add_calibrate_lidar_command(root, context);
+  add_refine_command(root, context);
 
   add_rows_command(root, context);
 }
