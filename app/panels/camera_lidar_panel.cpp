@@ -92,6 +92,7 @@ void CameraLidarPanel::reset_results() {
   projection_ = {};
   fused_.clear();
   nudge_ = {};
+  refine_.reset();
   pair_labels_.clear();
   clicks_.clear();
   overlay_dirty_ = true;
@@ -198,7 +199,7 @@ void CameraLidarPanel::rebuild_overlay() {
   if (!frame_) return;
   add_detections(detections, frame_->detections);
   if (!rig_) return;
-  const camera::Pose pose = camera_from_lidar();
+  const camera::Pose pose = refine_.overlay_pose(camera_from_lidar());
   projection_ = cloud::project_cloud(frame_->cloud, rig_->intrinsics, pose);
   add_projected_points(points, projection_, frame_->cloud, frame_->point_class, style_);
   if (!frame_->obstacles.empty()) {
@@ -378,8 +379,23 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
   }
   section_title(ICON_CROSSHAIRS, "Nudge (LiDAR frame)");
   ImGui::BeginDisabled(!rig_);
-  if (draw_nudge_editor()) overlay_dirty_ = true, scene_dirty_ = true;
+  if (draw_nudge_editor()) overlay_dirty_ = true, scene_dirty_ = true, refine_.set_show_refined(false);
   ImGui::EndDisabled();
+  const auto refine_action = refine_.draw(context, rig_ != nullptr, [this, &context] {
+    const dataset::CaptureSpec spec = capture_spec(context);
+    return CameraLidarRefineRequest{rig_->intrinsics, camera_from_lidar(), spec.images, spec.clouds};
+  });
+  if (refine_action == CameraLidarRefineSection::Action::OverlayChanged) overlay_dirty_ = true;
+  if (refine_action == CameraLidarRefineSection::Action::UseRefined && rig_ && refine_.result()) {
+    auto rig = std::make_shared<Rig>(*rig_);
+    rig->extrinsic.camera_from_lidar = refine_.result()->refined_camera_from_lidar;
+    rig->extrinsic.sigma.reset();  // the board solver's sigma does not describe the refined extrinsic
+    rig->source = "targetless refinement of " + rig_->source;
+    rig_ = rig;
+    nudge_ = {};
+    refine_.set_show_refined(false);
+    overlay_dirty_ = true, scene_dirty_ = true;
+  }
 
   section_title(ICON_BAR_CHART, "This pose");
   ImGui::Checkbox("click corners", &clicking_);

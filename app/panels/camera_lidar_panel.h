@@ -17,6 +17,7 @@
 #include "app/panels/calibration_base.h"
 #include "app/panels/camera_lidar_jobs.h"
 #include "app/panels/camera_lidar_overlay.h"
+#include "app/panels/camera_lidar_refine.h"
 #include "core/calib/lidar_solver.h"
 #include "core/cloud/filters.h"
 #include "core/io/extrinsic_file.h"
@@ -54,6 +55,8 @@ class CameraLidarPanel : public CalibrationPanelBase {
   void add_corner_click(int image, cv::Point2f pixel);
   const std::map<int, std::vector<cv::Point2f>>& corner_clicks() const { return clicks_; }
   void set_click_corners(bool on) { clicking_ = on; }
+  // The "Check / refine extrinsic" section (targetless drift check on the dataset's pairs).
+  CameraLidarRefineSection& refine() { return refine_; }
   // Writes the nudged extrinsic into the workspace folder as a job (the Save buttons).
   void save_extrinsic(AppContext& context, io::ExtrinsicFormat format);
 
@@ -89,6 +92,7 @@ class CameraLidarPanel : public CalibrationPanelBase {
   std::map<int, std::vector<cv::Point2f>> clicks_;  // image index -> clicked board corners (plain board)
   bool clicking_ = false;  // "image_000 | cloud_000", one per pose
   std::unique_ptr<widgets::ImageView> view_;
+  CameraLidarRefineSection refine_;
 };
 
 }  // namespace furrow::app
