@@ -1,6 +1,7 @@
 // `furrow refine lidar --image I... --cloud C... --intrinsics CAM.yaml --extrinsic EXT.yaml --out FILE`:
 // targetless drift check and refinement of camera_from_lidar on ordinary scenes
 // (core/calib/lidar_refine.h), and `furrow synth lidarscene --out DIR`: simulated scenes to try it on.
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>

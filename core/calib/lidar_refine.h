@@ -46,7 +46,7 @@ struct LidarRefineOptions {
   double still_right_rotation_deg = 0.5;   // ... and the refinement moves it by no more than this
   double still_right_translation_m = 0.03;
   int min_edge_points = 150;            // fewer LiDAR edge points in view (all frames): not enough structure
-  double min_peak_contrast = 0.2;       // the refined score must exceed its neighbours' mean by this fraction
+  double min_peak_contrast = 0.1;       // the refined score must exceed its neighbours' mean by this fraction (simulated scenes: 0.24-0.29)
   int max_evaluations = 20000;          // bound on score evaluations (the whole run)
 
   void validate() const;                // throws furrow::Error

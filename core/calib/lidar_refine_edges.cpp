@@ -65,11 +65,13 @@ std::vector<LidarEdgePoint> lidar_edge_points(const cloud::PointCloud& cloud, co
   std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
   const double step = std::max(1e-3, gaps[gaps.size() / 2]);
   const double adjacent = 2.5 * step;  // farther apart: returns are missing in between
+  // A gap this wide is where a sector scan (or a cloud cropped to the camera's view) ends, not
+  // sky behind an object: no edge there, or the crop's borders would pull the image's borders.
+  constexpr double kSectorEndDeg = 90;
   const double jump_cap = o.max_range_jump_m;
   for (const auto& line : lines) {
     const size_t m = line.size();
     if (m < 3) continue;
-    const bool full_circle = 360 - az[line[m - 1]] + az[line[0]] <= adjacent;
     std::vector<double> r(m);
     for (size_t k = 0; k < m; ++k) {
       const cloud::LidarPoint& p = cloud.points[line[k]];
@@ -78,11 +80,11 @@ std::vector<LidarEdgePoint> lidar_edge_points(const cloud::PointCloud& cloud, co
     for (size_t k = 0; k < m; ++k) {
       double jump = 0;
       for (int side : {-1, 1}) {
+        // The line is cyclic: the first and last returns are neighbours across 0 degrees.
         const bool at_end = (side < 0 && k == 0) || (side > 0 && k + 1 == m);
-        if (at_end && !full_circle) continue;  // the end of a sector scan is not an edge
         const size_t j = at_end ? (side < 0 ? m - 1 : 0) : k + side;
-        double gap = std::abs(az[line[j]] - az[line[k]]);
-        if (gap > 180) gap = 360 - gap;
+        const double gap = at_end ? 360 - std::abs(az[line[j]] - az[line[k]]) : std::abs(az[line[j]] - az[line[k]]);
+        if (gap >= kSectorEndDeg) continue;
         if (gap > adjacent) {
           if (o.missing_return_is_edge) jump = std::max(jump, jump_cap);
         } else {

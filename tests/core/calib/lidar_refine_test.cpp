@@ -48,11 +48,11 @@ Simulated simulate(std::uint64_t seed, bool featureless = false, int frames = 2)
 double translation_error_m(const furrow::camera::Pose& a, const furrow::camera::Pose& b) { return (a.translation - b.translation).norm(); }
 
 // The measurement behind the bounds below (not run by default):
-//   FURROW_REFINE_SEEDS=10 FURROW_REFINE_FRAMES=4 furrow_core_tests --gtest_also_run_disabled_tests \
+//   FURROW_REFINE_SEEDS=10 FURROW_REFINE_FRAMES=4 furrow_core_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='LidarRefine.DISABLED_MeasureOverSeeds'
 // Over seeds 1-10 (4 frames, 640 x 360) from the truth and from 2 deg / 5 cm off, the refined
-// extrinsic was within 0.26 deg and 2.06 cm of the truth (worst: seed 2), the drift check's
-// fraction was 1.000 at the truth and 0.48-0.55 at 2 deg / 5 cm off.
+// extrinsic was within 0.27 deg and 1.99 cm of the truth (worst: seed 2), the drift check's
+// fraction was 1.000 at the truth and 0.49-0.53 at 2 deg / 5 cm off, the peak contrast 0.24-0.29.
 TEST(LidarRefine, DISABLED_MeasureOverSeeds) {
   const char* env = std::getenv("FURROW_REFINE_SEEDS");
   const int seeds = env ? std::atoi(env) : 3;
@@ -74,7 +74,7 @@ TEST(LidarRefine, DISABLED_MeasureOverSeeds) {
 }
 
 // Seed 2 is the worst of the ten measured: its bounds are the measured worst plus a margin for
-// other compilers' floating point (0.26 -> 0.4 deg, 2.06 -> 2.5 cm).
+// other compilers' floating point (0.27 -> 0.4 deg, 1.99 -> 2.5 cm).
 TEST(LidarRefine, FindsTheTruthFromTwoDegreesFiveCmAndJudgesDrift) {
   const Simulated s = simulate(2, false, 4);
   const furrow::camera::Pose start = synth::perturb_extrinsic(s.truth, 2.0, 0.05);
@@ -117,6 +117,27 @@ TEST(LidarRefine, ScanLinesWithoutTheRingFieldFindTheSameEdges) {
   ASSERT_GT(with.size(), 100u);
   EXPECT_EQ(furrow::calib::lidar_edge_points(no_ring).size(), with.size());
   EXPECT_EQ(furrow::calib::lidar_edge_points(no_azimuth).size(), with.size());
+}
+
+// A cloud cropped to the camera's view must not turn the crop's borders into edges (they would
+// pull the projection towards the image borders): every edge of the cropped cloud is one of the
+// full cloud's.
+TEST(LidarRefine, ACroppedCloudGetsNoEdgesAtTheCrop) {
+  const Simulated s = simulate(5, false, 1);
+  furrow::cloud::PointCloud cropped;
+  for (const auto& p : s.frames[0].cloud.points)
+    if (std::abs(std::remainder(p.azimuth_deg, 360.0f)) <= 30) cropped.points.push_back(p);
+  ASSERT_GT(cropped.size(), 1000u);
+  const auto full = furrow::calib::lidar_edge_points(s.frames[0].cloud);
+  const auto part = furrow::calib::lidar_edge_points(cropped);
+  ASSERT_GT(part.size(), 50u);
+  size_t foreign = 0;
+  for (const auto& e : part) {
+    bool found = false;
+    for (const auto& f : full) found = found || (f.x == e.x && f.y == e.y && f.z == e.z);
+    foreign += !found;
+  }
+  EXPECT_EQ(foreign, 0u);
 }
 
 std::string error_of(const furrow::camera::Intrinsics& k, const furrow::camera::Pose& pose, const std::vector<LidarRefineFrame>& frames) {
