@@ -29,7 +29,7 @@ TEST(CameraLidarRefinePanel, ChecksTheDriftedExtrinsicAndOverlaysBeforeAndAfter)
   furrow::synth::LidarStreetOptions o;
   o.camera = furrow::synth::resized(furrow::synth::default_camera(), 640, 360);
   o.seed = 2;
-  o.frames = 4;
+  o.frames = 2;  // few, so the test stays fast under ASan: the accuracy is the core test's
   const auto scenes = furrow::synth::write_lidar_street_set(o, dir / "street", 2.0, 0.05);
   setenv("XDG_DATA_HOME", (dir / "data").c_str(), 1);
   {
@@ -37,7 +37,7 @@ TEST(CameraLidarRefinePanel, ChecksTheDriftedExtrinsicAndOverlaysBeforeAndAfter)
     furrow::io::Dataset d;
     d.name = "street";
     d.kind = furrow::io::DatasetKind::ImageSet;
-    for (int i = 0; i < 4; ++i) d.files.push_back("street/image_00" + std::to_string(i) + ".png");
+    for (int i = 0; i < 2; ++i) d.files.push_back("street/image_00" + std::to_string(i) + ".png");
     d.meta = {{"clouds", "street"}, {"intrinsics", "street/intrinsics.yaml"}, {"extrinsic", "street/extrinsic_start.yaml"}};
     w.add_dataset(d);
     w.save();
@@ -64,7 +64,7 @@ TEST(CameraLidarRefinePanel, ChecksTheDriftedExtrinsicAndOverlaysBeforeAndAfter)
   ASSERT_LT(panel->camera_from_lidar().rotation_angle_deg_to(start), 1e-6);  // the file's extrinsic
 
   furrow::app::CameraLidarRefineRequest request{panel->rig()->intrinsics, panel->camera_from_lidar(), {}, {}};
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < 2; ++i) {
     request.images.push_back(dir / "street" / ("image_00" + std::to_string(i) + ".png"));
     request.clouds.push_back(dir / "street" / ("cloud_00" + std::to_string(i) + ".pcd"));
   }
@@ -73,9 +73,10 @@ TEST(CameraLidarRefinePanel, ChecksTheDriftedExtrinsicAndOverlaysBeforeAndAfter)
   const furrow::calib::LidarRefineResult* r = panel->refine().result();
   ASSERT_NE(r, nullptr);
   EXPECT_EQ(r->verdict, furrow::calib::RefineVerdict::Drifted) << r->reason;
-  // The core test's bounds for this seed and size (tests/core/calib/lidar_refine_test.cpp).
-  EXPECT_LT(r->refined_camera_from_lidar.rotation_angle_deg_to(scenes.camera_from_lidar), 0.4);
-  EXPECT_LT((r->refined_camera_from_lidar.translation - scenes.camera_from_lidar.translation).norm(), 0.025);
+  // Back near the truth: measured 0.385 deg and 2.70 cm for seed 2 with 2 frames
+  // (FURROW_REFINE_FRAMES=2 in tests/core/calib/lidar_refine_test.cpp's DISABLED_MeasureOverSeeds).
+  EXPECT_LT(r->refined_camera_from_lidar.rotation_angle_deg_to(scenes.camera_from_lidar), 0.5);
+  EXPECT_LT((r->refined_camera_from_lidar.translation - scenes.camera_from_lidar.translation).norm(), 0.03);
 
   // "after": the overlay's points are the cloud through the refined extrinsic.
   ASSERT_TRUE(panel->refine().showing_refined());

@@ -32,20 +32,21 @@ std::string pairs(const fs::path& dir, int n) {
 TEST(RefineLidarCli, DriftedExtrinsicIsRefinedAndTheTruthIsStillRight) {
   const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "refine_lidar";
   fs::remove_all(dir);
-  const CliRun synth = run("synth lidarscene --out '" + dir.string() + "' --seed 2 --frames 4 --width 640");
+  const CliRun synth = run("synth lidarscene --out '" + dir.string() + "' --seed 4 --frames 2 --width 640");
   ASSERT_EQ(synth.exit_code, 0) << synth.output;
-  const std::string common = "refine lidar" + pairs(dir, 4) + " --intrinsics '" + (dir / "intrinsics.yaml").string() + "'";
+  const std::string common = "refine lidar" + pairs(dir, 2) + " --intrinsics '" + (dir / "intrinsics.yaml").string() + "'";
 
   const CliRun r = run(common + " --extrinsic '" + (dir / "extrinsic_start.yaml").string() + "' --out '" + (dir / "refined.json").string() + "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_TRUE(std::regex_search(last_line(r.output), std::regex(R"(^verdict=drifted rotation_change_deg=[12]\.[0-9]{3} translation_change_m=0\.0[3-6][0-9]{2}\n$)")))
       << r.output;
-  EXPECT_NE(r.output.find("image_003.png + cloud_003.pcd"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("image_001.png + cloud_001.pcd"), std::string::npos) << r.output;
   const furrow::io::ExtrinsicRecord truth = furrow::io::read_extrinsic(dir / "extrinsic_truth.yaml");
   const furrow::io::ExtrinsicRecord refined = furrow::io::read_extrinsic(dir / "refined.json");
-  // The core test's bounds for this seed (tests/core/calib/lidar_refine_test.cpp), at 640 x 360.
-  EXPECT_LT(refined.camera_from_lidar.rotation_angle_deg_to(truth.camera_from_lidar), 0.4);
-  EXPECT_LT((refined.camera_from_lidar.translation - truth.camera_from_lidar.translation).norm(), 0.025);
+  // Measured for seed 4 with 2 frames at 640 x 360: 0.060 deg and 2.8 mm (the core test's
+  // DISABLED_MeasureOverSeeds with FURROW_REFINE_FRAMES=2); the worst seeds are the core test's.
+  EXPECT_LT(refined.camera_from_lidar.rotation_angle_deg_to(truth.camera_from_lidar), 0.2);
+  EXPECT_LT((refined.camera_from_lidar.translation - truth.camera_from_lidar.translation).norm(), 0.01);
 
   const CliRun t = run(common + " --extrinsic '" + (dir / "extrinsic_truth.yaml").string() + "' --out '" + (dir / "same.tf").string() + "'");
   ASSERT_EQ(t.exit_code, 0) << t.output;
