@@ -386,16 +386,7 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
     return CameraLidarRefineRequest{rig_->intrinsics, camera_from_lidar(), spec.images, spec.clouds};
   });
   if (refine_action == CameraLidarRefineSection::Action::OverlayChanged) overlay_dirty_ = true;
-  if (refine_action == CameraLidarRefineSection::Action::UseRefined && rig_ && refine_.result()) {
-    auto rig = std::make_shared<Rig>(*rig_);
-    rig->extrinsic.camera_from_lidar = refine_.result()->refined_camera_from_lidar;
-    rig->extrinsic.sigma.reset();  // the board solver's sigma does not describe the refined extrinsic
-    rig->source = "targetless refinement of " + rig_->source;
-    rig_ = rig;
-    nudge_ = {};
-    refine_.set_show_refined(false);
-    overlay_dirty_ = true, scene_dirty_ = true;
-  }
+  if (refine_action == CameraLidarRefineSection::Action::UseRefined) use_refined_extrinsic();
 
   section_title(ICON_BAR_CHART, "This pose");
   ImGui::Checkbox("click corners", &clicking_);
@@ -453,6 +444,18 @@ void CameraLidarPanel::draw_results(AppContext& context, const io::Dataset&, ImV
   ImGui::EndDisabled();
   ImGui::TextDisabled("camera_from_lidar as shown (with the nudge)");
   ImGui::EndChild();
+}
+
+void CameraLidarPanel::use_refined_extrinsic() {
+  if (!rig_ || !refine_.result() || refine_.result()->verdict == calib::RefineVerdict::Insufficient) return;
+  auto rig = std::make_shared<Rig>(*rig_);
+  rig->extrinsic.camera_from_lidar = refine_.result()->refined_camera_from_lidar;
+  rig->extrinsic.sigma.reset();  // the board solver's sigma does not describe the refined extrinsic
+  rig->source = "targetless refinement of " + rig_->source;
+  rig_ = rig;
+  nudge_ = {};
+  refine_.set_show_refined(false);
+  overlay_dirty_ = true, scene_dirty_ = true;
 }
 
 void CameraLidarPanel::add_corner_click(int image, cv::Point2f pixel) {

@@ -57,6 +57,8 @@ class CameraLidarPanel : public CalibrationPanelBase {
   void set_click_corners(bool on) { clicking_ = on; }
   // The "Check / refine extrinsic" section (targetless drift check on the dataset's pairs).
   CameraLidarRefineSection& refine() { return refine_; }
+  // Makes the refined extrinsic the panel's (nudge cleared, 1-sigma dropped): "Use refined".
+  void use_refined_extrinsic();
   // Writes the nudged extrinsic into the workspace folder as a job (the Save buttons).
   void save_extrinsic(AppContext& context, io::ExtrinsicFormat format);
 

@@ -1,7 +1,7 @@
 // The Camera-LiDAR panel's "Check / refine extrinsic" section on a simulated targetless set
 // (core/synth/lidar_street_scene.h) whose extrinsic file is 2 deg / 5 cm off the truth: the job
 // finds it drifted, the "after" overlay draws the points through the refined extrinsic, "before"
-// through the file's, and the refined one is near the truth.
+// through the file's, the refined one is near the truth, and "Use refined" makes it the panel's.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -95,6 +95,16 @@ TEST(CameraLidarRefinePanel, ChecksTheDriftedExtrinsicAndOverlaysBeforeAndAfter)
   ASSERT_EQ(panel->projection().points.size(), before.points.size());
   EXPECT_NEAR(panel->projection().points[0].u, before.points[0].u, 1e-4);
   EXPECT_GT(std::abs(before.points[0].u - after.points[0].u) + std::abs(before.points[0].v - after.points[0].v), 3.0);
+  // "Use refined": the panel's extrinsic becomes the refined one, and the overlay follows it.
+  panel->nudge().x_cm = 3;
+  panel->use_refined_extrinsic();
+  bench.render(2);
+  EXPECT_TRUE(panel->nudge().is_zero());
+  EXPECT_LT(panel->camera_from_lidar().rotation_angle_deg_to(r->refined_camera_from_lidar), 1e-9);
+  EXPECT_EQ(panel->camera_from_lidar().translation, r->refined_camera_from_lidar.translation);
+  EXPECT_FALSE(panel->refine().showing_refined());
+  ASSERT_EQ(panel->projection().points.size(), after.points.size());
+  EXPECT_NEAR(panel->projection().points[0].u, after.points[0].u, 1e-4);
   std::error_code ec;
   fs::remove_all(dir, ec);
 }
