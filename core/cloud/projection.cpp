@@ -1,5 +1,6 @@
-// Float projection kernels; see projection.h. The loops are written branch-free over plain
-// arrays so GCC vectorises them (4 lanes with SSE2); threads take contiguous chunks.
+// Float projection kernels; see projection.h. The pinhole body runs 8 points at a time with
+// AVX2+FMA when the CPU has them (projection_avx2.cpp, chosen at run time), else 4 at a time with
+// OpenCV's 128-bit universal intrinsics; both are branch-free. Threads take contiguous chunks.
 #include "core/cloud/projection.h"
 
 #include <algorithm>
@@ -8,18 +9,13 @@
 
 #include <opencv2/core/hal/intrin.hpp>
 
+#include "core/cloud/projection_kernel.h"
 #include "core/util/error.h"
 
 namespace furrow::cloud {
 namespace {
 
-struct Kernel {
-  float r[9], t[3];
-  float fx, fy, cx, cy;
-  float k1, k2, p1, p2, k3;  // fisheye: k1..k4 in k1 k2 p1 p2 (as Intrinsics::dist)
-  float min_depth, max_r2;
-  bool fisheye;
-};
+using detail::Kernel;
 
 Kernel make_kernel(const camera::Intrinsics& in, const camera::Pose& pose, const ProjectionOptions& o) {
   Kernel k{};
@@ -118,7 +114,9 @@ void project_points(const float* xyz, size_t n, const camera::Intrinsics& intrin
   require(intrinsics.fx > 0 && intrinsics.fy > 0, "projection needs positive focal lengths");
   require(o.min_depth_m >= 0 && o.max_normalized_radius > 0, "projection options out of range");
   const Kernel k = make_kernel(intrinsics, camera_from_lidar, o);
-  auto run = k.fisheye ? fisheye_range : pinhole_range;
+  auto run = k.fisheye                                       ? fisheye_range
+             : o.allow_avx2 && detail::cpu_has_avx2_fma() ? detail::pinhole_range_avx2
+                                                          : pinhole_range;
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = std::clamp(o.threads > 0 ? o.threads : hw, 1, 64);
   constexpr size_t kMinChunk = 16384;  // below this a thread costs more than it saves

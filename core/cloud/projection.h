@@ -1,7 +1,7 @@
 // LiDAR points into a camera image (maize paper eq. 11, 13, 14): p_cam = camera_from_lidar · p,
 // then the camera's own model (pinhole radial-tangential or fisheye) exactly as
 // core/camera/camera_model.h defines it, in float, over contiguous arrays and several threads.
-// This is the overlay's hot path: 1M points is a few milliseconds (furrow bench projection).
+// This is the overlay's hot path: 1M points is about a millisecond per thread (furrow bench projection).
 #pragma once
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +19,9 @@ struct ProjectionOptions {
   // Pinhole radtan: points whose normalised radius exceeds this are refused, because the
   // polynomial folds back there and would put far-off-axis points inside the image.
   double max_normalized_radius = 2.0;
+  // Pinhole: the AVX2+FMA body when the CPU has it (8 points a step); false keeps the 128-bit
+  // body (4 a step) on any CPU, so tests check both. Results agree to float rounding (FMA).
+  bool allow_avx2 = true;
 };
 
 // Projects n points (xyz interleaved, LiDAR frame) to pixels uv (interleaved); valid[i] = 1 when

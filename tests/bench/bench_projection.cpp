@@ -1,8 +1,11 @@
 // LiDAR-to-image projection of 1M points with distortion: Furrow's float kernel against
-// cv::projectPoints on the same points, pose and camera, at one thread and at every hardware
-// thread on both sides (OpenCV's call is single-threaded, so at N threads it is given N chunks
-// on N threads, as an application would). The floor case only reads the same bytes.
-// Last line: "speedup=X" (at N threads).
+// cv::projectPoints on the same float points, pose, camera and 5-coefficient radtan model, at one
+// thread and at every hardware thread on both sides. Both sides split the points into the same
+// contiguous range per thread. OpenCV's call is single-threaded and works through double
+// temporaries, so within its range it is called on chunks of kOpenCvChunk points (its fastest
+// chunk size here; a 1M-point call spills its temporaries out of cache and is 2-4x slower),
+// writing into a preallocated output as Furrow does. The floor case only reads the same bytes.
+// Last line: "speedup=X" (at all threads).
 #include <cstring>
 #include <memory>
 #include <random>
@@ -19,6 +22,7 @@ namespace {
 struct ProjectionState {
   std::vector<float> xyz;
   std::vector<float> uv;
+  std::vector<float> uv_opencv;  // OpenCV's output, preallocated like Furrow's
   std::vector<uint8_t> valid;
   cv::Mat points;  // the same xyz as N x 1 CV_32FC3
   camera::Intrinsics camera;
@@ -27,25 +31,33 @@ struct ProjectionState {
 };
 
 constexpr size_t kPoints = 1'000'000;
+constexpr int kOpenCvChunk = 4096;
 
-int hardware_threads() { return static_cast<int>(std::max(1u, std::thread::hardware_concurrency())); }
-
-void opencv_project(const ProjectionState& s, int threads) {
+void opencv_project(ProjectionState& s, int threads) {
   const cv::Mat rvec = cv::Mat(cv::Vec3d(s.camera_from_lidar.rotation_vector().data()));
   const cv::Mat tvec = cv::Mat(s.camera_from_lidar.cv_translation());
   const cv::Mat k(s.camera.camera_matrix()), d = s.camera.distortion_coefficients();
+  float* uv = s.uv_opencv.data();
   auto run = [&](int begin, int end) {
-    cv::Mat out;
-    cv::projectPoints(s.points.rowRange(begin, end), rvec, tvec, k, d, out);
-    benchmark::DoNotOptimize(out.data);
+    for (int b = begin; b < end; b += kOpenCvChunk) {
+      const int e = std::min(end, b + kOpenCvChunk);
+      cv::Mat out(e - b, 1, CV_32FC2, uv + 2 * static_cast<size_t>(b));  // projectPoints' create() keeps it
+      cv::projectPoints(s.points.rowRange(b, e), rvec, tvec, k, d, out);
+    }
   };
   const int n = s.points.rows;
-  if (threads <= 1) return run(0, n);
-  std::vector<std::thread> pool;
-  const int step = (n + threads - 1) / threads;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(run, std::min(n, t * step), std::min(n, (t + 1) * step));
-  run(0, std::min(n, step));
-  for (std::thread& t : pool) t.join();
+  if (threads <= 1) {
+    run(0, n);
+  } else {
+    // The same split as cloud::project_points: one contiguous range per thread.
+    std::vector<std::thread> pool;
+    const int step = (n + threads - 1) / threads;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(run, std::min(n, t * step), std::min(n, (t + 1) * step));
+    run(0, std::min(n, step));
+    for (std::thread& t : pool) t.join();
+  }
+  benchmark::DoNotOptimize(uv);
+  benchmark::ClobberMemory();
 }
 
 }  // namespace
@@ -61,6 +73,7 @@ Suite projection_suite() {
     state->xyz.resize(3 * kPoints);
     for (size_t i = 0; i < kPoints; ++i) state->xyz[3 * i] = x(rng), state->xyz[3 * i + 1] = y(rng), state->xyz[3 * i + 2] = z(rng);
     state->uv.assign(2 * kPoints, 0);
+    state->uv_opencv.assign(2 * kPoints, 0);
     state->valid.assign(kPoints, 0);
     state->points = cv::Mat(static_cast<int>(kPoints), 1, CV_32FC3, state->xyz.data());
     camera::Intrinsics& k = state->camera;
@@ -69,7 +82,7 @@ Suite projection_suite() {
     Eigen::Matrix3d r;
     r << 0, -1, 0, 0, 0, -1, 1, 0, 0;  // LiDAR x forward, z up -> camera z forward, y down
     state->camera_from_lidar = camera::Pose(r, {0.0, 0.1, -0.05});
-    state->threads = hardware_threads();
+    state->threads = all_threads();  // the runner's "all threads", so the names match the column
     const int n = state->threads;
     auto furrow_case = [state](int threads) {
       return [state, threads](benchmark::State& st) {
@@ -85,12 +98,14 @@ Suite projection_suite() {
     std::vector<Case> cases;
     cases.push_back({"opencv_projectPoints_1thread", true, [state](benchmark::State& st) {
                        for (auto _ : st) opencv_project(*state, 1);
-                     }});
-    cases.push_back({"furrow_1thread", false, furrow_case(1)});
-    cases.push_back({"opencv_projectPoints_" + std::to_string(n) + "threads", false, [state, n](benchmark::State& st) {
-                       for (auto _ : st) opencv_project(*state, n);
-                     }});
-    cases.push_back({"furrow_" + std::to_string(n) + "threads", false, furrow_case(n)});
+                     }, 1});
+    cases.push_back({"furrow_1thread", false, furrow_case(1), 1});
+    if (n > 1) {
+      cases.push_back({"opencv_projectPoints_" + std::to_string(n) + "threads", true, [state, n](benchmark::State& st) {
+                         for (auto _ : st) opencv_project(*state, n);
+                       }, n});
+      cases.push_back({"furrow_" + std::to_string(n) + "threads", false, furrow_case(n), n});
+    }
     cases.push_back({"floor_read_xyz_1thread", false, [state](benchmark::State& st) {
                        // Integer words with independent lanes: the loop is bound by memory, not by
                        // the latency of a float add chain.
@@ -105,7 +120,7 @@ Suite projection_suite() {
                          }
                          benchmark::DoNotOptimize(sum);
                        }
-                     }});
+                     }, 1});
     return cases;
   };
   s.summary = [state](const std::vector<Measured>& m) {
@@ -116,7 +131,8 @@ Suite projection_suite() {
     };
     const std::string n = std::to_string(state->threads);
     const double one = ms("furrow_1thread") > 0 ? ms("opencv_projectPoints_1thread") / ms("furrow_1thread") : 0;
-    const double all = ms("furrow_" + n + "threads") > 0
+    const double all = state->threads == 1 ? one
+                       : ms("furrow_" + n + "threads") > 0
                            ? ms("opencv_projectPoints_" + n + "threads") / ms("furrow_" + n + "threads")
                            : 0;
     const double floor = ms("floor_read_xyz_1thread") > 0 ? ms("furrow_1thread") / ms("floor_read_xyz_1thread") : 0;

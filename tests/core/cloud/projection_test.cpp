@@ -2,6 +2,8 @@
 // independent of the thread count.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <random>
 
 #include <opencv2/calib3d.hpp>
@@ -35,16 +37,20 @@ std::vector<float> random_points(size_t n, unsigned seed) {
   return p;
 }
 
+// Both pinhole bodies (AVX2+FMA where the CPU has it, and the 128-bit one) and the fisheye one.
 TEST(CloudProjection, AgreesWithTheCameraModelAndOpenCV) {
-  for (camera::Model m : {camera::Model::Pinhole, camera::Model::Fisheye}) {
+  for (int variant = 0; variant < 3; ++variant) {
+    const camera::Model m = variant == 2 ? camera::Model::Fisheye : camera::Model::Pinhole;
+    ProjectionOptions opt;
+    opt.allow_avx2 = variant == 0;
     camera::Intrinsics k = pinhole();
     if (m == camera::Model::Fisheye) k.model = m, k.dist = {0.05, -0.01, 0.002, -0.0005, 0};
     const camera::Pose pose = mount();
-    const size_t n = 20000;
+    const size_t n = 20003;  // a tail after the last group of 8
     const std::vector<float> xyz = random_points(n, 3);
     std::vector<float> uv(2 * n);
     std::vector<uint8_t> valid(n);
-    project_points(xyz.data(), n, k, pose, uv.data(), valid.data());
+    project_points(xyz.data(), n, k, pose, uv.data(), valid.data(), opt);
     std::vector<cv::Point3d> cam;
     std::vector<size_t> which;
     size_t checked = 0;
@@ -52,7 +58,7 @@ TEST(CloudProjection, AgreesWithTheCameraModelAndOpenCV) {
       const Eigen::Vector3d pc = pose * Eigen::Vector3d(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
       const double r = std::hypot(pc.x() / pc.z(), pc.y() / pc.z());
       const bool expect_valid = pc.z() > 0.05 && (m == camera::Model::Fisheye || r <= 2.0);
-      ASSERT_EQ(valid[i] != 0, expect_valid) << i;
+      ASSERT_EQ(valid[i] != 0, expect_valid) << i << " variant " << variant;
       if (!expect_valid) continue;
       const Eigen::Vector2d px = camera::project(k, pc);
       // float arithmetic: well under a hundredth of a pixel on a 1280 px image
@@ -71,10 +77,14 @@ TEST(CloudProjection, AgreesWithTheCameraModelAndOpenCV) {
       cv::fisheye::projectPoints(cam, ocv, cv::Vec3d(0, 0, 0), cv::Vec3d(0, 0, 0), k.camera_matrix(),
                                  k.distortion_coefficients());
     }
+    double max_err = 0;
     for (size_t j = 0; j < which.size(); ++j) {
       EXPECT_NEAR(uv[2 * which[j]], ocv[j].x, 0.01);
       EXPECT_NEAR(uv[2 * which[j] + 1], ocv[j].y, 0.01);
+      max_err = std::max({max_err, std::abs(uv[2 * which[j]] - ocv[j].x), std::abs(uv[2 * which[j] + 1] - ocv[j].y)});
     }
+    std::printf("variant %d (%s): max |furrow - cv::projectPoints| = %.5f px over %zu points\n", variant,
+                variant == 0 ? "pinhole, AVX2 if present" : variant == 1 ? "pinhole, 128-bit" : "fisheye", max_err, which.size());
   }
 }
 

@@ -1,0 +1,25 @@
+// The projection kernels' shared parameters (float, ready for SIMD) and the per-ISA range
+// functions: projection.cpp holds the portable (SSE via OpenCV universal intrinsics) and fisheye
+// bodies, projection_avx2.cpp the AVX2+FMA pinhole body chosen at run time when the CPU has it.
+#pragma once
+#include <cstddef>
+#include <cstdint>
+
+namespace furrow::cloud::detail {
+
+struct Kernel {
+  float r[9], t[3];
+  float fx, fy, cx, cy;
+  float k1, k2, p1, p2, k3;  // fisheye: k1..k4 in k1 k2 p1 p2 (as Intrinsics::dist)
+  float min_depth, max_r2;
+  bool fisheye;
+};
+
+// True when this CPU runs AVX2 and FMA (checked once per call by the caller, no cached state).
+bool cpu_has_avx2_fma();
+// Pinhole radtan over points [begin, end), 8 points at a time with AVX2+FMA; the last partial
+// group goes through the same vector body via a padded copy, so every point gets the same
+// arithmetic whatever its index. Call only when cpu_has_avx2_fma().
+void pinhole_range_avx2(const Kernel& k, const float* xyz, size_t begin, size_t end, float* uv, uint8_t* valid);
+
+}  // namespace furrow::cloud::detail
