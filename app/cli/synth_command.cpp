@@ -1,5 +1,6 @@
 // `furrow synth mono|stereo|lidar --out DIR [--seed N] [--views N] ...`: the rig simulator's
 // command line. Builds the same option structs the panels use and calls core/synth.
+#include <algorithm>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -7,7 +8,8 @@
 
 #include "app/cli/command.h"
 #include "core/synth/capture_set.h"
-#include "core/synth/lidar_set.h"
+#include "core/synth/lidar_board_scene.h"
+#include "core/util/timing.h"
 #include "core/util/error.h"
 
 namespace furrow::app {
@@ -117,27 +119,40 @@ void add_stereo(CLI::App& group, CommandContext& context) {
 
 void add_lidar(CLI::App& group, CommandContext& context) {
   auto* cmd = group.add_subcommand(
-      "lidar", "Simulated camera + VLP-16 captures of a chessboard on a stand: cloud_NNN.pcd, image_NNN.png + truth.yaml");
+      "lidar", "Simulated camera + VLP-16 captures of a chessboard on a stand in a maize field: cloud_NNN.pcd, image_NNN.png + truth.yaml");
   auto out = std::make_shared<std::string>();
   auto seed = std::make_shared<std::uint64_t>(1);
   auto views = std::make_shared<int>(10);
   auto noise = std::make_shared<double>(0.02);
   auto board = std::make_shared<std::string>("8x5");
-  auto square = std::make_shared<double>(0.1);
+  const synth::Chessboard lidar_board = synth::default_lidar_board();
+  auto square = std::make_shared<double>(lidar_board.square_size_m);
+  auto margin = std::make_shared<double>(lidar_board.margin_m);
   cmd->add_option("--out", *out, "Output folder (created if missing)")->required();
   cmd->add_option("--seed", *seed, "Random seed: the same seed gives the same bytes")->capture_default_str();
-  cmd->add_option("--views", *views, "Number of board placements")->capture_default_str()->check(CLI::Range(1, 1000));
+  cmd->add_option("--views", *views, "Number of board placements")->capture_default_str()->check(CLI::Range(1, 200));
   cmd->add_option("--range-noise", *noise, "LiDAR range noise sigma in metres")->capture_default_str();
   cmd->add_option("--board", *board, "Inner corners COLSxROWS")->capture_default_str();
   cmd->add_option("--square", *square, "Square size in metres")->capture_default_str()->check(CLI::PositiveNumber);
+  cmd->add_option("--margin", *margin, "Backing board beyond the outer squares, metres (truth.yaml board_margin)")
+      ->capture_default_str()->check(CLI::NonNegativeNumber);
   cmd->callback([=, &context] {
-    synth::LidarSetOptions o;
-    o.views = *views;
+    // The same simulator as `synth lidarcal`, with the field around the board.
+    synth::LidarCalSceneOptions o;
+    o.poses = *views;
     o.seed = *seed;
     o.lidar.range_noise_sigma_m = *noise;
-    o.board = parse_board(*board, *square);
-    const synth::SetReport r = synth::write_lidar_set(o, *out, Progress());
-    std::cout << "synth lidar: " << r.summary() << "\n";
+    o.board.chessboard = parse_board(*board, *square);
+    o.board.chessboard.margin_m = *margin;  // not Chessboard's paper default: the LiDAR sees the backing board
+    o.field = true;
+    Stopwatch total;
+    const synth::LidarCalScenes sc = synth::write_lidar_cal_set(o, *out);
+    int rings = 100;
+    for (const auto& p : sc.poses) rings = std::min(rings, p.board_rings);
+    char line[256];
+    std::snprintf(line, sizeof line, "synth lidar: wrote %zu views (%zu images, %zu clouds, fewest rings on the board %d) and truth.yaml to %s in %.2f s",
+                  sc.poses.size(), sc.poses.size(), sc.poses.size(), rings, out->c_str(), total.elapsed_ms() / 1000);
+    std::cout << line << "\n";
     context.exit_code = 0;
   });
 }

@@ -5,7 +5,7 @@
 #include "core/io/workspace.h"
 #include "core/synth/capture_set.h"
 #include "core/synth/farm_dataset.h"
-#include "core/synth/lidar_set.h"
+#include "core/synth/lidar_board_scene.h"
 
 namespace furrow::app {
 
@@ -14,7 +14,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when the demo's contents change so old copies are regenerated.
-constexpr int kDemoVersion = 2;
+constexpr int kDemoVersion = 3;  // 3: the camera-LiDAR set from the one simulator (lidar_board_scene)
 constexpr const char* kOpencvData = "/usr/share/doc/opencv-doc/examples/data";
 
 bool demo_is_current(const fs::path& dir) {
@@ -103,11 +103,13 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   out.push_back(a);
 
   // A VLP-16 and a camera looking at a board on a stand between maize stems.
-  synth::LidarSetOptions lidar;
-  lidar.views = 3;  // the fewest poses the Camera-LiDAR solver accepts
+  synth::LidarCalSceneOptions lidar;
+  lidar.poses = 3;  // the fewest poses the Camera-LiDAR solver accepts
   lidar.seed = 10;
+  lidar.field = true;  // stones and maize rows: the overlay's obstacles
   const fs::path lidar_dir = dir / "sim-lidar";
-  synth::write_lidar_set(lidar, lidar_dir, progress.sub(0.9, 1.0));
+  progress.report(0.9, "simulating the camera + VLP-16 poses");
+  synth::write_lidar_cal_set(lidar, lidar_dir);
   io::Dataset c;
   c.name = "simulated VLP-16 scans";
   c.kind = io::DatasetKind::CloudFrames;
@@ -122,7 +124,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   pairs.kind = io::DatasetKind::ImageSet;
   pairs.files = listed(lidar_dir, "image_");
   pairs.meta = {{"clouds", fs::relative(lidar_dir, dir).string()}, {"truth", fs::relative(lidar_dir / "truth.yaml", dir).string()},
-                {"board", "8x5"}, {"square_size_m", 0.1}, {kSimulatedTag, true}, {"demo_version", kDemoVersion}};
+                {"board", "8x5"}, {"square_size_m", 0.1}, {"board_margin_m", lidar.board.chessboard.margin_m}, {kSimulatedTag, true}, {"demo_version", kDemoVersion}};
   out.push_back(pairs);
   progress.report(1.0, "done");
   return out;

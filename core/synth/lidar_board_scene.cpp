@@ -16,7 +16,6 @@
 #include "core/io/atomic_file.h"
 #include "core/io/calibration_file.h"
 #include "core/synth/capture_set.h"
-#include "core/synth/lidar_set.h"
 #include "core/synth/ray_map.h"
 #include "core/synth/scene_image.h"
 #include "core/util/error.h"
@@ -37,6 +36,46 @@ std::string numbered(const char* prefix, int index, const char* ext) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%s%03d%s", prefix, index, ext);
   return buf;
+}
+
+// Camera axes (x right, y down, z forward) in LiDAR axes (x forward, y left, z up).
+Eigen::Matrix3d camera_from_lidar_axes() {
+  Eigen::Matrix3d r;
+  r << 0, -1, 0, 0, 0, -1, 1, 0, 0;
+  return r;
+}
+
+// Stones, maize rows and a wall around the board (LidarCalSceneOptions::field).
+void add_field(Scene& scene, const LidarCalSceneOptions& o, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  for (int i = 0; i < o.field_stones; ++i) {
+    // Stones and clods, 5-10 cm high, scattered in front of the rig.
+    const double x = 1.0 + 11.0 * unit(rng), y = -4.0 + 8.0 * unit(rng);
+    const double hz = 0.025 + 0.025 * unit(rng);
+    Box b;
+    b.half_extents = {0.03 + 0.05 * unit(rng), 0.03 + 0.05 * unit(rng), hz};
+    b.world_from_local = camera::Pose(Eigen::AngleAxisd(unit(rng) * 3.14159, Eigen::Vector3d::UnitZ()).toRotationMatrix(),
+                                      {x, y, hz * 0.8});  // partly buried
+    const float g = static_cast<float>(0.3 + 0.2 * unit(rng));
+    scene.add(b, Surface{"stone", 0.3 + 0.2 * unit(rng), {g * 0.9f, g, g * 1.05f}, 0.2});
+  }
+  for (int i = 0; i < o.field_stems; ++i) {
+    // Two maize rows 0.65 m apart on each side, plants every ~0.25 m, clear of the board's corridor.
+    const int row = i % 4;
+    const double y = (row < 2 ? 1.6 + 0.65 * row : -1.6 - 0.65 * (row - 2)) + 0.03 * (unit(rng) - 0.5);
+    const double x = 1.0 + 0.25 * (i / 4) + 0.05 * (unit(rng) - 0.5);
+    Cylinder c;
+    c.base = {x, y, 0.0};
+    c.axis = Eigen::Vector3d(0.05 * (unit(rng) - 0.5), 0.05 * (unit(rng) - 0.5), 1.0).normalized();
+    c.radius = 0.01 + 0.006 * unit(rng);
+    c.length = 1.5 + 0.6 * unit(rng);
+    scene.add(c, Surface{"stem", 0.45, {0.10f, 0.45f, 0.18f}, 0.1});
+  }
+  Rectangle wall;
+  wall.world_from_local = camera::Pose(Eigen::AngleAxisd(90 * kDeg, Eigen::Vector3d::UnitY()).toRotationMatrix(), {12.0, 0.0, 1.0});
+  wall.half_x = 1.0;  // local x is world -z after the rotation: 2 m high
+  wall.half_y = 6.0;
+  scene.add(wall, Surface{"wall", 0.2, {0.22f, 0.22f, 0.24f}, 0.15});
 }
 
 camera::Pose upside_down() { return {Eigen::AngleAxisd(180 * kDeg, Eigen::Vector3d::UnitX()).toRotationMatrix(), Eigen::Vector3d::Zero()}; }
@@ -98,6 +137,23 @@ void add_clutter(Scene& scene, const camera::Pose& world_from_board, const Lidar
 
 }  // namespace
 
+camera::Pose default_camera_from_lidar() {
+  const Eigen::Vector3d tweak_axis(0.012, -0.018, 0.006);
+  const Eigen::Matrix3d tweak = Eigen::AngleAxisd(tweak_axis.norm(), tweak_axis.normalized()).toRotationMatrix();
+  const Eigen::Matrix3d r = tweak * camera_from_lidar_axes();
+  const Eigen::Vector3d camera_in_lidar(0.05, 0.03, -0.12);
+  return {r, -(r * camera_in_lidar)};
+}
+
+Chessboard default_lidar_board() {
+  Chessboard b;
+  b.cols = 8;
+  b.rows = 5;
+  b.square_size_m = 0.1;
+  b.margin_m = 0.05;
+  return b;
+}
+
 std::string to_string(LidarCalFailure f) {
   switch (f) {
     case LidarCalFailure::None: return "none";
@@ -144,6 +200,8 @@ void LidarCalSceneOptions::validate() const {
   require(min_board_distance_m > lidar.min_range_m && min_board_distance_m <= max_board_distance_m,
           "board distance range must be ordered and beyond the LiDAR's minimum range");
   require(lidar_height_m > 0.2 && lidar_height_m < 5, "LiDAR height must lie in (0.2, 5) m");
+  require(field_stones >= 0 && field_stems >= 0 && field_stones <= 10000 && field_stems <= 10000,
+          "field stone and stem counts must lie in 0..10000");
 }
 
 LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
@@ -164,6 +222,7 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
       o.failure == LidarCalFailure::UpsideDown ? world_from_mount * upside_down() : world_from_mount;
   const camera::Pose world_from_camera = world_from_lidar * o.camera_from_lidar.inverse();
   std::mt19937_64 rng(mix(o.seed));
+  std::mt19937_64 field_rng(mix(o.seed ^ 0xF1E1DULL));  // its own stream: see LidarCalSceneOptions::field
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Eigen::Matrix3d facing;  // board x to the rig's right, y down, z away from the rig
   facing.col(0) = -Eigen::Vector3d::UnitY();
@@ -194,18 +253,42 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
       bool ok = cam_from_board.inverse().translation.z() < 0;  // printed face towards the camera
       for (const Eigen::Vector3d& c : outline) {
         const Eigen::Vector3d pw = world_from_board * c, pc = cam_from_board * c;
-        if (pw.z() < 0.15 || pc.z() <= 0.3) {
+        if (pw.z() < 0.15 || pc.z() <= 0.3 || (o.field && std::abs(pw.y()) > 1.45)) {  // field: between the rows
           ok = false;
           break;
         }
         const Eigen::Vector2d px = camera::project(o.camera, pc);
         ok = ok && px.x() > 20 && px.y() > 20 && px.x() < o.camera.width - 21 && px.y() < o.camera.height - 21;
       }
+      if (ok && o.field) {
+        // A calibration capture needs the whole board in plain view: no stem or stone in front of
+        // its outline or corners.
+        Scene scene;
+        const int board = add_board(scene, o.board, world_from_board);
+        scene.add(Plane{}, Surface{"ground", 0.25, {0.16f, 0.22f, 0.30f}, 0.35});
+        add_field(scene, o, field_rng);
+        std::vector<Eigen::Vector3d> check = corners;
+        for (const Eigen::Vector3d& c : outline) check.push_back(0.97 * c);  // just inside the edge
+        for (const Eigen::Vector3d& c : check) {
+          const Eigen::Vector3d ray = world_from_board * c - world_from_camera.translation;
+          const auto hit = scene.cast(world_from_camera.translation, ray.normalized(), 1e-6, ray.norm() + 0.01);
+          if (!hit || hit->primitive != board) {
+            ok = false;
+            break;
+          }
+        }
+        if (ok) {
+          pose.scene = std::move(scene);
+          pose.board_primitive = board;
+        }
+      }
       placed = ok;
     }
     require(placed, "cannot place the board in view of the camera: widen the distance range or use a smaller board");
-    pose.board_primitive = add_board(pose.scene, o.board, world_from_board);
-    pose.scene.add(Plane{}, Surface{"ground", 0.25, {0.16f, 0.22f, 0.30f}, 0.35});
+    if (!o.field) {
+      pose.board_primitive = add_board(pose.scene, o.board, world_from_board);
+      pose.scene.add(Plane{}, Surface{"ground", 0.25, {0.16f, 0.22f, 0.30f}, 0.35});
+    }
     if (o.failure == LidarCalFailure::ClutterAndWall) add_clutter(pose.scene, world_from_board, o.board, rng);
     pose.lidar_from_board = world_from_lidar.inverse() * world_from_board;
     pose.camera_from_board = o.camera_from_lidar * pose.lidar_from_board;
@@ -246,6 +329,14 @@ LidarCalScenes write_lidar_cal_set(LidarCalSceneOptions options, const std::file
 
   cv::FileStorage fs(".yaml", cv::FileStorage::WRITE | cv::FileStorage::MEMORY);
   fs << "generator" << "furrow synth lidarcal";
+  // The camera under the mono keys, so truth.yaml itself is a valid --intrinsics file.
+  fs << "camera_model" << camera::to_string(o.camera.model);
+  fs << "image_width" << o.camera.width;
+  fs << "image_height" << o.camera.height;
+  write_intrinsics(fs, o.camera, "camera_matrix", "distortion_coefficients");
+  // The chessboard as --target takes it (inner corners, square, backing-board margin): the
+  // simulated board's outer size is exactly make_chessboard_target's (cols + 1) s + 2 margin.
+  if (!o.board.plain) write_board(fs, o.board.chessboard);
   fs << "seed" << std::to_string(o.seed);
   fs << "failure" << to_string(o.failure);
   fs << "target" << (o.board.plain ? "rect" : "chessboard");

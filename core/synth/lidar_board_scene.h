@@ -3,7 +3,9 @@
 // meet: boards so far that only 3-4 rings cross them, all boards parallel, clutter and a wall
 // just behind the board, a LiDAR mounted upside down, a range offset. Fast by design: only the
 // camera's sector is ray cast and images are rendered only when asked for (the corner pixels
-// come from projecting the truth). Same options and seed, same output.
+// come from projecting the truth). Same options and seed, same output. This is the one
+// camera-LiDAR simulator: `furrow synth lidar`, `synth lidarcal` and the demo all write through it
+// (`field` adds the maize field around the board that the overlay's obstacles come from).
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -15,10 +17,18 @@
 #include "core/camera/camera_model.h"
 #include "core/camera/pose.h"
 #include "core/synth/chessboard.h"
+#include "core/synth/imaging.h"
 #include "core/synth/lidar.h"
 #include "core/synth/scene.h"
 
 namespace furrow::synth {
+
+// Camera 12 cm below and 5 cm ahead of the LiDAR, looking along its x axis, with a small
+// mounting misalignment (about 1.3 degrees).
+camera::Pose default_camera_from_lidar();
+// An 8x5 board of 10 cm squares on a backing board with a 5 cm margin: 1.0 m x 0.7 m, large enough
+// for several rings, and one even count so the detector's corner order is unambiguous.
+Chessboard default_lidar_board();
 
 enum class LidarCalFailure {
   None,
@@ -58,6 +68,13 @@ struct LidarCalSceneOptions {
   double max_board_yaw_deg = 35;
   double max_board_pitch_deg = 20;
   double max_board_roll_deg = 10;
+  // A field around the board: stones on the ground, maize rows on both sides beyond 1.6 m and a
+  // cage wall 12 m ahead; the board then stays in the corridor between the rows, with every corner
+  // in plain view of the camera. Drawn from its own random stream, so the board poses and LiDAR
+  // noise of a seed do not change with it.
+  bool field = false;
+  int field_stones = 30;                   // boxes 5-10 cm high
+  int field_stems = 60;                    // maize stems, four rows
   bool render_images = false;              // render each camera image (slow: ~1 s at 1280x720)
   std::uint64_t seed = 1;
 
@@ -88,7 +105,9 @@ struct LidarCalScenes {
 LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options);
 
 // Writes image_NNN.png, cloud_NNN.pcd (binary), intrinsics.yaml (OpenCV, readable by
-// --intrinsics), truth.yaml and, for a plain board, image_corners.json with the four outline
+// --intrinsics), truth.yaml (also readable by --intrinsics: the mono camera keys, and for a
+// chessboard the board keys board_width/board_height (inner corners), square_size and
+// board_margin that `--target chessboard:COLSxROWS:SQUARE:MARGIN` takes) and, for a plain board, image_corners.json with the four outline
 // corners per image as a technician would click them (0.5 px noise, a different start corner
 // and direction per image). Returns the scenes written.
 LidarCalScenes write_lidar_cal_set(LidarCalSceneOptions options, const std::filesystem::path& out);

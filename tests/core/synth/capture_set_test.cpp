@@ -13,7 +13,7 @@
 
 #include "core/cloud/pcd_io.h"
 #include "core/synth/capture_set.h"
-#include "core/synth/lidar_set.h"
+#include "core/synth/lidar_board_scene.h"
 
 namespace furrow::synth {
 namespace {
@@ -183,24 +183,25 @@ TEST(CaptureSet, StereoSetCalibratesBackToRightFromLeft) {
 }
 
 TEST(CaptureSet, LidarSetSameSeedSameBytesAndReadableClouds) {
-  LidarSetOptions o;
+  LidarCalSceneOptions o;
   o.camera = resized(default_camera(), 320, 180);
-  o.views = 1;
-  o.stones = 5;
-  o.stems = 8;
+  o.poses = 1;
+  o.field = true;
+  o.field_stones = 5;
+  o.field_stems = 8;
   o.seed = 4;
   const fs::path a = fresh_dir("lidar_a"), b = fresh_dir("lidar_b");
-  write_lidar_set(o, a, Progress());
-  write_lidar_set(o, b, Progress());
+  write_lidar_cal_set(o, a);
+  write_lidar_cal_set(o, b);
   expect_same_files(a, b);
   const cloud::PointCloud c = cloud::read_pcd(a / "cloud_000.pcd");
-  EXPECT_GT(c.size(), 5000u);
+  EXPECT_GT(c.size(), 1000u);
   cv::FileStorage f((a / "truth.yaml").string(), cv::FileStorage::READ);
   cv::Mat cam_from_lidar;
   f["camera_from_lidar"] >> cam_from_lidar;
   ASSERT_EQ(cam_from_lidar.rows, 4);
   EXPECT_NEAR(cam_from_lidar.at<double>(2, 0), o.camera_from_lidar.rotation(2, 0), 1e-12);
-  EXPECT_GE(static_cast<int>(f["views"][0]["board_rings"]), 3);
+  EXPECT_GE(static_cast<int>(f["poses"][0]["board_rings"]), 3);
 }
 
 }  // namespace

@@ -11,7 +11,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/synth/lidar.h"
-#include "core/synth/lidar_set.h"
+#include "core/synth/capture_set.h"
+#include "core/synth/lidar_board_scene.h"
 
 namespace furrow::synth {
 namespace {
@@ -163,43 +164,40 @@ TEST(Lidar, BoardHoldsTheRingsItsDistanceImplies) {
   }
 }
 
-TEST(LidarSet, BoardPointsProjectOntoTheBoardInTheImage) {
-  LidarSetOptions o;
-  o.camera.width = 640;  // smaller camera, same field of view, to keep the test fast
-  o.camera.height = 360;
-  o.camera.fx /= 2;
-  o.camera.fy /= 2;
-  o.camera.cx = (o.camera.cx + 0.5) / 2 - 0.5;
-  o.camera.cy = (o.camera.cy + 0.5) / 2 - 0.5;
-  o.views = 2;
+TEST(LidarField, BoardPointsProjectOntoTheBoardInTheImage) {
+  LidarCalSceneOptions o;
+  o.camera = resized(default_camera(), 640, 360);  // smaller camera, same field of view, to keep the test fast
+  o.poses = 2;
   o.seed = 9;
-  o.stones = 8;  // a lighter scene: this test is about the shared geometry, not the clutter
-  o.stems = 12;
-  o.imaging.supersampling = 2;
-  int views = 0;
-  generate_lidar_views(o, Progress(), [&](LidarView&& v) {
-    ++views;
-    ASSERT_FALSE(v.shot.image.empty());
-    EXPECT_EQ(v.shot.image.type(), CV_8UC3);
-    // The paper outline in pixels, from the truth pose.
+  o.field = true;
+  o.field_stones = 8;  // a lighter scene: this test is about the shared geometry, not the clutter
+  o.field_stems = 12;
+  o.render_images = true;
+  const LidarCalScenes s = simulate_lidar_cal(o);
+  ASSERT_EQ(s.poses.size(), 2u);
+  for (const LidarCalPose& v : s.poses) {
+    ASSERT_FALSE(v.image.empty());
+    EXPECT_EQ(v.image.type(), CV_8UC3);
+    // The board outline in pixels, from the truth pose.
     std::vector<cv::Point2f> outline;
-    for (const Eigen::Vector3d& c : o.board.paper_corners()) {
-      const Eigen::Vector2d px = camera::project(o.camera, *v.shot.camera_from_board * c);
-      outline.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()));
-    }
+    for (const Eigen::Vector2d& px : v.outline_pixels) outline.emplace_back(static_cast<float>(px.x()), static_cast<float>(px.y()));
     int board_points = 0, inside = 0;
     for (size_t i = 0; i < v.scan.cloud.size(); ++i) {
       if (v.scan.primitive[i] != v.board_primitive) continue;
       ++board_points;
       const cloud::LidarPoint& q = v.scan.cloud.points[i];
-      const Eigen::Vector2d px = camera::project(o.camera, o.camera_from_lidar * Eigen::Vector3d(q.x, q.y, q.z));
+      const Eigen::Vector2d px = camera::project(o.camera, s.camera_from_lidar * Eigen::Vector3d(q.x, q.y, q.z));
       if (cv::pointPolygonTest(outline, cv::Point2f(static_cast<float>(px.x()), static_cast<float>(px.y())), true) > -2)
         ++inside;
     }
     EXPECT_GT(board_points, 50);
     EXPECT_EQ(inside, board_points);
-  });
-  EXPECT_EQ(views, 2);
+    // The field is there: stems and stones were hit too.
+    std::set<int> others;
+    for (int prim : v.scan.primitive)
+      if (prim != v.board_primitive) others.insert(prim);
+    EXPECT_GT(others.size(), 10u);
+  }
 }
 
 }  // namespace
