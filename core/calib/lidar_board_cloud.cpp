@@ -25,11 +25,14 @@ constexpr double kPi = 3.14159265358979323846;
 struct Sample {
   Eigen::Vector3d p;
   double az_deg;
+  uint32_t index;  // into the input cloud
 };
 
 struct Run {
   int ring = 0;
   std::vector<Eigen::Vector3d> pts;  // azimuth order
+  std::vector<uint32_t> index;       // pts[k] is input point index[k]
+  double az_gap_sum_deg = 0;         // sum of the azimuth steps between neighbouring points
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double length = 0;
 };
@@ -79,11 +82,20 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
     if (o.roi && !o.roi->contains(q)) continue;
     double az = cloud.has_azimuth ? q.azimuth_deg : std::atan2(q.y, q.x) * 180 / kPi;
     if (az < 0) az += 360;
-    by_ring[ring[i]].push_back({p, az});
+    by_ring[ring[i]].push_back({p, az, static_cast<uint32_t>(i)});
   }
   std::vector<Run> runs;
   for (auto& [r, s] : by_ring) {
     std::sort(s.begin(), s.end(), [](const Sample& a, const Sample& b) { return a.az_deg < b.az_deg; });
+    // The ring's azimuth step: the median gap between neighbouring returns (one column).
+    std::vector<double> gaps;
+    for (size_t k = 1; k < s.size(); ++k)
+      if (s[k].az_deg - s[k - 1].az_deg > 1e-6) gaps.push_back(s[k].az_deg - s[k - 1].az_deg);
+    double step_deg = 0;
+    if (!gaps.empty()) {
+      std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
+      step_deg = gaps[gaps.size() / 2];
+    }
     std::vector<Run> ring_runs;
     Run cur;
     cur.ring = r;
@@ -98,7 +110,9 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
           cur.ring = r;
         }
       }
+      if (!cur.pts.empty()) cur.az_gap_sum_deg += s[k].az_deg - s[k - 1].az_deg;
       cur.pts.push_back(s[k].p);
+      cur.index.push_back(s[k].index);
     }
     if (!cur.pts.empty()) ring_runs.push_back(std::move(cur));
     // A run across the 0/360 seam is one run.
@@ -106,6 +120,7 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
         (ring_runs.front().pts.front() - ring_runs.back().pts.back()).norm() < o.jump_m) {
       Run& last = ring_runs.back();
       last.pts.insert(last.pts.end(), ring_runs.front().pts.begin(), ring_runs.front().pts.end());
+      last.index.insert(last.index.end(), ring_runs.front().index.begin(), ring_runs.front().index.end());
       ring_runs.erase(ring_runs.begin());
     }
     for (Run& run : ring_runs) {
@@ -114,6 +129,10 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
       run.centroid /= static_cast<double>(run.pts.size());
       run.length = (run.pts.back() - run.pts.front()).norm();
       if (run.length < o.min_run_length_m) continue;
+      // A solid surface returns on (nearly) every column; a row of stems or a fence seen along
+      // its length gives a few returns with sky between them, which can line up like a board.
+      const double mean_gap = run.az_gap_sum_deg / static_cast<double>(run.pts.size() - 1);
+      if (step_deg > 0 && mean_gap > o.max_column_gap * step_deg) continue;
       runs.push_back(std::move(run));
     }
   }
@@ -212,6 +231,7 @@ Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, cons
   }
   d.rings = static_cast<int>(d.chords.size());
   d.points = pts;
+  for (const Run* r : runs) d.point_indices.insert(d.point_indices.end(), r->index.begin(), r->index.end());
   // In-plane axes: e1 along the longest chord, e2 completes the frame.
   const RingChord* longest = &d.chords.front();
   for (const RingChord& ch : d.chords)

@@ -6,6 +6,7 @@
 // cloud, why.
 #pragma once
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,6 +26,7 @@ struct LidarBoardOptions {
   double jump_m = 0.2;               // range jump that ends a run on one ring (x5 the point spacing when larger)
   int min_run_points = 5;            // runs with fewer points, or shorter than min_run_length_m,
   double min_run_length_m = 0.1;     // are poles, stand legs, stems
+  double max_column_gap = 3.0;       // runs with a mean azimuth gap above this many columns are stem rows, fences
   double size_tolerance_m = 0.05;    // allowed |measured - entered| beyond the quantisation of rings and columns
   double max_plane_rms_m = 0.06;     // a flatter board than this is expected (VLP-16: 2-3 cm range noise)
 };
@@ -42,6 +44,7 @@ struct LidarBoardDetection {
   std::string reason;                // why refused (empty when found)
   std::vector<std::string> warnings;
   std::vector<Eigen::Vector3d> points;   // on-board points, LiDAR frame
+  std::vector<uint32_t> point_indices;   // points[k] is input cloud point point_indices[k] (class colouring)
   std::vector<RingChord> chords;         // one per ring on the board, ascending ring
   int rings = 0;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit, towards the LiDAR

@@ -27,6 +27,15 @@ void expect_found_on_truth(const synth::LidarCalScenes& s, const LidarTarget& ta
     EXPECT_GE(d.rings, p.board_rings - 1) << "pose " << p.index;
     // Every point taken as board lies on the true board (range noise 2 cm: 5 sigma).
     for (const Eigen::Vector3d& q : d.points) ASSERT_LT(distance_to_board(p.lidar_from_board, q), 0.1) << "pose " << p.index;
+    // point_indices name the input points (the panel colours them as "board"), and they are the board's returns.
+    ASSERT_EQ(d.point_indices.size(), d.points.size());
+    size_t on_board = 0;
+    for (size_t k = 0; k < d.points.size(); ++k) {
+      const cloud::LidarPoint& q = p.scan.cloud.points[d.point_indices[k]];
+      ASSERT_EQ(Eigen::Vector3d(q.x, q.y, q.z), d.points[k]) << "pose " << p.index;
+      on_board += p.scan.primitive[d.point_indices[k]] == p.board_primitive;
+    }
+    EXPECT_GE(on_board * 100, d.points.size() * 98) << "pose " << p.index;
     EXPECT_GE(static_cast<int>(d.points.size()), p.board_points * 90 / 100) << "pose " << p.index;
     const Eigen::Vector3d n_true = p.lidar_from_board.rotation.col(2);
     EXPECT_GT(std::abs(d.normal.dot(n_true)), std::cos(2.0 * 3.14159265 / 180)) << "pose " << p.index;
@@ -54,6 +63,16 @@ TEST(LidarBoardCloud, FindsAPlainBoard) {
 TEST(LidarBoardCloud, FindsTheBoardInFrontOfAWallWithPolesBeside) {
   synth::LidarCalSceneOptions o;
   o.failure = synth::LidarCalFailure::ClutterAndWall;
+  o.seed = 5;
+  expect_found_on_truth(synth::simulate_lidar_cal(o), chessboard_target());
+}
+
+// `synth lidar`'s field: maize rows beside the board. Seen along a row, the stems' returns on a
+// high ring (sky between them) once lined up as a 0.9 x 0.6 m "board" facing sideways (seed 5,
+// pose 1) and won over the real one; runs with gaps of several columns are now not surfaces.
+TEST(LidarBoardCloud, FindsTheBoardBetweenMaizeRows) {
+  synth::LidarCalSceneOptions o;
+  o.field = true;
   o.seed = 5;
   expect_found_on_truth(synth::simulate_lidar_cal(o), chessboard_target());
 }

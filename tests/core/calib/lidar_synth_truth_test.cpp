@@ -51,14 +51,16 @@ TEST(LidarSynthTruth, TargetFromTruthYamlFitsTheSimulatedBoard) {
   for (const synth::LidarCalPose& p : scenes.poses) {
     const LidarBoardDetection d = detect_lidar_board(cloud::read_cloud(dir / ("cloud_00" + std::to_string(p.index) + ".pcd")).cloud, target);
     ASSERT_TRUE(d.found) << "pose " << p.index << ": " << d.reason;
-    // Along the rings the edges are found to about one column (1.5 cm at 4 m); across them to a
-    // ring gap (2 degrees: 7-14 cm at 2-4 m), which the measurement corrects for on average.
-    EXPECT_LT(std::abs(d.width_error_mm), 30) << "pose " << p.index;
-    EXPECT_LT(std::abs(d.height_error_mm), 1000 * d.ring_spacing_m) << "pose " << p.index;
+    // Along the rings the edges are found to about one column (1.5 cm at 4 m) and read 15-29 mm
+    // large (docs/lidar.md); across them to a ring gap (2 degrees: 7-14 cm at 2-4 m).
+    EXPECT_LT(std::abs(d.width_error_mm), 45) << "pose " << p.index;
+    EXPECT_LT(std::abs(d.height_error_mm), 1000 * d.ring_spacing_m + 30) << "pose " << p.index;
     EXPECT_LT((d.centre - p.lidar_from_board.translation).norm(), 0.06) << "pose " << p.index;
     width_sum_mm += d.width_error_mm;
   }
-  EXPECT_LT(std::abs(width_sum_mm / static_cast<double>(scenes.poses.size())), 15);
+  // A margin off by the 3 cm between the mono paper and the backing board moves this by 60 mm.
+  EXPECT_GT(width_sum_mm / static_cast<double>(scenes.poses.size()), -15);
+  EXPECT_LT(width_sum_mm / static_cast<double>(scenes.poses.size()), 35);
   fs::remove_all(dir);
 }
 
