@@ -8,13 +8,11 @@
 #include <sstream>
 
 #include "app/cli/command.h"
-#include "core/board/detect.h"
-#include "core/calib/lidar_board_cloud.h"
 #include "core/calib/lidar_image.h"
+#include "core/calib/lidar_poses.h"
 #include "core/calib/lidar_report.h"
 #include "core/calib/lidar_solver.h"
 #include "core/calib/lidar_target.h"
-#include "core/cloud/cloud_file.h"
 #include "core/cloud/filters.h"
 #include "core/io/calibration_file.h"
 #include "core/synth/lidar_board_scene.h"
@@ -29,8 +27,6 @@ struct LidarArgs {
   bool range_offset = false;
 };
 
-std::string base(const std::string& path) { return std::filesystem::path(path).filename().string(); }
-
 std::string fixed(double v, int digits) {
   std::ostringstream s;
   s << std::fixed << std::setprecision(digits) << v;
@@ -43,43 +39,18 @@ void run_lidar(const LidarArgs& a) {
           "--images has " + std::to_string(a.images.size()) + " files but --clouds has " + std::to_string(a.clouds.size()) +
               ": give one cloud per image, in the same order");
   const io::CalibrationRecord cam = io::read_calibration(a.intrinsics);
-  calib::LidarBoardOptions board_options;
-  if (!a.roi.empty()) board_options.roi = cloud::parse_box(a.roi);
-  std::vector<calib::LidarCalPoseInput> poses(a.images.size());
-  for (size_t i = 0; i < poses.size(); ++i) poses[i].name = base(a.images[i]) + " + " + base(a.clouds[i]);
+  calib::LidarPoseAssemblyOptions assembly;
+  if (!a.roi.empty()) assembly.board.roi = cloud::parse_box(a.roi);
+  calib::ImageCorners corners;
   if (target.kind == calib::LidarTargetKind::Chessboard) {
     require(a.image_corners.empty(), "--image-corners is for a plain board (rect:WxH); a chessboard's corners are detected");
-    const board::DetectionSet set = board::detect_chessboard_files(a.images, target.chessboard);
-    for (size_t i = 0; i < poses.size(); ++i) {
-      const board::ImageDetection& d = set.images[i];
-      if (!d.found()) {
-        poses[i].image_reason = "chessboard " + target.chessboard.size_text() + " " + board::to_string(d.status) + (d.reason.empty() ? "" : ": " + d.reason);
-        continue;
-      }
-      std::vector<Eigen::Vector2d> px;
-      for (const cv::Point2f& c : d.corners) px.emplace_back(c.x, c.y);
-      poses[i].image = calib::board_pose_from_points(cam.cam0.intrinsics, target.chessboard_corners(), px);
-    }
   } else {
     require(!a.image_corners.empty(), "a plain board needs its four corners per image: --image-corners FILE (JSON {\"image.png\": [[u,v],...]})");
-    const auto clicks = calib::read_image_corners(a.image_corners);
-    for (size_t i = 0; i < poses.size(); ++i) {
-      const auto it = clicks.find(base(a.images[i]));
-      if (it == clicks.end()) {
-        poses[i].image_reason = "no corners for " + base(a.images[i]) + " in " + a.image_corners;
-        continue;
-      }
-      try {
-        poses[i].image = calib::board_pose_from_clicks(cam.cam0.intrinsics, target, it->second);
-      } catch (const Error& e) {
-        poses[i].image_reason = e.what();
-      }
-    }
+    corners = calib::corners_by_index(a.images, calib::read_image_corners(a.image_corners));
+    assembly.missing_corners_hint = " in " + a.image_corners;
   }
-  for (size_t i = 0; i < poses.size(); ++i) {
-    const cloud::CloudReadResult c = cloud::read_cloud(a.clouds[i]);
-    poses[i].lidar = calib::detect_lidar_board(c.cloud, target, board_options);
-  }
+  const std::vector<calib::LidarCalPoseInput> poses =
+      calib::assemble_lidar_poses(cam.cam0.intrinsics, target, a.images, a.clouds, corners, assembly);
   calib::LidarCalOptions options;
   options.estimate_range_offset = a.range_offset;
   const calib::LidarCalResult r = calib::calibrate_camera_lidar(cam.cam0.intrinsics, cam.cam0.sigma, target, poses, options);

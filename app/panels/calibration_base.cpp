@@ -162,7 +162,7 @@ void CalibrationPanelBase::draw(AppContext& context) {
     const float editor_h = 10 * ImGui::GetFrameHeightWithSpacing();
     draw_capture_list(context, d, std::max(120.0f, ImGui::GetContentRegionAvail().y - editor_h));
     section_title(ICON_COGS, "Board and solver");
-    const SettingsChange change = draw_settings_editor(settings_);
+    const SettingsChange change = draw_settings(settings_);
     if (change.board || change.solver) on_settings_changed(context, change);
   }
   ImGui::EndChild();

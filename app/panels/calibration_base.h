@@ -64,6 +64,8 @@ class CalibrationPanelBase : public Panel {
   virtual void start_solve(AppContext& context) = 0;
   virtual std::string toolbar_info(const io::Dataset& d) const = 0;  // "13 images, 640x480 px, ..."
   virtual std::string success_text() const = 0;          // after the icon when the result is in
+  // The "Board and solver" rows; a panel whose solve takes other settings shows its own.
+  virtual SettingsChange draw_settings(CalibrationSettings& settings) { return draw_settings_editor(settings); }
   virtual void draw_extra_buttons(AppContext&) {}         // beside Detect + calibrate (disabled while busy)
   virtual void draw_capture_list(AppContext& context, const io::Dataset& d, float height) = 0;
   virtual void draw_center(AppContext& context, const io::Dataset& d, ImVec2 size) = 0;

@@ -56,6 +56,7 @@ CalibrationSettings settings_from_meta(const nlohmann::json& meta) {
   if (meta.contains("board") && meta["board"].is_string()) s.board_text = meta["board"].get<std::string>();
   if (meta.contains("square_size_m") && meta["square_size_m"].is_number()) s.square_size_m = meta["square_size_m"].get<double>();
   if (meta.contains("model") && meta["model"].is_string()) s.model = meta["model"].get<std::string>() == "fisheye" ? 1 : 0;
+  if (meta.contains("board_margin_m") && meta["board_margin_m"].is_number()) s.board_margin_m = meta["board_margin_m"].get<double>();
   return s;
 }
 
@@ -97,17 +98,12 @@ void mono_text(const char* fmt, ...) {
   if (mono) ImGui::PopFont();
 }
 
-namespace {
-
-// One labelled row: label on the left, control filling the rest.
 void row_label(const char* label, float label_w) {
   ImGui::AlignTextToFramePadding();
   ImGui::TextUnformatted(label);
   ImGui::SameLine(label_w);
   ImGui::SetNextItemWidth(-1);
 }
-
-}  // namespace
 
 SettingsChange draw_settings_editor(CalibrationSettings& s) {
   // Text fields and sliders apply when released (one job per edit, not one per keystroke);

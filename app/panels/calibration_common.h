@@ -46,9 +46,10 @@ struct CalibrationSettings {
   double robust_loss_px = 0;           // Huber scale, 0 = plain least squares
   bool reject_outliers = true;         // automatic outlier-view rejection
   double min_rejection_px = 1.5;       // never reject below this RMS
+  double board_margin_m = 0.05;        // camera-LiDAR only: backing board beyond the outer squares
 };
 
-// Reads {"board": "9x6", "square_size_m": 0.025} from a dataset's meta (defaults otherwise).
+// Reads {"board": "9x6", "square_size_m": 0.025, "board_margin_m": 0.05} from a dataset's meta (defaults otherwise).
 CalibrationSettings settings_from_meta(const nlohmann::json& meta);
 // The chessboard the settings describe; throws furrow::Error for a bad "COLSxROWS".
 board::Chessboard board_of(const CalibrationSettings& settings);
@@ -86,6 +87,8 @@ void section_title(const char* icon, const char* text);
 inline ImVec4 to_vec4(ImU32 c) { return ImGui::ColorConvertU32ToFloat4(c); }
 // A tooltip on the last item (wrapped at a readable width).
 void item_tooltip(const char* text);
+// One labelled row of a settings editor: label on the left, the next control filling the rest.
+void row_label(const char* label, float label_w);
 // Text in the monospace font (numbers line up).
 void mono_text(const char* fmt, ...) IM_FMTARGS(1);
 

@@ -2,10 +2,8 @@
 #include "app/panels/camera_lidar_jobs.h"
 
 #include "app/panels/camera_lidar_overlay.h"
-#include "core/board/detect.h"
 #include "core/calib/lidar_board_cloud.h"
-#include "core/calib/lidar_image.h"
-#include "core/cloud/cloud_file.h"
+#include "core/calib/lidar_poses.h"
 #include "core/dataset/cloud_captures.h"
 #include "core/io/calibration_file.h"
 #include "core/io/yolo_file.h"
@@ -19,7 +17,6 @@ RigOutcome calibrate_rig(const RigRequest& request, const Progress& progress) {
   const fs::path& intrinsics = request.intrinsics;
   const fs::path& extrinsic = request.extrinsic;
   const std::string& name = request.dataset;
-  const board::Chessboard& board = request.board;
   const calib::LidarTarget& target = request.target;
   const auto& clicks = request.clicks;
   const std::vector<std::string>& images = request.images;
@@ -40,41 +37,15 @@ RigOutcome calibrate_rig(const RigRequest& request, const Progress& progress) {
       extrinsic_error = e.what();
     }
   }
-  // The board in every image (chessboard corners -> camera_from_board) and in every cloud.
+  // The board in every image and in every cloud: the same assembly as `furrow calibrate lidar`.
   auto solved = std::make_shared<CameraLidarSolve>();
   solved->target = target;
-  solved->inputs.resize(images.size());
-  const bool plain = target.kind == calib::LidarTargetKind::Rectangle;
-  const board::DetectionSet set = plain ? board::DetectionSet{}
-                                        : board::detect_chessboard_files(images, board, board::DetectOptions{}, progress.sub(0.05, 0.6));
-  for (size_t i = 0; i < images.size() && i < clouds.size(); ++i) {
-    calib::LidarCalPoseInput& in = solved->inputs[i];
-    in.name = fs::path(images[i]).filename().string() + " + " + fs::path(clouds[i]).filename().string();
-    if (plain) {
-      const auto it = clicks.find(static_cast<int>(i));
-      if (it == clicks.end()) {
-        in.image_reason = "no corners clicked: turn on \"click corners\" and click the board's four corners in order";
-      } else {
-        try {
-          in.image = calib::board_pose_from_clicks(rig->intrinsics, target, it->second);
-        } catch (const Error& e) {
-          in.image_reason = e.what();
-        }
-      }
-    } else if (const board::ImageDetection& det = set.images[i]; det.found()) {
-      std::vector<Eigen::Vector2d> px;
-      for (const cv::Point2f& c : det.corners) px.emplace_back(c.x, c.y);
-      in.image = calib::board_pose_from_points(rig->intrinsics, solved->target.chessboard_corners(), px);
-    } else {
-      in.image_reason = "chessboard " + board.size_text() + " " + board::to_string(det.status) + (det.reason.empty() ? "" : ": " + det.reason);
-    }
-    progress.report(0.6 + 0.3 * static_cast<double>(i) / static_cast<double>(images.size()), "board in " + fs::path(clouds[i]).filename().string());
-    try {
-      in.lidar = calib::detect_lidar_board(cloud::read_cloud(clouds[i]).cloud, solved->target);
-    } catch (const Error& e) {
-      in.lidar.reason = e.what();
-    }
-  }
+  calib::ImageCorners corners;
+  for (const auto& [index, c] : clicks)
+    if (index >= 0) corners[static_cast<size_t>(index)] = c;
+  calib::LidarPoseAssemblyOptions assembly;
+  assembly.missing_corners_hint = ": turn on \"click corners\" and click the board's four corners in order";
+  solved->inputs = calib::assemble_lidar_poses(rig->intrinsics, target, images, clouds, corners, assembly, progress.sub(0.05, 0.9));
   progress.report(0.9, "solving");
   std::string solve_error;
   try {
@@ -99,7 +70,7 @@ RigOutcome calibrate_rig(const RigRequest& request, const Progress& progress) {
 }
 
 CameraLidarPose read_pose(const fs::path& image, const fs::path& cloud_file, const std::string& where, int index,
-                          const Progress& progress) {
+                          const Progress& progress, const calib::LidarTarget* target) {
   CameraLidarPose pose;
   pose.index = index;
   progress.report(0.1, "reading");
@@ -121,6 +92,20 @@ CameraLidarPose read_pose(const fs::path& image, const fs::path& cloud_file, con
       }
     } catch (const Error& e) {
       pose.obstacle_note = e.what();  // e.g. no ground in view: the points are still shown, unclassified
+    }
+    if (target) {
+      progress.report(0.7, "board");
+      try {
+        const calib::LidarBoardDetection board = calib::detect_lidar_board(pose.cloud, *target);
+        if (board.found) {
+          if (pose.point_class.size() != pose.cloud.size()) pose.point_class.assign(pose.cloud.size(), cloud::kDropped);
+          for (uint32_t i : board.point_indices)
+            if (i < pose.point_class.size()) pose.point_class[i] = kBoardClass;
+          pose.board_points = static_cast<int>(board.point_indices.size());
+        }
+      } catch (const Error&) {
+        // no board in this cloud: its points keep their ground and obstacle classes
+      }
     }
     if (const fs::path labels = find_detection_file(image); !labels.empty()) {
       pose.detections_file = labels.string();

@@ -40,8 +40,7 @@ struct RigRequest {
   std::filesystem::path intrinsics;  // any calibration file Furrow reads (or a synth truth.yaml)
   std::filesystem::path extrinsic;   // shown when the solve is refused; may be empty
   std::string dataset;               // for messages
-  board::Chessboard board;           // chessboard target: what to detect in the images
-  calib::LidarTarget target;
+  calib::LidarTarget target;         // for a chessboard also what to detect in the images
   std::map<int, std::array<Eigen::Vector2d, 4>> clicks;  // plain board: image index -> its four corners
   std::vector<std::string> images, clouds;               // clouds[i] was taken with images[i]
 };
@@ -59,15 +58,18 @@ struct CameraLidarPose {
   int index = -1;
   cv::Mat image;
   cloud::PointCloud cloud;             // after detect_obstacles' filters (all finite points by default)
-  std::vector<uint8_t> point_class;    // per cloud point (cloud::PointClass); empty when the ground was not found
+  std::vector<uint8_t> point_class;    // per cloud point (cloud::PointClass or kBoardClass); empty when neither ground nor board was found
+  int board_points = 0;                // points marked kBoardClass
   std::vector<cloud::Cluster> obstacles;
   std::vector<io::Detection> detections;
   std::string detections_file;         // empty when the image has none
   std::string error;                   // why the frame (or its detections) could not be read
   std::string obstacle_note;           // why there are no obstacles (no ground found), empty otherwise
 };
-// Never throws for a bad file: `error` says what is wrong.
+// Never throws for a bad file: `error` says what is wrong. With a target, the points of the board
+// found in the cloud get class kBoardClass (camera_lidar_overlay.h) over ground or obstacle.
 CameraLidarPose read_pose(const std::filesystem::path& image, const std::filesystem::path& cloud_file,
-                          const std::string& where, int index, const Progress& progress);
+                          const std::string& where, int index, const Progress& progress,
+                          const calib::LidarTarget* target = nullptr);
 
 }  // namespace furrow::app

@@ -2,6 +2,7 @@
 #include "app/panels/camera_lidar_panel.h"
 
 #include <imgui.h>
+#include <imgui_stdlib.h>
 
 #include <algorithm>
 #include <cctype>
@@ -109,6 +110,44 @@ void CameraLidarPanel::start_solve(AppContext& context) {
   }
 }
 
+calib::LidarTarget CameraLidarPanel::target_of(const io::Dataset& d, const board::Chessboard& board) const {
+  // Meta "target" (`rect:WxH` for a plain board, as `calibrate lidar --target`), else the
+  // chessboard of the settings with the backing board's margin (meta "board_margin_m").
+  if (d.meta.is_object() && d.meta.contains("target") && d.meta["target"].is_string())
+    return calib::parse_lidar_target(d.meta["target"].get<std::string>());
+  return calib::make_chessboard_target(board.cols, board.rows, board.square_size_m, settings_.board_margin_m);
+}
+
+SettingsChange CameraLidarPanel::draw_settings(CalibrationSettings& s) {
+  // Only what the camera-LiDAR solve takes: the chessboard and its backing board. The camera model,
+  // k3, loss and view rejection belong to the intrinsics, which come from a file here.
+  SettingsChange change;
+  const float label_w = 92 * ui_scale();
+  row_label("Board", label_w);
+  ImGui::InputText("##board", &s.board_text);
+  if (ImGui::IsItemDeactivatedAfterEdit()) change.board = true;
+  item_tooltip("Inner corners of the chessboard as COLSxROWS (a board of 9x6 squares has 8x5 inner corners), as in "
+               "`calibrate lidar --target chessboard:COLSxROWS:SQUARE_M:MARGIN_M`. A plain board comes from the "
+               "dataset's meta \"target\": \"rect:WxH\".");
+  row_label("Square", label_w);
+  double square_mm = s.square_size_m * 1000.0;
+  if (ImGui::InputDouble("##square", &square_mm, 0.0, 0.0, "%.1f mm")) s.square_size_m = std::clamp(square_mm, 1.0, 1000.0) / 1000.0;
+  if (ImGui::IsItemDeactivatedAfterEdit()) change.board = true;
+  item_tooltip("Edge length of one printed square. With the margin it gives the board's outer size, which the "
+               "board search in each cloud checks against.");
+  row_label("Margin", label_w);
+  double margin_mm = s.board_margin_m * 1000.0;
+  if (ImGui::InputDouble("##margin", &margin_mm, 0.0, 0.0, "%.1f mm")) s.board_margin_m = std::clamp(margin_mm, 0.0, 999.0) / 1000.0;
+  if (ImGui::IsItemDeactivatedAfterEdit()) change.board = true;
+  item_tooltip("Backing board beyond the outer squares on each side (the simulator's board_margin). Outer size = "
+               "(cols + 1) x square + 2 x margin; a wrong margin shows as a size error in the pose table.");
+  if (rig_ && !rig_->source.empty()) {
+    row_label("Camera", label_w);
+    ImGui::TextDisabled("from %s", rig_->source.c_str());
+  }
+  return change;
+}
+
 void CameraLidarPanel::start_detection(AppContext& context, const board::Chessboard& board) {
   if (!dataset_ || job_id_ != 0) return;
   const io::Dataset& d = context.workspace.datasets[*dataset_];
@@ -117,15 +156,9 @@ void CameraLidarPanel::start_detection(AppContext& context, const board::Chessbo
   fs::path intrinsics = meta_file(context.workspace, d, "intrinsics"), extrinsic = meta_file(context.workspace, d, "extrinsic");
   if (intrinsics.empty()) intrinsics = spec.truth;
   if (extrinsic.empty()) extrinsic = spec.truth;
-  const double margin_m = d.meta.is_object() && d.meta.contains("board_margin_m") && d.meta["board_margin_m"].is_number()
-                              ? d.meta["board_margin_m"].get<double>() : 0.05;
-  // The target: meta "target" (`rect:WxH` for a plain board, as `calibrate lidar --target`), else
-  // the chessboard of the settings with the backing board's margin.
   calib::LidarTarget target;
   try {
-    target = d.meta.is_object() && d.meta.contains("target") && d.meta["target"].is_string()
-                 ? calib::parse_lidar_target(d.meta["target"].get<std::string>())
-                 : calib::make_chessboard_target(board.cols, board.rows, board.square_size_m, margin_m);
+    target = target_of(d, board);
   } catch (const Error& e) {
     fail(context, e.what());
     return;
@@ -138,7 +171,7 @@ void CameraLidarPanel::start_detection(AppContext& context, const board::Chessbo
   for (const fs::path& p : spec.images) images.push_back(p.string());
   for (const fs::path& p : spec.clouds) clouds.push_back(p.string());
   const std::string name = d.name;
-  const RigRequest request{intrinsics, extrinsic, name, board, target, clicks, images, clouds};
+  const RigRequest request{intrinsics, extrinsic, name, target, clicks, images, clouds};
   AppContext* ctx = &context;
   submit(context, "Camera-LiDAR calibrate '" + name + "'",
          [this, ctx, request](const Progress& progress) -> JobRunner::UiContinuation {
@@ -168,12 +201,21 @@ void CameraLidarPanel::request_frame(AppContext& context) {
   const fs::path image = spec.images[i], cloud_file = spec.clouds[i];
   const std::string where = spec.where;
   const int index = selected_, serial = ++frame_serial_;
+  // The target, to mark the board's points (class colouring); none when the settings are invalid.
+  std::optional<calib::LidarTarget> target;
+  if (dataset_ && *dataset_ < context.workspace.datasets.size()) {
+    try {
+      target = target_of(context.workspace.datasets[*dataset_], board_of(settings_));
+    } catch (const Error&) {
+      // the Detect + calibrate job reports the bad setting; the overlay still shows the cloud
+    }
+  }
   AppContext* ctx = &context;
   // Decoding a 720p PNG and a 30k-point scan and finding the ground take tens of ms: a job, so
   // the UI never waits and a screenshot or test can wait for it like any other work.
   context.jobs.submit("Camera-LiDAR pose " + image.filename().string(),
-                      [this, ctx, image, cloud_file, where, index, serial](const Progress& progress) -> JobRunner::UiContinuation {
-    auto f = std::make_shared<LoadedFrame>(read_pose(image, cloud_file, where, index, progress));
+                      [this, ctx, image, cloud_file, where, index, serial, target](const Progress& progress) -> JobRunner::UiContinuation {
+    auto f = std::make_shared<LoadedFrame>(read_pose(image, cloud_file, where, index, progress, target ? &*target : nullptr));
     return [this, ctx, f, serial] {
       if (serial != frame_serial_) return;  // another pose (or dataset) was asked for since
       if (!f->error.empty()) ctx->log.error(f->error);

@@ -63,6 +63,8 @@ class CameraLidarPanel : public CalibrationPanelBase {
   bool has_detections() const override { return rig_ != nullptr; }
   bool has_result() const override { return rig_ != nullptr; }
   void start_detection(AppContext& context, const board::Chessboard& board) override;
+  SettingsChange draw_settings(CalibrationSettings& settings) override;
+  calib::LidarTarget target_of(const io::Dataset& d, const board::Chessboard& board) const;  // throws furrow::Error
   void start_solve(AppContext& context) override;
   std::string toolbar_info(const io::Dataset& d) const override;
   std::string success_text() const override;
