@@ -284,7 +284,21 @@ Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, cons
   }
   std::sort(chord_len.begin(), chord_len.end());
   const double along = chord_len[std::min(chord_len.size() - 1, chord_len.size() * 3 / 4)];
-  const double across = best_box(3) - best_box(2) + ring_gap;
+  // Across the rings: the spread of the chord centres plus one ring gap (n rings over a board of
+  // height H span H - gap on average). Not the box: a rolled board's chords run across it on a
+  // slant, and their end points with the in-plane part of the noise widened the box by about a
+  // ring gap, so every pose read ~10 cm tall (the +90..140 mm the panel showed).
+  double across = best_box(3) - best_box(2) + ring_gap;
+  if (d.chords.size() > 1) {
+    const double cb = std::cos(best_th * kPi / 180), sb = std::sin(best_th * kPi / 180);
+    const Eigen::Vector3d axis2 = -sb * e1 + cb * e2;
+    double lo = 1e300, hi = -1e300;
+    for (const RingChord& ch : d.chords) {
+      const double v = axis2.dot((ch.first + ch.last) / 2 - d.centroid);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    across = hi - lo + ring_gap;
+  }
   const bool width_along = std::abs(along - target.width_m) + std::abs(across - target.height_m) <=
                            std::abs(along - target.height_m) + std::abs(across - target.width_m);
   d.measured_width_m = width_along ? along : across;
