@@ -1,9 +1,10 @@
 // Float projection kernels; see projection.h. The pinhole body runs 8 points at a time with
 // AVX2+FMA when the CPU has them (projection_avx2.cpp, chosen at run time), else 4 at a time with
-// OpenCV's 128-bit universal intrinsics; both are branch-free. Threads take contiguous chunks.
+// OpenCV's 128-bit universal intrinsics; both are branch-free. Threads take blocks of 16k points.
 #include "core/cloud/projection.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <thread>
 
@@ -113,25 +114,31 @@ void project_points(const float* xyz, size_t n, const camera::Intrinsics& intrin
                     const camera::Pose& camera_from_lidar, float* uv, uint8_t* valid, const ProjectionOptions& o) {
   require(intrinsics.fx > 0 && intrinsics.fy > 0, "projection needs positive focal lengths");
   require(o.min_depth_m >= 0 && o.max_normalized_radius > 0, "projection options out of range");
-  const Kernel k = make_kernel(intrinsics, camera_from_lidar, o);
+  Kernel k = make_kernel(intrinsics, camera_from_lidar, o);
+  k.stream_uv = n >= (size_t{1} << 16);  // 512 KB of uv and more: beyond what L2 keeps for a reader
   auto run = k.fisheye                                       ? fisheye_range
              : o.allow_avx2 && detail::cpu_has_avx2_fma() ? detail::pinhole_range_avx2
                                                           : pinhole_range;
   const int hw = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const int threads = std::clamp(o.threads > 0 ? o.threads : hw, 1, 64);
-  constexpr size_t kMinChunk = 16384;  // below this a thread costs more than it saves
-  const size_t chunks = std::min<size_t>(static_cast<size_t>(threads), std::max<size_t>(1, n / kMinChunk));
-  if (chunks <= 1) {
+  // Work in blocks of kBlock points taken from a shared counter: a thread that starts late (a
+  // busy machine) takes fewer blocks instead of holding the others up, so N threads are never
+  // much slower than one. A block is a multiple of 8 points and of 32 bytes of uv.
+  constexpr size_t kBlock = 16384;
+  const size_t blocks = (n + kBlock - 1) / kBlock;
+  const size_t workers = std::min<size_t>(static_cast<size_t>(threads), blocks);
+  if (workers <= 1) {
     run(k, xyz, 0, n, uv, valid);
     return;
   }
+  std::atomic<size_t> next{0};
+  auto work = [&] {
+    for (size_t b = next.fetch_add(1); b < blocks; b = next.fetch_add(1))
+      run(k, xyz, b * kBlock, std::min(n, (b + 1) * kBlock), uv, valid);
+  };
   std::vector<std::thread> pool;
-  const size_t step = (n + chunks - 1) / chunks;
-  for (size_t c = 1; c < chunks; ++c) {
-    const size_t b = c * step, e = std::min(n, b + step);
-    if (b < e) pool.emplace_back([&, b, e] { run(k, xyz, b, e, uv, valid); });
-  }
-  run(k, xyz, 0, std::min(n, step), uv, valid);
+  for (size_t t = 1; t < workers; ++t) pool.emplace_back(work);
+  work();
   for (std::thread& t : pool) t.join();
 }
 

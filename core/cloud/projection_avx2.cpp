@@ -20,8 +20,6 @@ bool cpu_has_avx2_fma() { return __builtin_cpu_supports("avx2") && __builtin_cpu
 
 namespace {
 
-constexpr size_t kStreamMin = 1 << 16;  // points: 512 KB of uv, beyond what L2 keeps for a reader
-
 struct alignas(32) Lanes {
   __m256 r0, r1, r2, r3, r4, r5, r6, r7, r8, t0, t1, t2;
   __m256 k1, k2, k3, p1, p2, fx, fy, cx, cy, md, mr;
@@ -100,9 +98,9 @@ __attribute__((target("avx2,fma"))) void pinhole_range_avx2(const Kernel& k, con
   };
   size_t i = begin;
   const auto misaligned = [&] { return reinterpret_cast<std::uintptr_t>(uv + 2 * i) % 32 != 0; };
-  // Large ranges write uv (8 bytes a point, more than the caches hold) with streaming stores:
-  // that saves reading each output line before writing it, about a third of the memory traffic.
-  const bool stream = end - begin >= kStreamMin && reinterpret_cast<std::uintptr_t>(uv) % 8 == 0;
+  // Large outputs (8 bytes a point) go out with streaming stores: that saves reading each output
+  // line before writing it, about a third of the memory traffic.
+  const bool stream = k.stream_uv && reinterpret_cast<std::uintptr_t>(uv) % 8 == 0;
   if (stream) {
     while (i < end && misaligned()) few(i++, 1);  // at most 3 points until uv + 2i is 32-byte aligned
     for (; i + 8 <= end; i += 8) eight<true>(l, xyz + 3 * i, uv + 2 * i, valid + i);

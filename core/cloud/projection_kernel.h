@@ -13,6 +13,9 @@ struct Kernel {
   float k1, k2, p1, p2, k3;  // fisheye: k1..k4 in k1 k2 p1 p2 (as Intrinsics::dist)
   float min_depth, max_r2;
   bool fisheye;
+  // Write uv with streaming stores: the whole output (not one thread's block) is larger than the
+  // caches keep for a reader, so reading each line before writing it is wasted traffic.
+  bool stream_uv;
 };
 
 // True when this CPU runs AVX2 and FMA (checked once per call by the caller, no cached state).

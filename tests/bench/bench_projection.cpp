@@ -1,11 +1,13 @@
 // LiDAR-to-image projection of 1M points with distortion: Furrow's float kernel against
 // cv::projectPoints on the same float points, pose, camera and 5-coefficient radtan model, at one
-// thread and at every hardware thread on both sides. Both sides split the points into the same
-// contiguous range per thread. OpenCV's call is single-threaded and works through double
-// temporaries, so within its range it is called on chunks of kOpenCvChunk points (its fastest
+// thread and at every hardware thread on both sides. Both sides schedule the points the same way:
+// blocks of 16k points taken by the threads from a shared counter. OpenCV's call is
+// single-threaded and works through double temporaries, so within a block it is called on chunks
+// of kOpenCvChunk points (its fastest
 // chunk size here; a 1M-point call spills its temporaries out of cache and is 2-4x slower),
 // writing into a preallocated output as Furrow does. The floor case only reads the same bytes.
 // Last line: "speedup=X" (at all threads).
+#include <atomic>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -32,30 +34,31 @@ struct ProjectionState {
 
 constexpr size_t kPoints = 1'000'000;
 constexpr int kOpenCvChunk = 4096;
+constexpr int kBlock = 16384;  // as cloud::project_points' blocks
 
 void opencv_project(ProjectionState& s, int threads) {
   const cv::Mat rvec = cv::Mat(cv::Vec3d(s.camera_from_lidar.rotation_vector().data()));
   const cv::Mat tvec = cv::Mat(s.camera_from_lidar.cv_translation());
   const cv::Mat k(s.camera.camera_matrix()), d = s.camera.distortion_coefficients();
   float* uv = s.uv_opencv.data();
-  auto run = [&](int begin, int end) {
-    for (int b = begin; b < end; b += kOpenCvChunk) {
-      const int e = std::min(end, b + kOpenCvChunk);
-      cv::Mat out(e - b, 1, CV_32FC2, uv + 2 * static_cast<size_t>(b));  // projectPoints' create() keeps it
-      cv::projectPoints(s.points.rowRange(b, e), rvec, tvec, k, d, out);
+  const int n = s.points.rows;
+  const int blocks = (n + kBlock - 1) / kBlock;
+  // The same scheduling as cloud::project_points: blocks of kBlock points from a shared counter.
+  std::atomic<int> next{0};
+  auto work = [&] {
+    for (int blk = next.fetch_add(1); blk < blocks; blk = next.fetch_add(1)) {
+      const int end = std::min(n, (blk + 1) * kBlock);
+      for (int b = blk * kBlock; b < end; b += kOpenCvChunk) {
+        const int e = std::min(end, b + kOpenCvChunk);
+        cv::Mat out(e - b, 1, CV_32FC2, uv + 2 * static_cast<size_t>(b));  // projectPoints' create() keeps it
+        cv::projectPoints(s.points.rowRange(b, e), rvec, tvec, k, d, out);
+      }
     }
   };
-  const int n = s.points.rows;
-  if (threads <= 1) {
-    run(0, n);
-  } else {
-    // The same split as cloud::project_points: one contiguous range per thread.
-    std::vector<std::thread> pool;
-    const int step = (n + threads - 1) / threads;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(run, std::min(n, t * step), std::min(n, (t + 1) * step));
-    run(0, std::min(n, step));
-    for (std::thread& t : pool) t.join();
-  }
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(threads, blocks); ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
   benchmark::DoNotOptimize(uv);
   benchmark::ClobberMemory();
 }
