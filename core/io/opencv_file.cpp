@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/io/calibration_formats.h"
+#include "core/io/yaml_fields.h"
 #include "core/util/error.h"
 
 namespace furrow::io::detail {
@@ -248,7 +249,15 @@ std::string write_opencv(const CalibrationRecord& r, const std::string& extensio
 }
 
 CalibrationRecord read_opencv(const std::string& text, const std::string& extension, const std::string& source) {
-  (void)extension;
+  // OpenCV 4.6's YAML parser spins for minutes on some malformed input (five found by fuzzing,
+  // each a different shape), so YAML is first parsed by yaml-cpp, which fails cleanly; only
+  // well-formed YAML reaches cv::FileStorage. OpenCV's "%YAML:1.0" line is not YAML 1.2 and is
+  // dropped for that check. (JSON is not pre-checked: OpenCV writes \' escapes strict JSON refuses.)
+  if (extension == ".yaml") {
+    const size_t directive = text.find("%YAML:");
+    const std::string body = directive == std::string::npos ? text : text.substr(std::min(text.size(), text.find('\n', directive)));
+    (void)parse_yaml_text(body, source);
+  }
   cv::FileStorage fs;
   try {
     fs.open(text, cv::FileStorage::READ | cv::FileStorage::MEMORY);

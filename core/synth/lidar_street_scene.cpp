@@ -13,7 +13,7 @@
 #include "core/io/calibration_file.h"
 #include "core/io/extrinsic_file.h"
 #include "core/synth/capture_set.h"
-#include "core/synth/lidar_set.h"
+#include "core/synth/lidar_board_scene.h"
 #include "core/synth/ray_map.h"
 #include "core/synth/scene_image.h"
 #include "core/util/error.h"
