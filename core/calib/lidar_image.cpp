@@ -75,7 +75,7 @@ std::map<std::string, std::array<Eigen::Vector2d, 4>> parse_image_corners(const 
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, and out_of_range for numbers like 1e400 (fuzz finding)
     throw Error(name + ": not valid JSON (" + e.what() + "); expected {\"image.png\": [[u,v],[u,v],[u,v],[u,v]], ...}");
   }
   require(j.is_object(), name + ": expected a JSON object {\"image.png\": [[u,v],[u,v],[u,v],[u,v]], ...}");

@@ -77,6 +77,9 @@ TEST(LidarImage, ImageCornerFileErrorsNameTheFileAndEntry) {
   EXPECT_NE(error_of([] { parse_image_corners(R"({"a.png": [[1,2],[3,4],[5,"x"],[7,8]]})", "c.json"); }).find("corner 3 is not [u,v]"),
             std::string::npos);
   EXPECT_NE(error_of([] { parse_image_corners("{}", "c.json"); }).find("no images listed"), std::string::npos);
+  // A number beyond double's range made nlohmann throw out_of_range, which escaped (fuzz finding).
+  EXPECT_NE(error_of([] { parse_image_corners(R"({"a.png": [[1e400,2],[3,4],[5,6],[7,8]]})", "c.json"); }).find("c.json: not valid JSON"),
+            std::string::npos);
 }
 
 }  // namespace
