@@ -12,6 +12,7 @@
 #include "core/io/atomic_file.h"
 #include "core/synth/board_renderer.h"
 #include "core/synth/ray_map.h"
+#include "core/synth/seeding.h"
 #include "core/util/timing.h"
 
 namespace furrow::synth {
@@ -79,20 +80,6 @@ std::string SetReport::summary() const {
 
 namespace {
 
-// SplitMix64: decorrelated sub-seeds (per view, per camera) from the set seed.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-std::string numbered(const std::string& prefix, int index) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%03d", index);
-  return prefix + buf + ".png";
-}
-
 CameraShot shoot(const RayMap& rays, const Chessboard& board, const std::optional<camera::Pose>& cam_from_board,
                  const cv::Mat& backdrop, const ImagingOptions& imaging, std::uint64_t noise_seed) {
   CameraShot shot;
@@ -117,10 +104,10 @@ void generate(const RigSpec& rig, const Chessboard& board, const ImagingOptions&
   imaging.validate();
   board.validate();
   progress.report(0, "planning views");
-  const std::vector<PlannedView> plan = plan_views(plan_options, board, rig.cameras, mix(seed));
+  const std::vector<PlannedView> plan = plan_views(plan_options, board, rig.cameras, mix_seed(seed));
   std::vector<RayMap> rays;
   for (const RigCamera& c : rig.cameras) rays.emplace_back(c.intrinsics);
-  const Backdrop backdrop(mix(seed + 1));
+  const Backdrop backdrop(mix_seed(seed + 1));
   std::vector<cv::Mat> backdrops;
   for (size_t c = 0; c < rig.cameras.size(); ++c)
     backdrops.push_back(backdrop.seen_from(rig.cameras[c].camera_from_reference.rotation.transpose()).render(rays[c]));
@@ -140,8 +127,8 @@ void generate(const RigSpec& rig, const Chessboard& board, const ImagingOptions&
     for (size_t c = 0; c < rig.cameras.size(); ++c) {
       std::optional<camera::Pose> cam_from_board;
       if (p.reference_from_board) cam_from_board = rig.cameras[c].camera_from_reference * *p.reference_from_board;
-      CameraShot shot = shoot(rays[c], board, cam_from_board, backdrops[c], im, mix(seed * 1315423911ULL + i * 16 + c));
-      shot.file = numbered(rig.prefixes[c], view.index);
+      CameraShot shot = shoot(rays[c], board, cam_from_board, backdrops[c], im, mix_seed(seed * 1315423911ULL + i * 16 + c));
+      shot.file = numbered_file(rig.prefixes[c], view.index, ".png");
       view.shots.push_back(std::move(shot));
     }
     sink(std::move(view));

@@ -17,6 +17,7 @@
 #include "core/io/calibration_file.h"
 #include "core/synth/capture_set.h"
 #include "core/synth/ray_map.h"
+#include "core/synth/seeding.h"
 #include "core/synth/scene_image.h"
 #include "core/util/error.h"
 
@@ -24,19 +25,6 @@ namespace furrow::synth {
 
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-std::string numbered(const char* prefix, int index, const char* ext) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s%03d%s", prefix, index, ext);
-  return buf;
-}
 
 // Camera axes (x right, y down, z forward) in LiDAR axes (x forward, y left, z up).
 Eigen::Matrix3d camera_from_lidar_axes() {
@@ -221,8 +209,8 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
   const camera::Pose world_from_lidar =
       o.failure == LidarCalFailure::UpsideDown ? world_from_mount * upside_down() : world_from_mount;
   const camera::Pose world_from_camera = world_from_lidar * o.camera_from_lidar.inverse();
-  std::mt19937_64 rng(mix(o.seed));
-  std::mt19937_64 field_rng(mix(o.seed ^ 0xF1E1DULL));  // its own stream: see LidarCalSceneOptions::field
+  std::mt19937_64 rng(mix_seed(o.seed));
+  std::mt19937_64 field_rng(mix_seed(o.seed ^ 0xF1E1DULL));  // its own stream: see LidarCalSceneOptions::field
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   Eigen::Matrix3d facing;  // board x to the rig's right, y down, z away from the rig
   facing.col(0) = -Eigen::Vector3d::UnitY();
@@ -292,7 +280,7 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
     if (o.failure == LidarCalFailure::ClutterAndWall) add_clutter(pose.scene, world_from_board, o.board, rng);
     pose.lidar_from_board = world_from_lidar.inverse() * world_from_board;
     pose.camera_from_board = o.camera_from_lidar * pose.lidar_from_board;
-    pose.scan = scan_scene(o.lidar, pose.scene, world_from_lidar, mix(o.seed * 7919 + static_cast<std::uint64_t>(i)));
+    pose.scan = scan_scene(o.lidar, pose.scene, world_from_lidar, mix_seed(o.seed * 7919 + static_cast<std::uint64_t>(i)));
     std::set<int> rings;
     for (size_t k = 0; k < pose.scan.primitive.size(); ++k)
       if (pose.scan.primitive[k] == pose.board_primitive) {
@@ -304,7 +292,7 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
     for (const Eigen::Vector3d& c : outline) pose.outline_pixels.push_back(camera::project(o.camera, pose.camera_from_board * c));
     if (rays) {
       ImagingOptions im;
-      pose.image = render_scene_image(pose.scene, *rays, world_from_camera, im, mix(o.seed * 104729 + static_cast<std::uint64_t>(i)));
+      pose.image = render_scene_image(pose.scene, *rays, world_from_camera, im, mix_seed(o.seed * 104729 + static_cast<std::uint64_t>(i)));
     }
     out.poses.push_back(std::move(pose));
   }
@@ -354,10 +342,10 @@ LidarCalScenes write_lidar_cal_set(LidarCalSceneOptions options, const std::file
   fs << "lidar_range_offset_m" << o.lidar.range_offset_m;
   fs << "poses" << "[";
   nlohmann::json clicks = nlohmann::json::object();
-  std::mt19937_64 rng(mix(o.seed ^ 0xC11C5ULL));
+  std::mt19937_64 rng(mix_seed(o.seed ^ 0xC11C5ULL));
   std::normal_distribution<double> click_noise(0.0, 0.5);
   for (const LidarCalPose& p : scenes.poses) {
-    const std::string image = numbered("image_", p.index, ".png"), cloud = numbered("cloud_", p.index, ".pcd");
+    const std::string image = numbered_file("image_", p.index, ".png"), cloud = numbered_file("cloud_", p.index, ".pcd");
     write_png(out / image, p.image);
     cloud::write_pcd(out / cloud, p.scan.cloud);
     fs << "{" << "image_file" << image << "cloud_file" << cloud;

@@ -15,6 +15,7 @@
 #include "core/synth/capture_set.h"
 #include "core/synth/lidar_board_scene.h"
 #include "core/synth/ray_map.h"
+#include "core/synth/seeding.h"
 #include "core/synth/scene_image.h"
 #include "core/util/error.h"
 
@@ -22,19 +23,6 @@ namespace furrow::synth {
 
 namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
-
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
-
-std::string numbered(const char* prefix, int index, const char* ext) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%s%03d%s", prefix, index, ext);
-  return buf;
-}
 
 // A random ground position in the camera's view (the camera looks along the LiDAR's +x).
 Eigen::Vector2d spot(const LidarStreetOptions& o, double half_fov, std::mt19937_64& rng) {
@@ -132,15 +120,15 @@ LidarStreetScenes simulate_lidar_street(const LidarStreetOptions& options) {
   out.camera_from_lidar = options.camera_from_lidar;
   const camera::Pose world_from_lidar(Eigen::Matrix3d::Identity(), {0, 0, options.lidar_height_m});
   const camera::Pose world_from_camera = world_from_lidar * options.camera_from_lidar.inverse();
-  std::mt19937_64 rng(mix(options.seed ^ 0x57EE7ULL));
+  std::mt19937_64 rng(mix_seed(options.seed ^ 0x57EE7ULL));
   std::unique_ptr<RayMap> rays;
   if (options.render_images) rays = std::make_unique<RayMap>(options.camera);
   for (int i = 0; i < options.frames; ++i) {
     LidarStreetFrame f;
     f.scene = layout(options, rng);
-    f.scan = scan_scene(options.lidar, f.scene, world_from_lidar, mix(options.seed * 7919 + static_cast<std::uint64_t>(i)));
+    f.scan = scan_scene(options.lidar, f.scene, world_from_lidar, mix_seed(options.seed * 7919 + static_cast<std::uint64_t>(i)));
     if (rays)
-      f.image = render_scene_image(f.scene, *rays, world_from_camera, options.imaging, mix(options.seed * 104729 + static_cast<std::uint64_t>(i)));
+      f.image = render_scene_image(f.scene, *rays, world_from_camera, options.imaging, mix_seed(options.seed * 104729 + static_cast<std::uint64_t>(i)));
     out.frames.push_back(std::move(f));
   }
   return out;
@@ -173,8 +161,8 @@ LidarStreetScenes write_lidar_street_set(LidarStreetOptions options, const std::
     io::write_extrinsic(start, io::ExtrinsicFormat::Yaml, out / "extrinsic_start.yaml");
   }
   for (size_t i = 0; i < scenes.frames.size(); ++i) {
-    write_png(out / numbered("image_", static_cast<int>(i), ".png"), scenes.frames[i].image);
-    cloud::write_pcd(out / numbered("cloud_", static_cast<int>(i), ".pcd"), scenes.frames[i].scan.cloud);
+    write_png(out / numbered_file("image_", static_cast<int>(i), ".png"), scenes.frames[i].image);
+    cloud::write_pcd(out / numbered_file("cloud_", static_cast<int>(i), ".pcd"), scenes.frames[i].scan.cloud);
   }
   return scenes;
 }
