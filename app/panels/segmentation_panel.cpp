@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <map>
 
-
+#include "app/shell/help_button.h"
 #include "core/dataset/image_sets.h"
 #include "core/seg/preset_io.h"
 #include "core/util/error.h"
@@ -658,7 +658,10 @@ void SegmentationPanel::draw_measurements(AppContext&) {
   ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: camera turned right of it");
   ImGui::PopTextWrapPos();
-  if (camera_) ImGui::TextDisabled("intrinsics: %s", camera_->source.c_str());
+  if (camera_) {
+    ImGui::TextDisabled("intrinsics: %s", camera_->source.c_str());
+    help_button(camera_->source);  // "?" when the intrinsics were assumed (seg.assumed-fov)
+  }
 
   // Metrics against the ground truth.
   ImGui::TableNextColumn();
@@ -776,6 +779,7 @@ void SegmentationPanel::draw_stability(AppContext& context) {
     if (sequence_settings_ != settings_key()) {
       ImGui::SameLine();
       ImGui::TextColored(ImVec4(1.0f, 0.75f, 0.3f, 1), "%s  settings changed since: compute again", ICON_WARNING);
+      help_button("settings changed since: compute again");
     }
   } else {
     ImGui::TextDisabled(camera ? "A live camera has no fixed sequence." : "Not computed yet for these settings.");
