@@ -18,8 +18,12 @@ namespace {
 
 constexpr double kDepthPerMetre = 1000;  // millimetres: 1 mm steps, up to 65.5 m
 
-// The rig that rendered the field: identical pinhole cameras, no distortion, right_from_left a
-// pure shift by the baseline, so the pairs are already rectified (rectification = identity).
+void write_png(const fs::path& file, const cv::Mat& image) {
+  if (!cv::imwrite(file.string(), image)) throw Error("cannot write " + file.string());
+}
+
+}  // namespace
+
 io::CalibrationRecord field_rig(const synth::StereoField& f) {
   io::CalibrationRecord rec;
   rec.stereo = true;
@@ -36,12 +40,6 @@ io::CalibrationRecord field_rig(const synth::StereoField& f) {
   rec.rectification.size = f.left.size();
   return rec;
 }
-
-void write_png(const fs::path& file, const cv::Mat& image) {
-  if (!cv::imwrite(file.string(), image)) throw Error("cannot write " + file.string());
-}
-
-}  // namespace
 
 void add_stereo_field_demo(io::Workspace& w, const fs::path& folder, int demo_version) {
   fs::create_directories(folder);

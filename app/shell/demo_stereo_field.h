@@ -4,7 +4,9 @@
 #pragma once
 #include <filesystem>
 
+#include "core/io/calibration_file.h"
 #include "core/io/workspace.h"
+#include "core/synth/stereo_field.h"
 
 namespace furrow::app {
 
@@ -19,6 +21,10 @@ inline constexpr const char* kCalibrationKey = "calibration";
 // workspace) and adds the "simulated stereo field" dataset and the "simulated field rig (truth)"
 // stereo calibration result to `workspace`. Deterministic; two 640x480 renders and six PNG
 // writes, so it runs with the demo manifest rather than in the simulation job.
+// The rig that rendered a field: identical pinhole cameras, no distortion, right_from_left a pure
+// shift by the baseline, so the pairs are already rectified (rectification = identity).
+io::CalibrationRecord field_rig(const synth::StereoField& field);
+
 void add_stereo_field_demo(io::Workspace& workspace, const std::filesystem::path& folder, int demo_version);
 
 }  // namespace furrow::app

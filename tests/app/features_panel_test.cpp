@@ -15,6 +15,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "app/panels/features_panel.h"
+#include "app/shell/demo_stereo_field.h"
+#include "app/shell/demo_stereo_field.h"
 #include "app/shell/headless.h"
 #include "app/shell/shell.h"
 #include "core/io/calibration_file.h"
@@ -132,20 +134,7 @@ TEST_F(FeaturesPanelTest, UsesTheWorkspaceStereoCalibrationForDepth) {
   const furrow::synth::StereoField f = furrow::synth::make_stereo_field({});
   cv::imwrite((dir_ / "left_000.png").string(), f.left);
   cv::imwrite((dir_ / "right_000.png").string(), f.right);
-  furrow::io::CalibrationRecord rec;
-  rec.stereo = true;
-  const cv::Matx33d K(f.focal_px, 0, f.principal_px.x, 0, f.focal_px, f.principal_px.y, 0, 0, 1);
-  for (furrow::io::CameraRecord* c : {&rec.cam0, &rec.cam1})
-    c->intrinsics = furrow::camera::Intrinsics::from_opencv(furrow::camera::Model::Pinhole, f.left.cols, f.left.rows, K,
-                                                            cv::Mat::zeros(1, 5, CV_64F));
-  rec.cam0.name = "left";
-  rec.cam1.name = "right";
-  rec.T = cv::Vec3d(-f.baseline_m, 0, 0);
-  rec.rectification.R1 = rec.rectification.R2 = cv::Matx33d::eye();
-  rec.rectification.P1 = cv::Matx34d(f.focal_px, 0, f.principal_px.x, 0, 0, f.focal_px, f.principal_px.y, 0, 0, 0, 1, 0);
-  rec.rectification.P2 = rec.rectification.P1;
-  rec.rectification.P2(0, 3) = -f.focal_px * f.baseline_m;
-  rec.rectification.size = f.left.size();
+  const furrow::io::CalibrationRecord rec = furrow::app::field_rig(f);  // the demo's own rig record
   furrow::io::write_calibration(rec, furrow::io::Format::OpenCv, dir_ / "field_stereo.yaml");
 
   HeadlessWorkbench bench(1400, 850, settings_);
