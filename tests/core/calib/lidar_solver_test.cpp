@@ -14,23 +14,14 @@
 #include "core/calib/lidar_solver.h"
 #include "core/synth/lidar_board_scene.h"
 #include "core/util/error.h"
+#include "tests/sanitizer.h"
 
 namespace furrow::calib {
 namespace {
 
 // Under AddressSanitizer (CI's debug preset, -O0) a solve is ~30x slower, so that run exercises
 // the coverage loop on 3 seeds and the release run checks the statistics (as uncertainty_test).
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitizer = true;
-#else
-constexpr bool kSanitizer = false;
-#endif
-#else
-constexpr bool kSanitizer = false;
-#endif
+constexpr bool kSanitizer = furrow::test::kUnderSanitizer;
 constexpr std::uint64_t kCoverageSeeds = kSanitizer ? 3 : 30;
 
 LidarTarget target_of(const synth::LidarCalBoard& b) {

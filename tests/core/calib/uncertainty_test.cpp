@@ -10,6 +10,7 @@
 
 #include "core/calib/stereo.h"
 #include "tests/core/calib/synthetic_views.h"
+#include "tests/sanitizer.h"
 
 namespace furrow {
 namespace {
@@ -19,17 +20,7 @@ const board::Chessboard kBoard{9, 6, 0.04};
 // Under AddressSanitizer (CI's debug preset builds at -O0) a calibration runs ~30x slower than in
 // release (measured: the 50-seed stereo loop 488 s vs 3.8 s on the shared box), so the sanitizer
 // run exercises the same code on a few seeds and the release run checks the statistics.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitizer = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitizer = true;
-#else
-constexpr bool kSanitizer = false;
-#endif
-#else
-constexpr bool kSanitizer = false;
-#endif
+constexpr bool kSanitizer = furrow::test::kUnderSanitizer;
 constexpr unsigned kSeeds = kSanitizer ? 2 : 50;
 
 // How often |estimate - truth| <= k sigma, per parameter. A non-finite sigma counts as a miss.
