@@ -35,6 +35,7 @@ struct Run {
   double az_gap_sum_deg = 0;         // sum of the azimuth steps between neighbouring points
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   double length = 0;
+  double step_deg = 0;               // the ring's azimuth step (its median gap)
 };
 
 std::string mm(double m) {
@@ -124,6 +125,7 @@ std::vector<Run> ring_runs(const cloud::PointCloud& cloud, const LidarBoardOptio
       ring_runs.erase(ring_runs.begin());
     }
     for (Run& run : ring_runs) {
+      run.step_deg = step_deg;
       if (static_cast<int>(run.pts.size()) < o.min_run_points) continue;
       for (const auto& p : run.pts) run.centroid += p;
       run.centroid /= static_cast<double>(run.pts.size());
@@ -183,8 +185,154 @@ struct Candidate {
   double score = 0;
 };
 
+// The board's outline in its plane. Returns are taken where their beams meet the fitted plane:
+// range noise moves a return along its beam, which on a board turned 35 degrees is a centimetre
+// along the board, while the beam's direction is exact. The rectangle's orientation is that of
+// the minimum-area box of those points over every in-plane angle, so the board may be rolled up
+// to a diamond. Each side is then placed from the ring end points that leave the board through it
+// (each lies on average half a column spacing, along its ring, inside the edge) or, for a side the
+// rings run along (a level board's top and bottom), from the outermost ring, on average half a
+// ring gap inside.
+struct Outline {
+  Eigen::Vector3d a1, a2;             // the rectangle's in-plane axes
+  Eigen::Vector3d centre;
+  std::array<double, 2> extent{};     // measured along a1, a2
+  std::array<bool, 2> from_ends{};    // both sides across that axis placed from ring end points
+  std::array<bool, 2> open{};         // a side across that axis is bounded only by the points (extent a lower bound)
+  bool beyond_beams = false;          // the board's top or bottom ring is the outermost with returns
+  double ring_gap = 0;                // between neighbouring rings on the board
+};
+
+// ring_lo, ring_hi: the outermost rings with returns anywhere in the cloud.
+Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
+  const Eigen::Vector3d& n = d.normal;
+  const Eigen::Vector3d& c = d.centroid;
+  auto on_plane = [&](const Eigen::Vector3d& p) -> Eigen::Vector3d {
+    const double np = n.dot(p);
+    if (std::abs(np) < 0.2 * p.norm()) return p - n * n.dot(p - c);  // grazing beam: the foot of the point
+    return p * (n.dot(c) / np);
+  };
+  // e1 along the longest chord (the rings' direction on the board), e2 across the rings.
+  const RingChord* longest = &d.chords.front();
+  for (const RingChord& ch : d.chords)
+    if ((ch.last - ch.first).norm() > (longest->last - longest->first).norm()) longest = &ch;
+  Eigen::Vector3d e1 = longest->last - longest->first;
+  e1 -= n * n.dot(e1);
+  e1.normalize();
+  const Eigen::Vector3d e2 = n.cross(e1);
+  std::vector<Eigen::Vector2d> uv;
+  uv.reserve(d.points.size());
+  for (const auto& p : d.points) {
+    const Eigen::Vector3d q = on_plane(p) - c;
+    uv.emplace_back(e1.dot(q), e2.dot(q));
+  }
+  auto box_at = [&](double th_deg) {
+    const double ct = std::cos(th_deg * kPi / 180), st = std::sin(th_deg * kPi / 180);
+    Eigen::Vector4d b(1e300, -1e300, 1e300, -1e300);
+    for (const auto& q : uv) {
+      const double u = ct * q.x() + st * q.y(), v = -st * q.x() + ct * q.y();
+      b(0) = std::min(b(0), u), b(1) = std::max(b(1), u), b(2) = std::min(b(2), v), b(3) = std::max(b(3), v);
+    }
+    return b;
+  };
+  auto area = [](const Eigen::Vector4d& b) { return (b(1) - b(0)) * (b(3) - b(2)); };
+  double th = 0;
+  for (double t = 0; t < 90; t += 0.5)
+    if (area(box_at(t)) < area(box_at(th))) th = t;
+  for (double t = th - 0.5; t <= th + 0.5; t += 0.05)
+    if (area(box_at(t)) < area(box_at(th))) th = t;
+  const Eigen::Vector4d box = box_at(th);
+  const double ct = std::cos(th * kPi / 180), st = std::sin(th * kPi / 180);
+  Outline ol;
+  ol.a1 = ct * e1 + st * e2;
+  ol.a2 = -st * e1 + ct * e2;
+  if (d.chords.size() > 1) {
+    double lo = 1e300, hi = -1e300;
+    for (const RingChord& ch : d.chords) {
+      const double v = e2.dot((ch.first + ch.last) / 2 - c);
+      lo = std::min(lo, v), hi = std::max(hi, v);
+    }
+    ol.ring_gap = (hi - lo) / static_cast<double>(d.chords.size() - 1);
+  }
+  // End points by the side they leave through: side 2a + (sign > 0) across axis a.
+  const Eigen::Vector2d mid((box(0) + box(1)) / 2, (box(2) + box(3)) / 2), half((box(1) - box(0)) / 2, (box(3) - box(2)) / 2);
+  std::array<std::vector<double>, 4> side;
+  for (const RingChord& ch : d.chords) {
+    const Eigen::Vector3d f = on_plane(ch.first) - c, l = on_plane(ch.last) - c;
+    const Eigen::Vector2d qf(ol.a1.dot(f), ol.a2.dot(f)), ql(ol.a1.dot(l), ol.a2.dot(l));
+    if ((ql - qf).norm() < 0.1) continue;
+    const Eigen::Vector2d dd = (ql - qf).normalized();
+    for (int end = 0; end < 2; ++end) {
+      const Eigen::Vector2d q = end ? ql : qf, dir = end ? dd : Eigen::Vector2d(-dd), rel = q - mid;
+      double best_t = 1e300;
+      int axis = -1;
+      for (int a = 0; a < 2; ++a) {
+        if (std::abs(dir(a)) < 1e-6) continue;
+        const double t = ((dir(a) > 0 ? 1 : -1) * half(a) - rel(a)) / dir(a);
+        if (t > -0.05 && t < best_t) best_t = t, axis = a;
+      }
+      if (axis < 0 || std::abs(dir(axis)) < 0.5) continue;  // the ring runs along this side
+      const int other = 1 - axis;
+      if (std::abs(rel(other) + best_t * dir(other)) > half(other) - 0.05) continue;  // near a corner
+      const double sg = dir(axis) > 0 ? 1 : -1;
+      side[static_cast<size_t>(2 * axis + (sg > 0))].push_back(q(axis) + sg * 0.5 * ch.spacing_m * std::abs(dir(axis)));
+    }
+  }
+  std::array<double, 4> pos{};
+  for (int a = 0; a < 2; ++a) {
+    ol.from_ends[static_cast<size_t>(a)] = side[static_cast<size_t>(2 * a)].size() >= 2 && side[static_cast<size_t>(2 * a + 1)].size() >= 2;
+    for (int up = 0; up < 2; ++up) {
+      const std::vector<double>& s = side[static_cast<size_t>(2 * a + up)];
+      pos[static_cast<size_t>(2 * a + up)] =
+          s.size() >= 2 ? std::accumulate(s.begin(), s.end(), 0.0) / static_cast<double>(s.size()) : box(2 * a + up);
+    }
+  }
+  // A side the rings run along: the board's highest corner (along e2) lies between the top ring
+  // and the next, which missed the board, so on average half a ring gap above the top ring (and
+  // the lowest corner as far below the bottom ring). With the other axis's sides placed from end
+  // points, that corner fixes the side. (Half a gap beyond the outermost point instead read a
+  // board rolled 10 degrees up to 14 cm tall: on a slanted side that point is near the edge.)
+  // A board reaching beyond the LiDAR's outermost beam has no ring that missed it there; whether
+  // a ring beyond exists is not in the cloud when it hit nothing else (sky), so this only words
+  // the refusal of a board that then reads too small.
+  double top = -1e300, bottom = 1e300;
+  int top_ring = 0, bottom_ring = 0;
+  for (const RingChord& ch : d.chords) {
+    const double v = e2.dot((ch.first + ch.last) / 2 - c);
+    if (v > top) top = v, top_ring = ch.ring;
+    if (v < bottom) bottom = v, bottom_ring = ch.ring;
+  }
+  auto outermost = [&](int r) { return r == ring_lo || r == ring_hi; };
+  for (int k = 0; k < 2; ++k) {
+    const int j = 1 - k;
+    if (ol.from_ends[static_cast<size_t>(k)]) continue;
+    const double mk = (k == 0 ? ol.a1 : ol.a2).dot(e2), mj = (j == 0 ? ol.a1 : ol.a2).dot(e2);
+    for (int up = 0; up < 2; ++up) {
+      const double sg = up ? 1 : -1;
+      const bool is_top = sg * mk > 0;
+      const double corner_v = is_top ? top + ol.ring_gap / 2 : bottom - ol.ring_gap / 2;
+      double& p = pos[static_cast<size_t>(2 * k + up)];
+      ol.beyond_beams = ol.beyond_beams || outermost(is_top ? top_ring : bottom_ring);
+      if (ol.from_ends[static_cast<size_t>(j)] && std::abs(mk) > 0.5) {
+        // The extreme corner: the other axis's side that is further along e2 (or -e2).
+        const double sj = (mj > 0) == is_top ? pos[static_cast<size_t>(2 * j + 1)] : pos[static_cast<size_t>(2 * j)];
+        const double corner_p = (corner_v - sj * mj) / mk;
+        // Inside the points: the ring beyond the top one did not reach (a chord near a sharp
+        // corner too short to keep, a dark patch); the points then only bound the side.
+        if (sg * (corner_p - p) >= 0) p = corner_p;
+        else ol.open[static_cast<size_t>(k)] = true;
+      } else {
+        pos[static_cast<size_t>(2 * k + up)] += sg * 0.5 * ol.ring_gap * std::abs(mk);
+      }
+    }
+  }
+  for (size_t a = 0; a < 2; ++a) ol.extent[a] = pos[2 * a + 1] - pos[2 * a];
+  ol.centre = c + ol.a1 * (pos[0] + pos[1]) / 2 + ol.a2 * (pos[2] + pos[3]) / 2;
+  return ol;
+}
+
 // Fits the plane, chords, size and rectangle for one group of runs.
-Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, const LidarBoardOptions& o) {
+Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, const LidarBoardOptions& o, int ring_lo, int ring_hi) {
   Candidate c;
   LidarBoardDetection& d = c.det;
   std::vector<Eigen::Vector3d> pts;
@@ -229,110 +377,58 @@ Candidate evaluate(std::vector<const Run*> runs, const LidarTarget& target, cons
     double len = 0;
     for (const Run* r : rs) len += (r->pts.back() - r->pts.front()).norm();
     ch.spacing_m = len / std::max(1, ch.points - static_cast<int>(rs.size()));
+    ch.azimuth_step_deg = rs.front()->step_deg;
     d.chords.push_back(ch);
   }
   d.rings = static_cast<int>(d.chords.size());
   d.points = pts;
   for (const Run* r : runs) d.point_indices.insert(d.point_indices.end(), r->index.begin(), r->index.end());
-  // In-plane axes: e1 along the longest chord, e2 completes the frame.
-  const RingChord* longest = &d.chords.front();
-  for (const RingChord& ch : d.chords)
-    if ((ch.last - ch.first).norm() > (longest->last - longest->first).norm()) longest = &ch;
-  Eigen::Vector3d e1 = longest->last - longest->first;
-  e1 -= d.normal * d.normal.dot(e1);
-  e1.normalize();
-  const Eigen::Vector3d e2 = d.normal.cross(e1);
-  std::vector<Eigen::Vector2d> uv;
-  uv.reserve(pts.size());
-  for (const auto& p : pts) uv.emplace_back(e1.dot(p - d.centroid), e2.dot(p - d.centroid));
-  // Minimum-area box over orientations within 45 degrees of the rings.
-  double best_area = 1e300, best_th = 0;
-  Eigen::Vector4d best_box = Eigen::Vector4d::Zero();
-  for (double th = -45; th < 45; th += 0.5) {
-    const double ct = std::cos(th * kPi / 180), st = std::sin(th * kPi / 180);
-    double u0 = 1e300, u1 = -1e300, v0 = 1e300, v1 = -1e300;
-    for (const auto& q : uv) {
-      const double u = ct * q.x() + st * q.y(), v = -st * q.x() + ct * q.y();
-      u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-    }
-    if ((u1 - u0) * (v1 - v0) < best_area) {
-      best_area = (u1 - u0) * (v1 - v0);
-      best_th = th;
-      best_box = {u0, u1, v0, v1};
-    }
-  }
   double spacing = 0;
   for (const RingChord& ch : d.chords) spacing += ch.spacing_m;
   spacing /= static_cast<double>(d.chords.size());
-  double ring_gap = 0;
-  if (d.chords.size() > 1) {
-    double lo = 1e300, hi = -1e300;
-    for (const RingChord& ch : d.chords) {
-      const double v = e2.dot((ch.first + ch.last) / 2 - d.centroid);
-      lo = std::min(lo, v), hi = std::max(hi, v);
-    }
-    ring_gap = (hi - lo) / static_cast<double>(d.chords.size() - 1);
-  }
-  d.ring_spacing_m = ring_gap;
-  // Along the rings the edges are found to one column; across them to one ring gap.
-  // Along the rings: the chords' own lengths, not the box, whose extremes the in-plane part of
-  // the range noise widens by centimetres. A chord's ends lie on average half a spacing inside
-  // each edge; the upper quartile skips chords clipped by a top or bottom edge of a rolled board.
-  std::vector<double> chord_len;
-  {
-    const double cb = std::cos(best_th * kPi / 180), sb = std::sin(best_th * kPi / 180);
-    const Eigen::Vector3d axis = cb * e1 + sb * e2;
-    for (const RingChord& ch : d.chords) chord_len.push_back(std::abs(axis.dot(ch.last - ch.first)) + ch.spacing_m);
-  }
-  std::sort(chord_len.begin(), chord_len.end());
-  const double along = chord_len[std::min(chord_len.size() - 1, chord_len.size() * 3 / 4)];
-  // Across the rings: the spread of the chord centres plus one ring gap (n rings over a board of
-  // height H span H - gap on average). Not the box: a rolled board's chords run across it on a
-  // slant, and their end points with the in-plane part of the noise widened the box by about a
-  // ring gap, so every pose read ~10 cm tall (the +90..140 mm the panel showed).
-  double across = best_box(3) - best_box(2) + ring_gap;
-  if (d.chords.size() > 1) {
-    const double cb = std::cos(best_th * kPi / 180), sb = std::sin(best_th * kPi / 180);
-    const Eigen::Vector3d axis2 = -sb * e1 + cb * e2;
-    double lo = 1e300, hi = -1e300;
-    for (const RingChord& ch : d.chords) {
-      const double v = axis2.dot((ch.first + ch.last) / 2 - d.centroid);
-      lo = std::min(lo, v), hi = std::max(hi, v);
-    }
-    across = hi - lo + ring_gap;
-  }
-  const bool width_along = std::abs(along - target.width_m) + std::abs(across - target.height_m) <=
-                           std::abs(along - target.height_m) + std::abs(across - target.width_m);
-  d.measured_width_m = width_along ? along : across;
-  d.measured_height_m = width_along ? across : along;
+  const Outline ol = fit_outline(d, ring_lo, ring_hi);
+  d.ring_spacing_m = ol.ring_gap;
+  const double e0 = ol.extent[0], e1 = ol.extent[1];
+  const bool width_a1 = std::abs(e0 - target.width_m) + std::abs(e1 - target.height_m) <=
+                        std::abs(e0 - target.height_m) + std::abs(e1 - target.width_m);
+  d.measured_width_m = width_a1 ? e0 : e1;
+  d.measured_height_m = width_a1 ? e1 : e0;
   d.width_error_mm = (d.measured_width_m - target.width_m) * 1000;
   d.height_error_mm = (d.measured_height_m - target.height_m) * 1000;
-  // The known-size rectangle centred on the box (the box is narrower only by the quantisation).
-  const double ct = std::cos(best_th * kPi / 180), st = std::sin(best_th * kPi / 180);
-  const Eigen::Vector3d a1 = ct * e1 + st * e2, a2 = -st * e1 + ct * e2;
-  d.centre = d.centroid + a1 * (best_box(0) + best_box(1)) / 2 + a2 * (best_box(2) + best_box(3)) / 2;
-  const double hu = (width_along ? target.width_m : target.height_m) / 2, hv = (width_along ? target.height_m : target.width_m) / 2;
-  d.outline = {d.centre - a1 * hu - a2 * hv, d.centre + a1 * hu - a2 * hv, d.centre + a1 * hu + a2 * hv, d.centre - a1 * hu + a2 * hv};
-  // Checks, most specific first.
-  const double tol_along = o.size_tolerance_m + spacing, tol_across = o.size_tolerance_m + ring_gap;
-  const double err_along = along - (width_along ? target.width_m : target.height_m);
-  const double err_across = across - (width_along ? target.height_m : target.width_m);
+  d.centre = ol.centre;
+  const double hu = (width_a1 ? target.width_m : target.height_m) / 2, hv = (width_a1 ? target.height_m : target.width_m) / 2;
+  d.outline = {d.centre - ol.a1 * hu - ol.a2 * hv, d.centre + ol.a1 * hu - ol.a2 * hv, d.centre + ol.a1 * hu + ol.a2 * hv,
+               d.centre - ol.a1 * hu + ol.a2 * hv};
+  // Checks, most specific first. A side placed from ring end points is known to about a column
+  // spacing; one placed from the outermost ring to a ring gap, and a ring grazing the edge may
+  // have been too short to keep, hence the wider allowance below.
+  bool size_ok = true, short_across_rings = false;
+  double size_err = 0;
+  for (size_t a = 0; a < 2; ++a) {
+    const double err = ol.extent[a] - (a == 0 ? 2 * hu : 2 * hv);
+    const bool ok = ol.from_ends[a] ? std::abs(err) <= o.size_tolerance_m + spacing
+                                    : err <= o.size_tolerance_m + ol.ring_gap && (ol.open[a] || err >= -(o.size_tolerance_m + 3 * ol.ring_gap));
+    size_ok = size_ok && ok;
+    short_across_rings = short_across_rings || (!ok && !ol.from_ends[a] && err < 0);
+    size_err += ol.from_ends[a] ? std::abs(err) : std::max(0.0, err);
+  }
   if (d.rings < o.min_rings) {
     d.reason = "only " + std::to_string(d.rings) + " ring" + (d.rings == 1 ? "" : "s") + " cross the board (need " +
                std::to_string(o.min_rings) + "): bring it closer or use a taller board";
   } else if (d.plane_rms_m > o.max_plane_rms_m) {
     d.reason = "the board's points are not flat (plane RMS " + mm(d.plane_rms_m) + " mm, limit " + mm(o.max_plane_rms_m) +
                " mm): is it bent, or something touching it?";
-  } else if (std::abs(err_along) > tol_along || err_across > tol_across || err_across < -(tol_across + 2 * ring_gap)) {
+  } else if (!size_ok) {
     d.reason = "the board measures " + m2(d.measured_width_m) + " x " + m2(d.measured_height_m) + " m in the cloud but the target is " +
                m2(target.width_m) + " x " + m2(target.height_m) + " m (width error " + mm(d.measured_width_m - target.width_m) +
-               " mm): check --target (board size and margin), or something covers the board";
+               " mm): check --target (board size and margin), or something covers the board" +
+               (short_across_rings && ol.beyond_beams ? std::string(", or it reaches beyond the LiDAR's outermost beam") : std::string());
   }
   d.found = d.reason.empty();
   if (d.found && d.rings < o.warn_rings)
     d.warnings.push_back("only " + std::to_string(d.rings) + " rings on the board (7 or more recommended): bring it closer");
   c.score = (d.found ? 1e6 : 0) + d.rings * 1000 + static_cast<double>(d.points.size()) / 1000 -
-            (std::abs(err_along) + std::max(0.0, err_across)) * 100;
+            size_err * 100;
   return c;
 }
 
@@ -390,6 +486,8 @@ PlaneFit fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points) {
 
 LidarBoardDetection detect_lidar_board(const cloud::PointCloud& cloud, const LidarTarget& target, const LidarBoardOptions& o) {
   const std::vector<Run> runs = ring_runs(cloud, o);
+  int ring_lo = 1 << 30, ring_hi = -(1 << 30);
+  for (const Run& r : runs) ring_lo = std::min(ring_lo, r.ring), ring_hi = std::max(ring_hi, r.ring);
   const double diag = std::hypot(target.width_m, target.height_m);
   // Runs longer than a board several times the entered size are ground, walls, fences.
   std::vector<int> keep;
@@ -407,7 +505,7 @@ LidarBoardDetection detect_lidar_board(const cloud::PointCloud& cloud, const Lid
     // A plane of the group may hold separate objects (a box face in line with the board).
     for (const std::vector<const Run*>& plane : planar_subgroups(g, o.max_plane_rms_m))
       for (const std::vector<const Run*>& sub : touching_groups(plane)) {
-        Candidate c = evaluate(sub, target, o);
+        Candidate c = evaluate(sub, target, o, ring_lo, ring_hi);
         if (c.det.rings >= o.min_rings) ++considered;
         if (c.score > best.score) best = std::move(c);
       }

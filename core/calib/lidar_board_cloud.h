@@ -36,6 +36,7 @@ struct RingChord {
   int ring = 0;
   Eigen::Vector3d first, last;       // end points (LiDAR frame): just inside the side edges
   double spacing_m = 0;              // mean distance between neighbouring columns along the chord (from its runs' ends)
+  double azimuth_step_deg = 0;       // the ring's azimuth step, one column (0: unknown)
   int points = 0;
 };
 
