@@ -83,6 +83,17 @@ struct PlaneMomentCost {
   }
 };
 
+// The noise is in the range, along the beam, so the distance to the plane is measured along the
+// beam too: the orthogonal distance divided by the cosine between beam and normal, that cosine
+// taken at the current state and held fixed in the solve. Orthogonal distances alone weight each
+// point by that cosine squared, which depends on the plane being solved for, and the fit then
+// tilts every board away from its beams: on a board turned 35 degrees, 2 cm of range noise
+// biased the depth by as much as its 1-sigma.
+double beam_cos_sq(const Eigen::Vector3d& normal, const Eigen::Vector3d& beam) {
+  const double c = normal.dot(beam) / beam.norm();
+  return std::max(0.04, c * c);
+}
+
 PlaneMomentCost plane_moments(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& r0e, const Eigen::Vector3d& n0,
                               double sigma) {
   Eigen::Matrix<double, 7, 7> M = Eigen::Matrix<double, 7, 7>::Zero();
@@ -90,7 +101,7 @@ PlaneMomentCost plane_moments(const std::vector<Eigen::Vector3d>& points, const 
     Eigen::Matrix<double, 7, 1> q;
     const Eigen::Vector3d a = r0e * p;
     q << a, a / p.norm(), 1.0;
-    M += q * q.transpose();
+    M += q * q.transpose() / beam_cos_sq(n0, a);
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> es(M);
   PlaneMomentCost c;
@@ -194,8 +205,24 @@ std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput
         // A beam grazing the board (over 78 degrees from its normal) meets the plane too far
         // from where a small tilt of the plane would put it.
         const Eigen::Vector3d p = end ? ch.last : ch.first;
-        if (std::abs((board_from_lidar.rotation * p.normalized()).z()) < 0.2) continue;
-        out.push_back({i, p, axis, sign, axis == 0 ? w / 2 : h / 2, 0.5 * ch.spacing_m * std::abs(dir(axis))});
+        const Eigen::Vector3d beam = board_from_lidar.rotation * p.normalized();
+        if (std::abs(beam.z()) < 0.2) continue;
+        // The edge lies between this return and where the ring's next column would have met the
+        // board's plane, on average half way. That local step, not the chord's mean spacing: on
+        // a board turned 35 degrees the far edge's columns are wider apart than the near edge's,
+        // and the mean moved every board towards its far edge, a 0.4 mm bias in depth that was as
+        // large as its 1-sigma.
+        double expected = 0.5 * ch.spacing_m * std::abs(dir(axis));
+        if (ch.azimuth_step_deg > 0) {
+          const double step = (end ? 1 : -1) * ch.azimuth_step_deg / kDeg;
+          const Eigen::Vector3d next = board_from_lidar.rotation * (Eigen::AngleAxisd(step, Eigen::Vector3d::UnitZ()) * p.normalized());
+          if (std::abs(next.z()) >= 0.2) {
+            const Eigen::Vector3d& o = board_from_lidar.translation;
+            const Eigen::Vector3d a = o + (-o.z() / beam.z()) * beam, b = o + (-o.z() / next.z()) * next;
+            expected = 0.5 * std::abs((b - a)(axis));
+          }
+        }
+        out.push_back({i, p, axis, sign, axis == 0 ? w / 2 : h / 2, expected});
       }
     }
   }
@@ -231,7 +258,8 @@ void residuals(const camera::Intrinsics& in0, const std::vector<const LidarCalPo
       px_sq.push_back((camera::project(in, s.boards[i] * b.object_points[k]) - b.image_points[k]).squaredNorm());
     const Eigen::Vector3d n = s.boards[i].rotation.col(2);
     for (const Eigen::Vector3d& p : used[i]->lidar.points)
-      plane[i].push_back(n.dot(s.ext_r * corrected(p, s.offset) + s.ext_t - s.boards[i].translation));
+      plane[i].push_back(n.dot(s.ext_r * corrected(p, s.offset) + s.ext_t - s.boards[i].translation) /
+                         std::sqrt(beam_cos_sq(n, s.ext_r * p)));
   }
 }
 

@@ -68,7 +68,7 @@ struct LidarCalResult {
   bool range_offset_estimated = false;
   bool intrinsics_uncertainty_used = false;
   double pixel_sigma_px = 0;           // estimated image noise
-  double plane_sigma_m = 0;            // estimated LiDAR noise along the board normal (mean over poses)
+  double plane_sigma_m = 0;            // estimated LiDAR range noise, along the beams, from the on-board points (mean over poses)
   std::vector<LidarPoseReport> poses;  // every input pose, input order
   int poses_used = 0;
   std::vector<std::string> warnings;
