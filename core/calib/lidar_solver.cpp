@@ -54,61 +54,58 @@ struct CornerCost {
   }
 };
 
-// All of one pose's point-to-plane terms at once. Point j's distance is w . q_j with
-// q_j = (a_j, u_j, 1), a_j = R0e p_j, u_j = a_j / |p_j|, and w = (m, -offset m, n . (te - tb)),
-// m the board normal taken into the (R0e-rotated) LiDAR frame. The sum of squares is w' M w with
-// M = sum q_j q_j', so the 7 residuals sqrt(Lambda) V' w (M = V Lambda V') have exactly the cost
-// and the Jacobian products of the per-point residuals, at a fraction of the evaluations.
-// Outlying points were already removed by the board detector's plane check.
-struct PlaneMomentCost {
-  Eigen::Matrix<double, 7, 7> root;  // sqrt(Lambda) V' / sigma
-  Eigen::Vector3d n0;                // R0_board * e_z
-  template <typename T>
-  bool operator()(const T* erot, const T* et, const T* brot, const T* bt, const T* off, T* res) const {
-    const T z[3] = {T(n0.x()), T(n0.y()), T(n0.z())};
-    T n[3];
+// One pose's on-board returns against its board's plane, in range: each measured range (less
+// the range offset) against where its beam, whose direction is exact, meets the plane. The noise
+// is in the range alone, so this is a plain regression. Distances to the plane put the noisy
+// point into the regressor instead: orthogonal ones weight each point by the beam-normal cosine
+// squared, which depends on the plane being solved and tilted boards away from their beams, and
+// even divided by a fixed cosine they biased the depth by about half its 1-sigma (boards 1.5-3 m
+// away, 2 cm noise). The plane enters through m = R_e^T n (the board normal in the R0e-rotated
+// LiDAR frame) and g = n . (t_b - t_e) (the LiDAR's distance to it), the same for every return
+// of the pose, so they and their derivatives are computed once with jets and each return adds a
+// dot product and a division: the range of return j along its beam u_j is g / (m . u_j). As fast
+// as the 7-residual moment form of the plane distance it replaced (60 seeds, both targets, with
+// their scenes: 4.9 s against 4.6 s); one auto-differentiated block per return took 13.3 s.
+class PoseRangeCost final : public ceres::CostFunction {
+ public:
+  PoseRangeCost(std::vector<Eigen::Vector3d> beams, std::vector<double> ranges, const Eigen::Vector3d& n0, double inv_sigma)
+      : beams_(std::move(beams)), ranges_(std::move(ranges)), n0_(n0), inv_sigma_(inv_sigma) {
+    set_num_residuals(static_cast<int>(beams_.size()));
+    *mutable_parameter_block_sizes() = {3, 3, 3, 3, 1};  // erot, et, brot, bt, range offset
+  }
+
+  bool Evaluate(double const* const* x, double* res, double** jac) const override {
+    using J = ceres::Jet<double, 12>;
+    J erot[3], et[3], brot[3], bt[3];
+    for (int k = 0; k < 3; ++k) {
+      erot[k] = J(x[0][k], k), et[k] = J(x[1][k], 3 + k), brot[k] = J(x[2][k], 6 + k), bt[k] = J(x[3][k], 9 + k);
+    }
+    const J z[3] = {J(n0_.x()), J(n0_.y()), J(n0_.z())};
+    J n[3], m[3];
     ceres::AngleAxisRotatePoint(brot, z, n);
-    const T back[3] = {-erot[0], -erot[1], -erot[2]};
-    T m[3];
+    const J back[3] = {-erot[0], -erot[1], -erot[2]};
     ceres::AngleAxisRotatePoint(back, n, m);
-    T w[7];
-    for (int k = 0; k < 3; ++k) w[k] = m[k], w[k + 3] = -off[0] * m[k];
-    w[6] = n[0] * (et[0] - bt[0]) + n[1] * (et[1] - bt[1]) + n[2] * (et[2] - bt[2]);
-    for (int r = 0; r < 7; ++r) {
-      T acc = T(0);
-      for (int k = 0; k < 7; ++k) acc += T(root(r, k)) * w[k];
-      res[r] = acc;
+    const J g = n[0] * (bt[0] - et[0]) + n[1] * (bt[1] - et[1]) + n[2] * (bt[2] - et[2]);
+    const double off = x[4][0];
+    for (size_t j = 0; j < beams_.size(); ++j) {
+      const Eigen::Vector3d& u = beams_[j];
+      const J range = g / (m[0] * u.x() + m[1] * u.y() + m[2] * u.z());
+      res[j] = (ranges_[j] - off - range.a) * inv_sigma_;
+      if (!jac) continue;
+      for (size_t b = 0; b < 4; ++b)
+        if (jac[b])
+          for (size_t k = 0; k < 3; ++k) jac[b][3 * j + k] = -range.v[static_cast<Eigen::Index>(3 * b + k)] * inv_sigma_;
+      if (jac[4]) jac[4][j] = -inv_sigma_;
     }
     return true;
   }
+
+ private:
+  std::vector<Eigen::Vector3d> beams_;  // R0e * p / |p|
+  std::vector<double> ranges_;          // |p|, measured
+  Eigen::Vector3d n0_;                  // R0_board * e_z
+  double inv_sigma_;
 };
-
-// The noise is in the range, along the beam, so the distance to the plane is measured along the
-// beam too: the orthogonal distance divided by the cosine between beam and normal, that cosine
-// taken at the current state and held fixed in the solve. Orthogonal distances alone weight each
-// point by that cosine squared, which depends on the plane being solved for, and the fit then
-// tilts every board away from its beams: on a board turned 35 degrees, 2 cm of range noise
-// biased the depth by as much as its 1-sigma.
-double beam_cos_sq(const Eigen::Vector3d& normal, const Eigen::Vector3d& beam) {
-  const double c = normal.dot(beam) / beam.norm();
-  return std::max(0.04, c * c);
-}
-
-PlaneMomentCost plane_moments(const std::vector<Eigen::Vector3d>& points, const Eigen::Matrix3d& r0e, const Eigen::Vector3d& n0,
-                              double sigma) {
-  Eigen::Matrix<double, 7, 7> M = Eigen::Matrix<double, 7, 7>::Zero();
-  for (const Eigen::Vector3d& p : points) {
-    Eigen::Matrix<double, 7, 1> q;
-    const Eigen::Vector3d a = r0e * p;
-    q << a, a / p.norm(), 1.0;
-    M += q * q.transpose() / beam_cos_sq(n0, a);
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix<double, 7, 7>> es(M);
-  PlaneMomentCost c;
-  c.n0 = n0;
-  c.root = es.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal() * es.eigenvectors().transpose() / sigma;
-  return c;
-}
 
 // A ring's end point on the board against the board edge it leaves through: the last return
 // lies on average half a column spacing inside the edge (uniform over one spacing). The point is
@@ -246,7 +243,7 @@ camera::Intrinsics unpack(camera::Intrinsics in, const std::array<double, 9>& v)
   return in;
 }
 
-// Raw (unwhitened) residuals of the current state: pixel errors and point-to-plane distances.
+// Raw (unwhitened) residuals of the current state: pixel errors and range errors to the planes.
 void residuals(const camera::Intrinsics& in0, const std::vector<const LidarCalPoseInput*>& used, const State& s,
                std::vector<double>& px_sq, std::vector<std::vector<double>>& plane) {
   const camera::Intrinsics in = unpack(in0, s.intr);
@@ -256,10 +253,13 @@ void residuals(const camera::Intrinsics& in0, const std::vector<const LidarCalPo
     const BoardInImage& b = used[i]->image;
     for (size_t k = 0; k < b.object_points.size(); ++k)
       px_sq.push_back((camera::project(in, s.boards[i] * b.object_points[k]) - b.image_points[k]).squaredNorm());
+    // As PoseRangeCost: measured range less offset against the range to the plane along the beam.
     const Eigen::Vector3d n = s.boards[i].rotation.col(2);
-    for (const Eigen::Vector3d& p : used[i]->lidar.points)
-      plane[i].push_back(n.dot(s.ext_r * corrected(p, s.offset) + s.ext_t - s.boards[i].translation) /
-                         std::sqrt(beam_cos_sq(n, s.ext_r * p)));
+    for (const Eigen::Vector3d& p : used[i]->lidar.points) {
+      const double along = n.dot(s.ext_r * p.normalized());
+      if (std::abs(along) < 1e-9) continue;
+      plane[i].push_back(p.norm() - s.offset - n.dot(s.boards[i].translation - s.ext_t) / along);
+    }
   }
 }
 
@@ -268,9 +268,19 @@ Noise estimate_noise(const camera::Intrinsics& in, const std::vector<const Lidar
   std::vector<std::vector<double>> pl;
   residuals(in, used, s, px, pl);
   Noise n;
+  // Pixels: from each pose's camera-only fit (its PnP pose), whose residuals have exactly
+  // 2 x corners - 6 degrees of freedom. The joint fit's residuals are larger, since the LiDAR
+  // holds the board poses too: with a plain board's 4 corners (2 degrees of freedom a pose) that
+  // read the pixel noise, and with it the sigma, about 1.3 times too large.
   double sum = 0;
-  for (double v : px) sum += v;
-  const double dof = 2.0 * static_cast<double>(px.size()) - 6.0 * static_cast<double>(used.size());
+  size_t corners = 0;
+  for (const LidarCalPoseInput* p : used) {
+    const BoardInImage& b = p->image;
+    for (size_t k = 0; k < b.object_points.size(); ++k)
+      sum += (camera::project(in, b.camera_from_board * b.object_points[k]) - b.image_points[k]).squaredNorm();
+    corners += b.object_points.size();
+  }
+  const double dof = 2.0 * static_cast<double>(corners) - 6.0 * static_cast<double>(used.size());
   n.px = std::max(0.02, std::sqrt(sum / std::max(1.0, dof)));
   for (const auto& r : pl) {
     double ss = 0;
@@ -314,9 +324,18 @@ void build(Built& bp, const camera::Intrinsics& in, const camera::Intrinsics& si
           new CornerCost{s.boards[i].rotation * b.object_points[k], b.image_points[k], 1.0 / noise.px, in.model});
       P.AddResidualBlock(c, new ceres::HuberLoss(o.huber_k), bp.brot[i].data(), bp.bt[i].data(), bp.intr.data());
     }
-    auto* c = new ceres::AutoDiffCostFunction<PlaneMomentCost, 7, 3, 3, 3, 3, 1>(
-        new PlaneMomentCost(plane_moments(used[i]->lidar.points, s.ext_r, s.boards[i].rotation.col(2), noise.plane[i])));
-    P.AddResidualBlock(c, nullptr, bp.erot, bp.et, bp.brot[i].data(), bp.bt[i].data(), bp.off);
+    std::vector<Eigen::Vector3d> beams;
+    std::vector<double> ranges;
+    for (const Eigen::Vector3d& p : used[i]->lidar.points) {
+      // A beam within 6 degrees of grazing meets the plane too far off for a small tilt.
+      const Eigen::Vector3d u = s.ext_r * p.normalized();
+      if (std::abs(s.boards[i].rotation.col(2).dot(u)) < 0.1) continue;
+      beams.push_back(u);
+      ranges.push_back(p.norm());
+    }
+    if (!beams.empty())
+      P.AddResidualBlock(new PoseRangeCost(std::move(beams), std::move(ranges), s.boards[i].rotation.col(2), 1.0 / noise.plane[i]),
+                         nullptr, bp.erot, bp.et, bp.brot[i].data(), bp.bt[i].data(), bp.off);
   }
   for (const EdgeObs& e : edge_observations(used, s, w, h)) {
     auto* c = new ceres::AutoDiffCostFunction<EdgeCost, 1, 3, 3, 3, 3>(new EdgeCost{

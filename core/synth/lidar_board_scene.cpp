@@ -196,9 +196,10 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
   LidarCalScenes out;
   LidarCalSceneOptions& o = out.options;
   o = options;
-  if (o.failure == LidarCalFailure::FewRings) {
+  if (o.failure == LidarCalFailure::FewRings) {  // a level board far away
     o.min_board_distance_m = 6.3;
     o.max_board_distance_m = 7.0;
+    o.max_board_roll_deg = std::min(o.max_board_roll_deg, 10.0);
   }
   if (o.failure == LidarCalFailure::UpsideDown) o.camera_from_lidar = o.camera_from_lidar * upside_down();
   o.validate();
@@ -241,6 +242,11 @@ LidarCalScenes simulate_lidar_cal(const LidarCalSceneOptions& options) {
       bool ok = cam_from_board.inverse().translation.z() < 0;  // printed face towards the camera
       for (const Eigen::Vector3d& c : outline) {
         const Eigen::Vector3d pw = world_from_board * c, pc = cam_from_board * c;
+        // Within the LiDAR's beams, with a ring passing beyond each corner as in a good capture
+        // (the detector copes with a board reaching past them, but cannot check its size then).
+        const Eigen::Vector3d pl = world_from_lidar.inverse() * pw;
+        const double el_deg = std::atan2(pl.z(), std::hypot(pl.x(), pl.y())) / kDeg;
+        ok = ok && el_deg > o.lidar.elevations_deg.front() + 0.5 && el_deg < o.lidar.elevations_deg.back() - 0.5;
         if (pw.z() < 0.15 || pc.z() <= 0.3 || (o.field && std::abs(pw.y()) > 1.45)) {  // field: between the rows
           ok = false;
           break;

@@ -63,11 +63,14 @@ struct LidarCalSceneOptions {
   LidarCalFailure failure = LidarCalFailure::None;
   int poses = 10;
   double lidar_height_m = 1.0;
-  double min_board_distance_m = 2.0;       // board centre from the LiDAR (FewRings overrides)
-  double max_board_distance_m = 4.0;
+  // Poses as the capture guide (docs/capture.md) asks for: the board 1.5-3 m away, turned, tilted
+  // and rolled in its own plane up to a diamond, since ring end points on slanted edges pin the
+  // LiDAR's height, which a level board's rings (2 degrees apart) leave loose.
+  double min_board_distance_m = 1.5;       // board centre from the LiDAR (FewRings overrides)
+  double max_board_distance_m = 3.0;
   double max_board_yaw_deg = 35;
   double max_board_pitch_deg = 20;
-  double max_board_roll_deg = 10;
+  double max_board_roll_deg = 40;
   // A field around the board: stones on the ground, maize rows on both sides beyond 1.6 m and a
   // cage wall 12 m ahead; the board then stays in the corridor between the rows, with every corner
   // in plain view of the camera. Drawn from its own random stream, so the board poses and LiDAR

@@ -22,9 +22,10 @@ void expect_found_on_truth(const synth::LidarCalScenes& s, const LidarTarget& ta
   for (const synth::LidarCalPose& p : s.poses) {
     const LidarBoardDetection d = detect_lidar_board(p.scan.cloud, target);
     ASSERT_TRUE(d.found) << "pose " << p.index << ": " << d.reason;
-    // A ring grazing the board's top or bottom edge with fewer than 5 returns is not counted.
+    // A ring grazing the board's top or bottom edge (or, rolled, its top and bottom corners)
+    // with fewer than 5 returns or under 10 cm is not counted.
     EXPECT_LE(d.rings, p.board_rings) << "pose " << p.index;
-    EXPECT_GE(d.rings, p.board_rings - 1) << "pose " << p.index;
+    EXPECT_GE(d.rings, p.board_rings - 2) << "pose " << p.index;
     // Every point taken as board lies on the true board (range noise 2 cm: 5 sigma).
     for (const Eigen::Vector3d& q : d.points) ASSERT_LT(distance_to_board(p.lidar_from_board, q), 0.1) << "pose " << p.index;
     // point_indices name the input points (the panel colours them as "board"), and they are the board's returns.
@@ -49,6 +50,32 @@ TEST(LidarBoardCloud, FindsTheChessboardInEveryPose) {
   synth::LidarCalSceneOptions o;
   o.seed = 3;
   expect_found_on_truth(synth::simulate_lidar_cal(o), chessboard_target());
+}
+
+// Boards rolled in their own plane towards a diamond: every side is crossed by rings, so both
+// the width and the height come from ring end points, to about a column spacing (0.5-1 cm at
+// 1.5-3 m; seeds 30-33 read within 13 mm, centres within 4 mm) rather than a ring gap. (Before,
+// a size from chord extents refused boards rolled beyond about 10 degrees.)
+TEST(LidarBoardCloud, MeasuresABoardRolledTowardsADiamond) {
+  int rolled = 0;
+  for (std::uint64_t seed = 30; seed < 34; ++seed) {
+    synth::LidarCalSceneOptions o;
+    o.seed = seed;
+    o.max_board_roll_deg = 45;
+    const synth::LidarCalScenes s = synth::simulate_lidar_cal(o);
+    for (const synth::LidarCalPose& p : s.poses) {
+      // The roll: how far the board's x axis (its width) leaves the LiDAR's horizontal plane.
+      const double roll_deg = std::asin(std::abs(p.lidar_from_board.rotation.col(0).z())) * 180 / 3.14159265358979;
+      const LidarBoardDetection d = detect_lidar_board(p.scan.cloud, chessboard_target());
+      ASSERT_TRUE(d.found) << "seed " << seed << " pose " << p.index << " (roll " << roll_deg << " deg): " << d.reason;
+      if (roll_deg < 25 || roll_deg > 65) continue;
+      ++rolled;
+      EXPECT_LT(std::abs(d.width_error_mm), 20) << "seed " << seed << " pose " << p.index;
+      EXPECT_LT(std::abs(d.height_error_mm), 20) << "seed " << seed << " pose " << p.index;
+      EXPECT_LT((d.centre - p.lidar_from_board.translation).norm(), 0.01) << "seed " << seed << " pose " << p.index;
+    }
+  }
+  EXPECT_GE(rolled, 8);
 }
 
 TEST(LidarBoardCloud, FindsAPlainBoard) {

@@ -4,9 +4,11 @@
 // projections plus Gaussian pixel noise (no rendering) so the 30-seed runs stay fast.
 #include <gtest/gtest.h>
 
-#include <cmath>
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
 
 #include "core/calib/lidar_board_cloud.h"
@@ -139,29 +141,45 @@ void expect_coverage(bool plain) {
 }
 
 // A measuring run, not a check (disabled; run it by name): per-seed rotation and translation
-// error and the solve's own 1-sigma over the coverage seeds for both targets, and how many are
-// within 0.2 degree and 1 cm.
+// error and the solve's own 1-sigma for both targets from seed 100 on, how many are within 0.2
+// degree and 1 cm, and per axis the mean signed error (a bias) and the 1-sigma coverage.
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='LidarSolver.DISABLED_AccuracyOverSeeds'  (one command line)
+// FURROW_LIDAR_SEEDS=N runs N seeds (default 30, the coverage seeds 100-129).
 TEST(LidarSolver, DISABLED_AccuracyOverSeeds) {
   LidarCalOptions opt;
   opt.leave_one_out = false;
+  const char* env = std::getenv("FURROW_LIDAR_SEEDS");
+  const int seeds = env ? std::clamp(std::atoi(env), 1, 1000) : 30;
   for (const bool plain : {false, true}) {
     int rot_ok = 0, trans_ok = 0;
-    for (std::uint64_t seed = 100; seed < 130; ++seed) {
+    Eigen::Matrix<double, 6, 1> sum = Eigen::Matrix<double, 6, 1>::Zero();
+    std::array<int, 6> in1{};
+    double rot_max = 0, trans_max = 0;
+    for (std::uint64_t seed = 100; seed < 100 + static_cast<std::uint64_t>(seeds); ++seed) {
       const synth::LidarCalScenes s = scenes(plain, seed);
       const LidarCalResult r = solve(s, seed, opt);
       const double rot = r.camera_from_lidar.rotation_angle_deg_to(s.camera_from_lidar);
       const double dt = (r.camera_from_lidar.translation - s.camera_from_lidar.translation).norm();
       rot_ok += rot <= 0.2, trans_ok += dt <= 0.01;
+      rot_max = std::max(rot_max, rot), trans_max = std::max(trans_max, dt);
       const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
-      std::printf("%s seed %3d: rotation %.3f deg (sigma %.3f)  translation %.2f cm (sigma %.2f)  per axis |e|/sigma rx ry rz tx ty tz:",
+      sum += e;
+      std::printf("%s seed %3d: rotation %.3f deg (sigma %.3f)  translation %.2f cm (sigma %.2f)  per axis e/sigma rx ry rz tx ty tz:",
                   plain ? "rect " : "chess", static_cast<int>(seed), rot, r.sigma.head<3>().norm() * 180 / M_PI, dt * 100,
                   r.sigma.tail<3>().norm() * 100);
-      for (int k = 0; k < 6; ++k) std::printf(" %.3f/%.3f", std::abs(e(k)) * (k < 3 ? 180 / M_PI : 100), r.sigma(k) * (k < 3 ? 180 / M_PI : 100));
+      for (int k = 0; k < 6; ++k) {
+        std::printf(" %.3f/%.3f", e(k) * (k < 3 ? 180 / M_PI : 100), r.sigma(k) * (k < 3 ? 180 / M_PI : 100));
+        in1[static_cast<size_t>(k)] += std::abs(e(k)) <= r.sigma(k);
+      }
       std::printf("\n");
     }
-    std::printf("%s: within 0.2 deg %d/30, within 1 cm %d/30\n", plain ? "rect" : "chessboard", rot_ok, trans_ok);
+    std::printf("%s: within 0.2 deg %d/%d, within 1 cm %d/%d (worst %.3f deg, %.2f cm)\n", plain ? "rect" : "chessboard", rot_ok, seeds,
+                trans_ok, seeds, rot_max, trans_max * 100);
+    std::printf("  mean error (deg, cm) and 1-sigma coverage per axis rx ry rz tx ty tz:");
+    for (int k = 0; k < 6; ++k)
+      std::printf(" %.3f %d/%d", sum(k) / seeds * (k < 3 ? 180 / M_PI : 100), in1[static_cast<size_t>(k)], seeds);
+    std::printf("\n");
   }
 }
 
@@ -174,9 +192,12 @@ TEST(LidarSolver, WarnsWhenAllBoardsAreParallel) {
   bool warned = false;
   for (const std::string& w : r.warnings) warned = warned || w.find("the boards are nearly parallel") != std::string::npos;
   EXPECT_TRUE(warned);
-  // The good spread of seed 11 gives a sigma several times smaller.
+  // Parallel, level boards leave the translation within their plane to the edges, and the
+  // height to the ring gaps alone (seed 21: ty 1-sigma 11 cm); the turned, tilted and rolled
+  // boards of seed 11 pin it (0.3 cm).
   const LidarCalResult good = solve(scenes(false, 11), 11);
-  EXPECT_GT(r.rotation_sigma_deg, 2 * good.rotation_sigma_deg);
+  EXPECT_GT(r.translation_sigma_m, 5 * good.translation_sigma_m);
+  EXPECT_GT(r.sigma(4), 10 * good.sigma(4));
 }
 
 TEST(LidarSolver, LidarUpsideDownIsSolvedAndSaid) {

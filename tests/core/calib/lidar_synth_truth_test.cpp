@@ -51,8 +51,8 @@ TEST(LidarSynthTruth, TargetFromTruthYamlFitsTheSimulatedBoard) {
   for (const synth::LidarCalPose& p : scenes.poses) {
     const LidarBoardDetection d = detect_lidar_board(cloud::read_cloud(dir / ("cloud_00" + std::to_string(p.index) + ".pcd")).cloud, target);
     ASSERT_TRUE(d.found) << "pose " << p.index << ": " << d.reason;
-    // Along the rings the edges are found to about one column (1.5 cm at 4 m) and read 15-29 mm
-    // large (docs/lidar.md); across them to a ring gap (2 degrees: 7-14 cm at 2-4 m).
+    // Sides crossed by rings are found to about one column (1 cm at 3 m); sides the rings run
+    // along to a ring gap (2 degrees: 5-10 cm at 1.5-3 m).
     EXPECT_LT(std::abs(d.width_error_mm), 45) << "pose " << p.index;
     EXPECT_LT(std::abs(d.height_error_mm), 1000 * d.ring_spacing_m + 30) << "pose " << p.index;
     EXPECT_LT((d.centre - p.lidar_from_board.translation).norm(), 0.06) << "pose " << p.index;
