@@ -204,7 +204,7 @@ TEST(LidarSolver, LidarUpsideDownIsSolvedAndSaid) {
   const synth::LidarCalScenes s = scenes(false, 22, synth::LidarCalFailure::UpsideDown);
   const LidarCalResult r = solve(s, 22);
   // Solved, not flipped or mirrored (that would be degrees off); how close one draw comes is
-  // what the 30-seed tests above measure (this one: 0.204 deg with a sigma of 0.114).
+  // what the 30-seed tests above measure.
   EXPECT_LT(r.camera_from_lidar.rotation_angle_deg_to(s.camera_from_lidar), 0.3);
   EXPECT_LT((r.camera_from_lidar.translation - s.camera_from_lidar.translation).norm(), 0.015);
   const Eigen::Matrix<double, 6, 1> e = error_of(r, s.camera_from_lidar);
