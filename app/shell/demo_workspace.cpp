@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when the demo's contents change so old copies are regenerated.
-constexpr int kDemoVersion = 4;  // 4: the stereo field scene (Features depth CDF); the camera-LiDAR set from the one simulator
+constexpr int kDemoVersion = 5;  // 4: the stereo field scene (Features depth CDF), the camera-LiDAR set from the one simulator; 5: its boards rolled and nearer
 constexpr const char* kOpencvData = "/usr/share/doc/opencv-doc/examples/data";
 
 bool demo_is_current(const fs::path& dir) {

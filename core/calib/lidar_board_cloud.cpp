@@ -203,7 +203,8 @@ struct Outline {
   double ring_gap = 0;                // between neighbouring rings on the board
 };
 
-// ring_lo, ring_hi: the outermost rings with returns anywhere in the cloud.
+// ring_lo, ring_hi: the outermost rings of the cloud's runs (after the ROI and the run filters;
+// ring ids are taken to follow elevation, as Velodyne's and the simulator's do).
 Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
   const Eigen::Vector3d& n = d.normal;
   const Eigen::Vector3d& c = d.centroid;
@@ -236,11 +237,12 @@ Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
     return b;
   };
   auto area = [](const Eigen::Vector4d& b) { return (b(1) - b(0)) * (b(3) - b(2)); };
-  double th = 0;
-  for (double t = 0; t < 90; t += 0.5)
-    if (area(box_at(t)) < area(box_at(th))) th = t;
-  for (double t = th - 0.5; t <= th + 0.5; t += 0.05)
-    if (area(box_at(t)) < area(box_at(th))) th = t;
+  double th = 0, best = area(box_at(0));
+  for (double t = 0.5; t < 90; t += 0.5)
+    if (const double a = area(box_at(t)); a < best) th = t, best = a;
+  const double coarse = th;
+  for (double t = coarse - 0.5; t <= coarse + 0.5; t += 0.05)
+    if (const double a = area(box_at(t)); a < best) th = t, best = a;
   const Eigen::Vector4d box = box_at(th);
   const double ct = std::cos(th * kPi / 180), st = std::sin(th * kPi / 180);
   Outline ol;

@@ -66,6 +66,10 @@ struct CornerCost {
 // dot product and a division: the range of return j along its beam u_j is g / (m . u_j). As fast
 // as the 7-residual moment form of the plane distance it replaced (60 seeds, both targets, with
 // their scenes: 4.9 s against 4.6 s); one auto-differentiated block per return took 13.3 s.
+// A beam within 6 degrees of grazing the board meets its plane too far off for a small tilt:
+// left out of the problem and of the noise estimate alike.
+bool grazing(const Eigen::Vector3d& normal, const Eigen::Vector3d& beam) { return std::abs(normal.dot(beam)) < 0.1; }
+
 class PoseRangeCost final : public ceres::CostFunction {
  public:
   PoseRangeCost(std::vector<Eigen::Vector3d> beams, std::vector<double> ranges, const Eigen::Vector3d& n0, double inv_sigma)
@@ -89,7 +93,9 @@ class PoseRangeCost final : public ceres::CostFunction {
     const double off = x[4][0];
     for (size_t j = 0; j < beams_.size(); ++j) {
       const Eigen::Vector3d& u = beams_[j];
-      const J range = g / (m[0] * u.x() + m[1] * u.y() + m[2] * u.z());
+      const J along = m[0] * u.x() + m[1] * u.y() + m[2] * u.z();
+      if (std::abs(along.a) < 1e-3) return false;  // a step turned the plane onto the beam: Ceres shortens it
+      const J range = g / along;
       res[j] = (ranges_[j] - off - range.a) * inv_sigma_;
       if (!jac) continue;
       for (size_t b = 0; b < 4; ++b)
@@ -257,7 +263,7 @@ void residuals(const camera::Intrinsics& in0, const std::vector<const LidarCalPo
     const Eigen::Vector3d n = s.boards[i].rotation.col(2);
     for (const Eigen::Vector3d& p : used[i]->lidar.points) {
       const double along = n.dot(s.ext_r * p.normalized());
-      if (std::abs(along) < 1e-9) continue;
+      if (grazing(n, s.ext_r * p.normalized())) continue;  // as in build(): not in the problem
       plane[i].push_back(p.norm() - s.offset - n.dot(s.boards[i].translation - s.ext_t) / along);
     }
   }
@@ -268,8 +274,9 @@ Noise estimate_noise(const camera::Intrinsics& in, const std::vector<const Lidar
   std::vector<std::vector<double>> pl;
   residuals(in, used, s, px, pl);
   Noise n;
-  // Pixels: from each pose's camera-only fit (its PnP pose), whose residuals have exactly
-  // 2 x corners - 6 degrees of freedom. The joint fit's residuals are larger, since the LiDAR
+  // Pixels: from each pose's camera-only fit (its PnP pose), whose residuals have 2 x corners - 6
+  // degrees of freedom (exactly for a pinhole camera; a fisheye's PnP runs on undistorted points,
+  // so there this reads the noise slightly high). The joint fit's residuals are larger, since the LiDAR
   // holds the board poses too: with a plain board's 4 corners (2 degrees of freedom a pose) that
   // read the pixel noise, and with it the sigma, about 1.3 times too large.
   double sum = 0;
@@ -327,15 +334,15 @@ void build(Built& bp, const camera::Intrinsics& in, const camera::Intrinsics& si
     std::vector<Eigen::Vector3d> beams;
     std::vector<double> ranges;
     for (const Eigen::Vector3d& p : used[i]->lidar.points) {
-      // A beam within 6 degrees of grazing meets the plane too far off for a small tilt.
       const Eigen::Vector3d u = s.ext_r * p.normalized();
-      if (std::abs(s.boards[i].rotation.col(2).dot(u)) < 0.1) continue;
+      if (grazing(s.boards[i].rotation.col(2), u)) continue;
       beams.push_back(u);
       ranges.push_back(p.norm());
     }
-    if (!beams.empty())
-      P.AddResidualBlock(new PoseRangeCost(std::move(beams), std::move(ranges), s.boards[i].rotation.col(2), 1.0 / noise.plane[i]),
-                         nullptr, bp.erot, bp.et, bp.brot[i].data(), bp.bt[i].data(), bp.off);
+    require(!beams.empty(), "camera-LiDAR calibration: every LiDAR return of " + used[i]->name +
+                                " grazes its board (within 6 degrees): turn the board towards the LiDAR");
+    P.AddResidualBlock(new PoseRangeCost(std::move(beams), std::move(ranges), s.boards[i].rotation.col(2), 1.0 / noise.plane[i]),
+                       nullptr, bp.erot, bp.et, bp.brot[i].data(), bp.bt[i].data(), bp.off);
   }
   for (const EdgeObs& e : edge_observations(used, s, w, h)) {
     auto* c = new ceres::AutoDiffCostFunction<EdgeCost, 1, 3, 3, 3, 3>(new EdgeCost{

@@ -1,9 +1,9 @@
 // Camera-LiDAR extrinsic calibration from board poses: a closed-form start (Kabsch on the board
 // normals and centre offsets, then the translation from the plane equations), then one Ceres
 // problem over all poses: every chessboard corner (or clicked corner) reprojected through the
-// board's pose in the camera, every on-board LiDAR point onto that board's plane through
-// camera_from_lidar (summed exactly through the points' moments), and every ring end point
-// against the board edge it leaves through; Huber loss on the whitened corner and edge
+// board's pose in the camera, every on-board LiDAR return's range against where its beam meets
+// that board's plane through camera_from_lidar, and every ring end point against the board
+// edge it leaves through; Huber loss on the whitened corner and edge
 // residuals. The 1-sigma of camera_from_lidar comes
 // from the problem's information matrix with the board poses marginalised, and with the
 // intrinsics' own 1-sigma carried in when known. Per-pose errors and a leave-one-out check.
