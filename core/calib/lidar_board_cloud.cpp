@@ -191,8 +191,8 @@ struct Candidate {
 // the minimum-area box of those points over every in-plane angle, so the board may be rolled up
 // to a diamond. Each side is then placed from the ring end points that leave the board through it
 // (each lies on average half a column spacing, along its ring, inside the edge) or, for a side the
-// rings run along (a level board's top and bottom), from the outermost ring, on average half a
-// ring gap inside.
+// rings run along (a level board's top and bottom), from the board's extreme corner, on average
+// half a ring gap beyond the outermost ring (below).
 struct Outline {
   Eigen::Vector3d a1, a2;             // the rectangle's in-plane axes
   Eigen::Vector3d centre;
@@ -248,14 +248,15 @@ Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
   Outline ol;
   ol.a1 = ct * e1 + st * e2;
   ol.a2 = -st * e1 + ct * e2;
-  if (d.chords.size() > 1) {
-    double lo = 1e300, hi = -1e300;
-    for (const RingChord& ch : d.chords) {
-      const double v = e2.dot((ch.first + ch.last) / 2 - c);
-      lo = std::min(lo, v), hi = std::max(hi, v);
-    }
-    ol.ring_gap = (hi - lo) / static_cast<double>(d.chords.size() - 1);
+  // The outermost rings across the board (their chord centres along e2) and the gap between rings.
+  double top = -1e300, bottom = 1e300;
+  int top_ring = 0, bottom_ring = 0;
+  for (const RingChord& ch : d.chords) {
+    const double v = e2.dot((ch.first + ch.last) / 2 - c);
+    if (v > top) top = v, top_ring = ch.ring;
+    if (v < bottom) bottom = v, bottom_ring = ch.ring;
   }
+  if (d.chords.size() > 1) ol.ring_gap = (top - bottom) / static_cast<double>(d.chords.size() - 1);
   // End points by the side they leave through: side 2a + (sign > 0) across axis a.
   const Eigen::Vector2d mid((box(0) + box(1)) / 2, (box(2) + box(3)) / 2), half((box(1) - box(0)) / 2, (box(3) - box(2)) / 2);
   std::array<std::vector<double>, 4> side;
@@ -265,19 +266,11 @@ Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
     if ((ql - qf).norm() < 0.1) continue;
     const Eigen::Vector2d dd = (ql - qf).normalized();
     for (int end = 0; end < 2; ++end) {
-      const Eigen::Vector2d q = end ? ql : qf, dir = end ? dd : Eigen::Vector2d(-dd), rel = q - mid;
-      double best_t = 1e300;
-      int axis = -1;
-      for (int a = 0; a < 2; ++a) {
-        if (std::abs(dir(a)) < 1e-6) continue;
-        const double t = ((dir(a) > 0 ? 1 : -1) * half(a) - rel(a)) / dir(a);
-        if (t > -0.05 && t < best_t) best_t = t, axis = a;
-      }
-      if (axis < 0 || std::abs(dir(axis)) < 0.5) continue;  // the ring runs along this side
-      const int other = 1 - axis;
-      if (std::abs(rel(other) + best_t * dir(other)) > half(other) - 0.05) continue;  // near a corner
-      const double sg = dir(axis) > 0 ? 1 : -1;
-      side[static_cast<size_t>(2 * axis + (sg > 0))].push_back(q(axis) + sg * 0.5 * ch.spacing_m * std::abs(dir(axis)));
+      const Eigen::Vector2d q = end ? ql : qf, dir = end ? dd : Eigen::Vector2d(-dd);
+      const std::optional<BoardExit> ex = board_exit(q - mid, dir, half);
+      if (!ex) continue;
+      side[static_cast<size_t>(2 * ex->axis + (ex->sign > 0))].push_back(q(ex->axis) + ex->sign * 0.5 * ch.spacing_m *
+                                                                                        std::abs(dir(ex->axis)));
     }
   }
   std::array<double, 4> pos{};
@@ -297,13 +290,6 @@ Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
   // A board reaching beyond the LiDAR's outermost beam has no ring that missed it there; whether
   // a ring beyond exists is not in the cloud when it hit nothing else (sky), so this only words
   // the refusal of a board that then reads too small.
-  double top = -1e300, bottom = 1e300;
-  int top_ring = 0, bottom_ring = 0;
-  for (const RingChord& ch : d.chords) {
-    const double v = e2.dot((ch.first + ch.last) / 2 - c);
-    if (v > top) top = v, top_ring = ch.ring;
-    if (v < bottom) bottom = v, bottom_ring = ch.ring;
-  }
   auto outermost = [&](int r) { return r == ring_lo || r == ring_hi; };
   for (int k = 0; k < 2; ++k) {
     const int j = 1 - k;
@@ -324,7 +310,7 @@ Outline fit_outline(const LidarBoardDetection& d, int ring_lo, int ring_hi) {
         if (sg * (corner_p - p) >= 0) p = corner_p;
         else ol.open[static_cast<size_t>(k)] = true;
       } else {
-        pos[static_cast<size_t>(2 * k + up)] += sg * 0.5 * ol.ring_gap * std::abs(mk);
+        p += sg * 0.5 * ol.ring_gap * std::abs(mk);
       }
     }
   }
@@ -472,6 +458,21 @@ std::vector<std::vector<const Run*>> planar_subgroups(std::vector<const Run*> ru
 }
 
 }  // namespace
+
+std::optional<BoardExit> board_exit(const Eigen::Vector2d& q, const Eigen::Vector2d& dir, const Eigen::Vector2d& half) {
+  double best_t = 1e300;
+  BoardExit ex{-1, 0};
+  for (int a = 0; a < 2; ++a) {
+    if (std::abs(dir(a)) < 1e-6) continue;
+    const double sg = dir(a) > 0 ? 1 : -1;
+    const double t = (sg * half(a) - q(a)) / dir(a);
+    if (t > -0.05 && t < best_t) best_t = t, ex = {a, sg};
+  }
+  if (ex.axis < 0 || std::abs(dir(ex.axis)) < 0.5) return std::nullopt;
+  const int other = 1 - ex.axis;
+  if (std::abs(q(other) + best_t * dir(other)) > half(other) - 0.05) return std::nullopt;
+  return ex;
+}
 
 PlaneFit fit_plane_least_squares(const std::vector<Eigen::Vector3d>& points) {
   require(points.size() >= 3, "a plane needs at least 3 points");

@@ -59,6 +59,16 @@ struct LidarBoardDetection {
   int candidates = 0;                // planar groups of 3+ rings considered
 };
 
+// Where a ring leaves a rectangle |x| <= half.x(), |y| <= half.y(): from q (in its frame, just
+// inside) going on along dir (unit), the side hit first. Empty when the ring runs along that side
+// (|dir| across it under 0.5) or leaves within 5 cm of a corner, where the other side could be
+// the one crossed. Shared by the detector's outline and the solver's edge terms.
+struct BoardExit {
+  int axis = 0;      // 0: a side x = +-half.x(), 1: y = +-half.y()
+  double sign = 1;   // which of the two
+};
+std::optional<BoardExit> board_exit(const Eigen::Vector2d& q, const Eigen::Vector2d& dir, const Eigen::Vector2d& half);
+
 LidarBoardDetection detect_lidar_board(const cloud::PointCloud& cloud, const LidarTarget& target,
                                        const LidarBoardOptions& options = {});
 

@@ -178,6 +178,9 @@ struct EdgeObs {
 // Which edge each ring end point leaves the board through, under the current state: the
 // rectangle side hit first going on along the ring. End points leaving near a corner, or along
 // an edge, are left out.
+// Where a ray from o along d (board frame) meets the board's plane z = 0.
+Eigen::Vector3d on_board_plane(const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return o + (-o.z() / d.z()) * d; }
+
 std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput*>& used, const State& s, double w, double h) {
   std::vector<EdgeObs> out;
   for (size_t i = 0; i < used.size(); ++i) {
@@ -190,21 +193,10 @@ std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput
       for (int end = 0; end < 2; ++end) {
         const Eigen::Vector3d q = end ? l : f;
         const Eigen::Vector2d dir = end ? d : Eigen::Vector2d(-d);
-        double best_t = 1e300;
-        int axis = -1;
-        double sign = 0;
-        for (int a = 0; a < 2; ++a) {
-          const double half = a == 0 ? w / 2 : h / 2;
-          if (std::abs(dir(a)) < 1e-6) continue;
-          const double sg = dir(a) > 0 ? 1 : -1;
-          const double t = (sg * half - q(a)) / dir(a);
-          if (t > -0.05 && t < best_t) best_t = t, axis = a, sign = sg;
-        }
-        if (axis < 0 || std::abs(dir(axis)) < 0.5) continue;
-        // Not within 5 cm of a corner: the other edge could be the one crossed.
-        const int other = 1 - axis;
-        const double other_half = other == 0 ? w / 2 : h / 2;
-        if (std::abs(q(other) + best_t * dir(other)) > other_half - 0.05) continue;
+        const std::optional<BoardExit> ex = board_exit(q.head<2>(), dir, {w / 2, h / 2});
+        if (!ex) continue;
+        const int axis = ex->axis;
+        const double sign = ex->sign;
         // A beam grazing the board (over 78 degrees from its normal) meets the plane too far
         // from where a small tilt of the plane would put it.
         const Eigen::Vector3d p = end ? ch.last : ch.first;
@@ -221,8 +213,7 @@ std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput
           const Eigen::Vector3d next = board_from_lidar.rotation * (Eigen::AngleAxisd(step, Eigen::Vector3d::UnitZ()) * p.normalized());
           if (std::abs(next.z()) >= 0.2) {
             const Eigen::Vector3d& o = board_from_lidar.translation;
-            const Eigen::Vector3d a = o + (-o.z() / beam.z()) * beam, b = o + (-o.z() / next.z()) * next;
-            expected = 0.5 * std::abs((b - a)(axis));
+            expected = 0.5 * std::abs((on_board_plane(o, next) - on_board_plane(o, beam))(axis));
           }
         }
         out.push_back({i, p, axis, sign, axis == 0 ? w / 2 : h / 2, expected});
@@ -235,8 +226,7 @@ std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput
 // As EdgeCost: where the end point's beam meets the board's plane.
 double edge_residual(const EdgeObs& e, const State& s) {
   const camera::Pose board_from_lidar = s.boards[e.pose].inverse() * camera::Pose(s.ext_r, s.ext_t);
-  const Eigen::Vector3d o = board_from_lidar.translation, d = board_from_lidar.rotation * e.p.normalized();
-  const Eigen::Vector3d q = o + (-o.z() / d.z()) * d;
+  const Eigen::Vector3d q = on_board_plane(board_from_lidar.translation, board_from_lidar.rotation * e.p.normalized());
   return e.half - e.sign * q(e.axis) - e.expected;
 }
 
@@ -249,30 +239,23 @@ camera::Intrinsics unpack(camera::Intrinsics in, const std::array<double, 9>& v)
   return in;
 }
 
-// Raw (unwhitened) residuals of the current state: pixel errors and range errors to the planes.
-void residuals(const camera::Intrinsics& in0, const std::vector<const LidarCalPoseInput*>& used, const State& s,
-               std::vector<double>& px_sq, std::vector<std::vector<double>>& plane) {
-  const camera::Intrinsics in = unpack(in0, s.intr);
-  px_sq.clear();
-  plane.assign(used.size(), {});
+// Raw (unwhitened) range errors of the current state to each pose's plane (as PoseRangeCost:
+// measured range less offset against the range to the plane along the beam).
+std::vector<std::vector<double>> range_residuals(const std::vector<const LidarCalPoseInput*>& used, const State& s) {
+  std::vector<std::vector<double>> plane(used.size());
   for (size_t i = 0; i < used.size(); ++i) {
-    const BoardInImage& b = used[i]->image;
-    for (size_t k = 0; k < b.object_points.size(); ++k)
-      px_sq.push_back((camera::project(in, s.boards[i] * b.object_points[k]) - b.image_points[k]).squaredNorm());
-    // As PoseRangeCost: measured range less offset against the range to the plane along the beam.
     const Eigen::Vector3d n = s.boards[i].rotation.col(2);
     for (const Eigen::Vector3d& p : used[i]->lidar.points) {
-      const double along = n.dot(s.ext_r * p.normalized());
-      if (grazing(n, s.ext_r * p.normalized())) continue;  // as in build(): not in the problem
-      plane[i].push_back(p.norm() - s.offset - n.dot(s.boards[i].translation - s.ext_t) / along);
+      const Eigen::Vector3d u = s.ext_r * p.normalized();
+      if (grazing(n, u)) continue;  // as in build(): not in the problem
+      plane[i].push_back(p.norm() - s.offset - n.dot(s.boards[i].translation - s.ext_t) / n.dot(u));
     }
   }
+  return plane;
 }
 
 Noise estimate_noise(const camera::Intrinsics& in, const std::vector<const LidarCalPoseInput*>& used, const State& s, double w, double h) {
-  std::vector<double> px;
-  std::vector<std::vector<double>> pl;
-  residuals(in, used, s, px, pl);
+  const std::vector<std::vector<double>> pl = range_residuals(used, s);
   Noise n;
   // Pixels: from each pose's camera-only fit (its PnP pose), whose residuals have 2 x corners - 6
   // degrees of freedom (exactly for a pinhole camera; a fisheye's PnP runs on undistorted points,
