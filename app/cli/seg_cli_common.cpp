@@ -17,6 +17,9 @@ void add_seg_options(CLI::App& cmd, SegArgs& a) {
   cmd.add_option("--flatten-light", a.flatten_light_px,
                  "Divide out local light (cast shadows) first: brightness blur sigma, pixels (0 = off, default)")
       ->check(CLI::Range(0.0, 1000.0));
+  cmd.add_option("--smooth", a.smooth_px,
+                 "Gaussian blur of the frame before the index: sigma, pixels (0 = off, default; the tuner tries 0.5-1)")
+      ->check(CLI::Range(0.0, seg::kMaxSmoothSigmaPx));
   cmd.add_option("--preset", a.preset, "Preset YAML from `furrow segment tune --save-preset`");
 }
 
@@ -28,6 +31,7 @@ seg::SegmentOptions make_segment_options(const SegArgs& a) {
   if (!a.morphology.empty()) o.morphology = seg::morphology_from_string(a.morphology);
   if (a.morph_kernel_px > 0) o.morph_kernel_px = a.morph_kernel_px;
   if (a.flatten_light_px >= 0) o.flatten_light_sigma_px = a.flatten_light_px;
+  if (a.smooth_px >= 0) o.smooth_sigma_px = a.smooth_px;
   return o;
 }
 

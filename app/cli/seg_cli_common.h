@@ -1,5 +1,5 @@
 // Options shared by `furrow segment eval` and `furrow navline`: --factor, --threshold, --range,
-// --morphology, --flatten-light, --preset (captures are read by core/dataset).
+// --morphology, --flatten-light, --smooth, --preset (captures are read by core/dataset).
 #pragma once
 #include <filesystem>
 #include <string>
@@ -18,6 +18,7 @@ struct SegArgs {
   std::string morphology; // empty: from --preset or none
   int morph_kernel_px = 0;
   double flatten_light_px = -1;  // < 0: from --preset or off
+  double smooth_px = -1;         // < 0: from --preset or off
   std::string preset;     // YAML written by `segment tune --save-preset`
 };
 

@@ -122,6 +122,7 @@ struct TuneArgs {
   bool factor_only = false;
   bool augment_light = false;
   bool no_flatten_light = false;
+  bool no_smooth = false;
 };
 
 void add_tune(CLI::App& group, CommandContext& context) {
@@ -142,6 +143,7 @@ void add_tune(CLI::App& group, CommandContext& context) {
                 "Also score every image at exposure x0.6, x1.5, warm and cold white balance and in shadow (kept in its fold)");
   cmd->add_flag("--no-flatten-light", a->no_flatten_light,
                 "Do not try light-flattened frames (--flatten-light) as candidates: raw frames only");
+  cmd->add_flag("--no-smooth", a->no_smooth, "Do not try smoothing the frame before the index (--smooth) as a candidate");
   cmd->add_flag("--factor-only", a->factor_only, "Tune the factor only (min-max + Otsu, no morphology)");
   cmd->add_option("--save-preset", a->save_preset, "Write the best recipe as a preset YAML for the robot");
   cmd->callback([&context, a] {
@@ -153,6 +155,7 @@ void add_tune(CLI::App& group, CommandContext& context) {
     options.tune_recipe = !a->factor_only;
     options.augment_light = a->augment_light;
     if (a->no_flatten_light) options.flatten_light_width_fractions.clear();
+    if (a->no_smooth) options.smooth_sigmas_px.clear();
     if (a->group_chars > 0) {
       std::map<std::string, int> ids;
       for (const fs::path& p : set.image_paths) {
@@ -164,7 +167,7 @@ void add_tune(CLI::App& group, CommandContext& context) {
     std::cout << r.images << " images, " << r.folds << (options.groups.empty() ? " folds by image" : " folds by group")
               << (r.folds == r.images ? " (leave one image out)" : "") << "; IoU_in: fitted and scored on all images, "
               << "IoU_held: each fold scored by a fit without it\n";
-    std::cout << std::left << std::setw(17) << "stage" << std::setw(64) << "factor | range | threshold | morphology [| flat SIGMA]"
+    std::cout << std::left << std::setw(17) << "stage" << std::setw(64) << "factor | range | threshold | morphology [| flat S] [| smooth S]"
               << std::right << std::setw(9) << "IoU_in" << std::setw(10) << "IoU_held" << std::setw(9) << "PA_held" << "\n";
     for (const seg::CandidateScore& c : r.candidates) {
       std::string label = c.label;
@@ -174,13 +177,14 @@ void add_tune(CLI::App& group, CommandContext& context) {
                 << std::setw(9) << c.held_out.pa << "\n";
     }
     std::cout << "(*) chromatic input r,g,b = R/(R+G+B): reported, not selectable (--factor cannot express it); "
-                 "flat SIGMA: on light-flattened frames (--flatten-light SIGMA)\n";
+                 "flat S: on light-flattened frames (--flatten-light S); smooth S: the frame blurred first (--smooth S)\n";
     std::cout << "why: " << r.why << "\n";
     const seg::SegmentOptions& best = r.best.recipe;
     std::cout << "recipe: --factor " << factor_spec(best.factor) << " --range " << seg::to_string(best.range)
               << " --threshold " << seg::to_string(best.threshold) << " --morphology " << seg::to_string(best.morphology);
     if (best.morphology != seg::Morphology::None) std::cout << " --morph-kernel " << best.morph_kernel_px;
     if (best.flatten_light_sigma_px > 0) std::cout << " --flatten-light " << std::defaultfloat << best.flatten_light_sigma_px;
+    if (best.smooth_sigma_px > 0) std::cout << " --smooth " << std::defaultfloat << best.smooth_sigma_px;
     std::cout << std::fixed << std::setprecision(4) << "  (in-sample IoU " << r.best.in_sample.iou << ")\n";
     if (!a->save_preset.empty()) {
       seg::save_preset(a->save_preset, best);

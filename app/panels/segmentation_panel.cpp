@@ -134,7 +134,7 @@ std::string SegmentationPanel::settings_key() const {
   const seg::SegmentOptions& so = options_.segment;
   return seg::factor_to_string(so.factor) + "|" + seg::to_string(so.range) + "|" + seg::to_string(so.threshold) + "|" +
          seg::to_string(so.morphology) + std::to_string(so.morph_kernel_px) + "|" + fmt("%.1f", so.flatten_light_sigma_px) +
-         "|" + std::to_string(int(options_.lines)) +
+         fmt("s%.2f", so.smooth_sigma_px) + "|" + std::to_string(int(options_.lines)) +
          "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg) + "|" +
          seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav));
 }
@@ -931,12 +931,13 @@ void SegmentationPanel::draw_autotune(AppContext& context) {
       options_.segment.morphology = s.recipe.morphology;
       options_.segment.morph_kernel_px = s.recipe.morph_kernel_px;
       options_.segment.flatten_light_sigma_px = s.recipe.flatten_light_sigma_px;
+      options_.segment.smooth_sigma_px = s.recipe.smooth_sigma_px;
       options_.preset = preset_index_of(s.recipe.factor);
       dirty_ = true;
     }
     ImGui::EndDisabled();
     help(s.chromatic_input ? "(*) needs chromatic input r,g,b = R/(R+G+B): reported, not applicable."
-                           : "Use this recipe (factor, range, threshold, morphology, light flattening) in the live view.");
+                           : "Use this recipe (factor, range, threshold, morphology, light flattening, smoothing) in the live view.");
     ImGui::PopID();
   }
   ImGui::EndTable();
@@ -1032,6 +1033,12 @@ void SegmentationPanel::draw_controls(AppContext& context) {
     so.flatten_light_sigma_px = std::round(flatten), changed = true;
   help("Divide each pixel by the brightness of its neighbourhood (Gaussian blur of this sigma) before the index, so "
        "cast shadows do not move it; 0 = off. The auto-tune chooses it when it wins on held-out images.");
+  row_label("Smooth");
+  float smooth = static_cast<float>(so.smooth_sigma_px);
+  if (ImGui::SliderFloat("##smooth", &smooth, 0.0f, 3.0f, smooth > 0 ? "sigma %.1f px" : "off"))
+    so.smooth_sigma_px = std::round(smooth * 10.0f) / 10.0, changed = true;
+  help("Gaussian blur of the frame (this sigma) after flattening, before the index: averages sensor noise out of the "
+       "mixed pixels at leaf edges; 0 = off. Half a pixel helps thin maize leaves; past a pixel plants blur into soil.");
 
   section("THRESHOLD");
   row_label("Mode");

@@ -97,6 +97,7 @@ SegmentOptions fit_candidate(Data& d, const RecipeCandidate& c, const std::vecto
   if (c.threshold == ThresholdKind::Local) o.threshold.window_cols = o.threshold.window_rows = c.local_window_px;
   o.morphology = c.morphology;
   o.morph_kernel_px = c.morph_kernel_px;
+  o.smooth_sigma_px = c.smooth_sigma_px;  // the frame is blurred inside the pipeline, after any flattening
   if (c.threshold == ThresholdKind::Fixed) o.threshold.fixed_value = fit_fixed_threshold(o, input_of(d, c), d.masks, train);
   return o;
 }
@@ -110,6 +111,11 @@ std::string label_of(const RecipeCandidate& c, const SegmentOptions& fitted_all)
   if (c.flatten_light_sigma_px > 0) {
     char buf[32];
     std::snprintf(buf, sizeof buf, " | flat %g", c.flatten_light_sigma_px);
+    label += buf;
+  }
+  if (c.smooth_sigma_px > 0) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, " | smooth %g", c.smooth_sigma_px);
     label += buf;
   }
   return label;
@@ -149,6 +155,7 @@ int complexity(const RecipeCandidate& c) {
   k += c.range == RangeMode::MinMax ? 0 : 1;
   k += c.morphology == Morphology::None ? 0 : 1;
   k += c.flatten_light_sigma_px > 0 ? 1 : 0;
+  k += c.smooth_sigma_px > 0 ? 1 : 0;
   return k;
 }
 
@@ -399,7 +406,7 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::v
       stage1.push_back(c);
     }
   }
-  const double stages = options.tune_recipe ? 3.0 : 1.0;
+  const double stages = options.tune_recipe ? 4.0 : 1.0;
   for (size_t i = 0; i < stage1.size(); ++i) {
     result.candidates.push_back(evaluate(d, stage1[i], fold_of, result.folds, "factor", progress));
     progress.report((i + 1.0) / stage1.size() / stages, "factor");
@@ -428,20 +435,45 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::v
       progress.report((1.0 + (i + 1.0) / stage2.size()) / stages, "range and threshold");
     }
     best = select_candidate(result.candidates, from2, result.candidates.size());
-    // Stage 3: morphology on top.
+    // Stage 3: smoothing before the index on top of stage 2 (that recipe as it is among the candidates).
+    const CandidateScore pixel_rule = result.candidates[best];
     const size_t from3 = result.candidates.size();
-    const RecipeCandidate base3 = result.candidates[best].candidate;
-    result.candidates.push_back(result.candidates[best]);
+    result.candidates.push_back(pixel_rule);
+    result.candidates.back().stage = "smoothing";
+    for (size_t i = 0; i < options.smooth_sigmas_px.size(); ++i) {
+      const double sigma = options.smooth_sigmas_px[i];
+      require(std::isfinite(sigma) && sigma > 0 && sigma <= kMaxSmoothSigmaPx,
+              "smoothing sigmas must lie in (0, " + std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) +
+                  "] pixels, got " + std::to_string(sigma));
+      RecipeCandidate c = pixel_rule.candidate;
+      c.smooth_sigma_px = sigma;
+      result.candidates.push_back(evaluate(d, c, fold_of, result.folds, "smoothing", progress));
+      progress.report((2.0 + (i + 1.0) / options.smooth_sigmas_px.size()) / stages, "smoothing");
+    }
+    best = select_candidate(result.candidates, from3, result.candidates.size());
+    const CandidateScore smoothed = result.candidates[best];  // a copy: the vector grows below
+    if (smoothed.candidate.smooth_sigma_px > 0) {
+      char buf[256];
+      std::snprintf(buf, sizeof buf,
+                    "; smoothing the frame (Gaussian sigma %g px) before the index raised the held-out IoU from %.4f "
+                    "to %.4f, more than one standard error: it averages sensor noise out of mixed edge pixels",
+                    smoothed.candidate.smooth_sigma_px, pixel_rule.held_out.iou, smoothed.held_out.iou);
+      result.why += buf;
+    }
+    // Stage 4: morphology on top.
+    const size_t from4 = result.candidates.size();
+    const RecipeCandidate base4 = smoothed.candidate;
+    result.candidates.push_back(smoothed);
     result.candidates.back().stage = "morphology";
     for (Morphology m : {Morphology::Open, Morphology::Close, Morphology::OpenClose})
       for (int k : options.morph_kernels_px) {
-        RecipeCandidate c = base3;
+        RecipeCandidate c = base4;
         c.morphology = m;
         c.morph_kernel_px = k;
         result.candidates.push_back(evaluate(d, c, fold_of, result.folds, "morphology", progress));
       }
     progress.report(1.0, "morphology");
-    best = select_candidate(result.candidates, from3, result.candidates.size());
+    best = select_candidate(result.candidates, from4, result.candidates.size());
   }
   result.best = result.candidates[best];
   result.ms = watch.elapsed_ms();

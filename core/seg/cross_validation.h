@@ -9,10 +9,13 @@
 //      the presets and the two fitted RGB families again on light-flattened frames
 //      (flatten_light.h: cast shadows divided out), their weights fitted on the flattened frames;
 //   2. range (min-max, clamp) x threshold (Otsu, fixed fitted, local) with the stage-1 winner;
-//   3. morphology (none, open, close, open-close; kernels 3 and 5) on top of stage 2.
+//   then the spatial steps on top of that pixel rule:
+//   3. smoothing: the frame Gaussian-blurred before the index (sigmas 0.5, 0.7, 1 px) or not,
+//      the factor as stage 1 fitted it and the threshold as stage 2 chose it (refitted per fold);
+//   4. morphology (none, open, close, open-close; kernels 3 and 5) on top of stage 3.
 // Within a stage the simplest candidate whose held-out IoU is within one standard error (over
 // the folds) of the best is taken (preset < zero-sum < integer; Otsu < local < fixed; min-max <
-// clamp; no morphology < morphology; raw frames < flattened): a fitted parameter must earn its
+// clamp; no morphology < morphology; raw frames < flattened; unsmoothed < smoothed): a fitted parameter must earn its
 // place by more than noise. Between equally simple ones a brightness-invariant factor (weights
 // summing to zero) goes first: no fold can show light the tuning images lack.
 #pragma once
@@ -52,10 +55,11 @@ struct RecipeCandidate {
   Morphology morphology = Morphology::None;
   int morph_kernel_px = 5;
   double flatten_light_sigma_px = 0;          // > 0: scored on flatten_light() frames (not chromatic)
+  double smooth_sigma_px = 0;                 // > 0: SegmentOptions::smooth_sigma_px (blur before the index)
 };
 
 struct CandidateScore {
-  std::string stage;        // "factor", "range+threshold", "morphology"
+  std::string stage;        // "factor", "smoothing", "range+threshold", "morphology"
   std::string label;        // e.g. "zero-sum 2G-R-B | minmax | otsu | none"
   RecipeCandidate candidate;
   SegmentOptions recipe;    // fitted on all images (what `best` deploys)
@@ -76,6 +80,10 @@ struct RecipeTuneOptions {
   // Light flattening tried in stage 1: blur sigmas as fractions of the first image's width
   // (0.05: 16 px at 320 wide, larger than a plant, smaller than a cast shadow); empty: never.
   std::vector<double> flatten_light_width_fractions{0.05};
+  // Smoothing tried in stage 3 (Gaussian sigmas, pixels); empty: never. On thin maize leaves at
+  // 320 x 180, 0.5 px averages sensor noise out of the mixed edge pixels; 1.4 px already blurs
+  // leaves into soil (docs/segmentation.md).
+  std::vector<double> smooth_sigmas_px{0.5, 0.7, 1.0};
 };
 
 // The image under other light, for tuning against light the tuning set does not show: exposure

@@ -28,6 +28,7 @@ void save_preset(const std::filesystem::path& path, const SegmentOptions& option
   fs << "morphology" << to_string(options.morphology);
   fs << "morph_kernel_px" << options.morph_kernel_px;
   fs << "flatten_light_sigma_px" << options.flatten_light_sigma_px;
+  fs << "smooth_sigma_px" << options.smooth_sigma_px;
   io::write_file_atomic(path, fs.releaseAndGetString());
 }
 
@@ -72,6 +73,12 @@ SegmentOptions preset_from(const io::YamlField& root, const std::string& where) 
     const double sigma = f->number();
     if (!std::isfinite(sigma) || sigma < 0 || sigma > 1000) f->fail("must be 0 (off) or a blur sigma in (0, 1000] pixels");
     o.flatten_light_sigma_px = sigma;
+  }
+  if (auto f = root.find("smooth_sigma_px")) {
+    const double sigma = f->number();
+    if (!std::isfinite(sigma) || sigma < 0 || sigma > kMaxSmoothSigmaPx)
+      f->fail("must be 0 (off) or a blur sigma in (0, " + std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) + "] pixels");
+    o.smooth_sigma_px = sigma;
   }
   return o;
 }

@@ -412,34 +412,60 @@ cv::Mat statistical_filter(const cv::Mat& binary, int window_cols, int window_ro
   return out;
 }
 
+cv::Mat smooth_frame(const cv::Mat& bgr, double sigma_px) {
+  require(!bgr.empty() && bgr.type() == CV_8UC3, "smoothing needs an 8-bit BGR image");
+  require(std::isfinite(sigma_px) && sigma_px > 0 && sigma_px <= kMaxSmoothSigmaPx,
+          "smoothing sigma must lie in (0, " + std::to_string(int(kMaxSmoothSigmaPx)) + "] pixels, got " +
+              std::to_string(sigma_px));
+  cv::Mat out;
+  cv::GaussianBlur(bgr, out, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REFLECT_101);
+  return out;
+}
+
 namespace {
 
-// The pipeline on the light-flattened frame, with the flattening as its first stage.
+// The pipeline on the frame after its pre-steps (light flattening, then smoothing), each pre-step
+// a stage of its own in the timings.
 template <typename Pipeline>
-SegmentResult on_flattened(const cv::Mat& bgr, const SegmentOptions& options, Pipeline pipeline) {
+SegmentResult after_pre_steps(const cv::Mat& bgr, const SegmentOptions& options, Pipeline pipeline) {
   Stopwatch stage;
-  const cv::Mat flat = flatten_light(bgr, options.flatten_light_sigma_px);
-  const double ms = stage.elapsed_ms();
+  cv::Mat frame = bgr;
+  std::vector<StageTiming> pre;
+  if (options.flatten_light_sigma_px > 0) {
+    frame = flatten_light(frame, options.flatten_light_sigma_px);
+    pre.push_back({"flatten light", stage.elapsed_ms()});
+    stage.restart();
+  }
+  if (options.smooth_sigma_px > 0) {
+    frame = smooth_frame(frame, options.smooth_sigma_px);
+    pre.push_back({"smooth", stage.elapsed_ms()});
+  }
   SegmentOptions rest = options;
   rest.flatten_light_sigma_px = 0;
-  SegmentResult result = pipeline(flat, rest);
-  result.timings.insert(result.timings.begin(), StageTiming{"flatten light", ms});
-  result.total_ms += ms;
+  rest.smooth_sigma_px = 0;
+  SegmentResult result = pipeline(frame, rest);
+  for (const StageTiming& t : pre) result.total_ms += t.ms;
+  result.timings.insert(result.timings.begin(), pre.begin(), pre.end());
   return result;
 }
 
-void check_flatten(const SegmentOptions& options) {
+// True when a pre-step is on; throws for a sigma that is not a number of pixels.
+bool check_pre_steps(const SegmentOptions& options) {
   require(std::isfinite(options.flatten_light_sigma_px) && options.flatten_light_sigma_px >= 0,
           "light flattening sigma must be 0 (off) or a positive number of pixels, got " +
               std::to_string(options.flatten_light_sigma_px));
+  require(std::isfinite(options.smooth_sigma_px) && options.smooth_sigma_px >= 0 &&
+              options.smooth_sigma_px <= kMaxSmoothSigmaPx,
+          "smoothing sigma must be 0 (off) or a number of pixels up to " + std::to_string(int(kMaxSmoothSigmaPx)) +
+              ", got " + std::to_string(options.smooth_sigma_px));
+  return options.flatten_light_sigma_px > 0 || options.smooth_sigma_px > 0;
 }
 
 }  // namespace
 
 SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& options) {
   check_input(bgr);
-  check_flatten(options);
-  if (options.flatten_light_sigma_px > 0) return on_flattened(bgr, options, segment_reference);
+  if (check_pre_steps(options)) return after_pre_steps(bgr, options, segment_reference);
   SegmentResult result;
   Stopwatch total, stage;
   const Factor& f = options.factor;
@@ -491,8 +517,7 @@ SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& option
 
 SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   check_input(bgr);
-  check_flatten(options);
-  if (options.flatten_light_sigma_px > 0) return on_flattened(bgr, options, segment_fast);
+  if (check_pre_steps(options)) return after_pre_steps(bgr, options, segment_fast);
   const Factor& f = options.factor;
   check_factor(f);
   if (f.kind == FactorKind::Linear && !f.is_small_integer() && options.range == RangeMode::Clamp) {

@@ -52,11 +52,18 @@ struct SegmentOptions {
   int morph_kernel_px = 5;                   // side of the square structuring element
   double flatten_light_sigma_px = 0;         // > 0: flatten_light() the frame first (blur sigma, pixels),
                                              // so cast shadows do not move the index; 0: off
+  double smooth_sigma_px = 0;                // > 0: Gaussian blur of the frame (sigma, pixels) after flattening,
+                                             // before the index: sensor noise averaged out of the mixed pixels
+                                             // at leaf edges (a linear index of a blurred frame is the blurred
+                                             // index); 0: off. At most kMaxSmoothSigmaPx.
   bool want_index_image = false;             // fast path: also return the 8-bit index image (for display)
   bool parallel = true;                      // fast path: split rows over the cores (cv::parallel_for_)
   int histogram_row_step = 1;                // fast path: histogram from every n-th row (min/max stay exact);
                                              // 1 = exact, the same threshold as the reference pipeline
 };
+
+// Smoothing beyond a few pixels blurs plants into soil; the tuner tries 0.5-1 px.
+inline constexpr double kMaxSmoothSigmaPx = 10.0;
 
 struct StageTiming {
   std::string stage;  // e.g. "index+histogram", "otsu", "threshold", "morphology"
@@ -79,7 +86,8 @@ struct SegmentResult {
 };
 
 // The straightforward OpenCV pipeline. Input CV_8UC3 BGR. Both pipelines run flatten_light()
-// first when options.flatten_light_sigma_px > 0 (stage "flatten light").
+// first when options.flatten_light_sigma_px > 0 (stage "flatten light"), then smooth_frame()
+// when options.smooth_sigma_px > 0 (stage "smooth").
 SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& options);
 
 // The fused fast path. For integer weights with sum |w| <= 128 (any offset) it gives the same
@@ -88,6 +96,10 @@ SegmentResult segment_reference(const cv::Mat& bgr, const SegmentOptions& option
 // CV_8UC3 BGR. With options.parallel, rows are split over cv::parallel_for_, i.e. over
 // cv::getNumThreads() threads; without it, it runs in the calling thread only.
 SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options);
+
+// The frame blurred by a Gaussian of sigma_px (OpenCV's kernel size for it, edges reflected),
+// 8-bit BGR as it came. Throws furrow::Error unless 0 < sigma_px <= kMaxSmoothSigmaPx.
+cv::Mat smooth_frame(const cv::Mat& bgr, double sigma_px);
 
 // Otsu's threshold on a 256-bin histogram, the same arithmetic as cv::threshold(THRESH_OTSU):
 // class = value > returned threshold.

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/seg/cross_validation.h"
+#include "core/synth/farm_dataset.h"
 #include "core/synth/farm_scene.h"
 #include "core/util/error.h"
 #include "tests/sanitizer.h"
@@ -42,14 +43,14 @@ const synth::FarmLight kTuneLights[] = {light(1.0, 6500, 0.0, 1), light(0.85, 52
 const synth::FarmLight kEvalLights[] = {light(0.6, 3400, 0.6, 11), light(1.45, 11000, 0.0, 12), light(0.75, 4000, 0.5, 13),
                                         light(1.3, 9500, 0.6, 14), light(0.65, 3000, 0.0, 15), light(1.2, 12000, 0.5, 16)};
 
-Set rows_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0) {
+Set rows_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0, int width = 160, int height = 90) {
   Set s;
   for (int i = 0; i < n; ++i) {
     synth::RowsOptions o;
-    o.camera.width = 160;
-    o.camera.height = 90;
+    o.camera.width = width;
+    o.camera.height = height;
     o.supersample = 2;
-    o.light = lights[i];
+    o.light = lights[i % 6];  // the light tables hold 6
     const synth::FarmImage img = render_rows(o, {0.04 * (i % 3 - 1), 3.0 * (i % 4 - 1.5), along0 + 0.9 * i}, seed);
     s.images.push_back(img.image_bgr);
     s.masks.push_back(img.mask);
@@ -215,6 +216,63 @@ TEST(CrossValidation, TunedRecipeBeatsEveryPresetUnderUnseenLightOnRows) {
   // a tie with the chosen preset is what this test allows.
   expect_beats_every_preset(tune_and_evaluate(rows_set(kTuneLights, 6, 31, 0.0), rows_set(kEvalLights, 6, 31, 20.0), "rows"),
                             "rows", 0.0);
+}
+
+// The maize split of docs/segmentation.md, as `furrow synth rows` writes it: seeds 10, 11, 12 under
+// three moderate lights for tuning (4 views each), seeds 10 and 11 20 m further along under two
+// lights outside that range for evaluation, 320 x 180.
+Set doc_maize_half(bool evaluation) {
+  Set s;
+  const double tune[3][3] = {{1.0, 6500, 0.0}, {0.85, 5200, 0.3}, {1.15, 7800, 0.2}};
+  const double eval[2][3] = {{0.6, 3400, 0.6}, {1.4, 11000, 0.5}};
+  for (int i = 0; i < (evaluation ? 2 : 3); ++i) {
+    const double* l = evaluation ? eval[i] : tune[i];
+    const uint64_t seed = 10 + i;
+    synth::RowsOptions o;
+    o.camera.width = 320;
+    o.camera.height = 180;
+    o.light = light(l[0], l[1], l[2], seed + 99);
+    for (synth::FarmPose p : synth::pair_poses({}, {}, 4, seed, 4 * o.plant_spacing_m)) {
+      p.along_m += evaluation ? 20.0 : 0.0;
+      const synth::FarmImage img = render_rows(o, p, seed);
+      s.images.push_back(img.image_bgr);
+      s.masks.push_back(img.mask);
+    }
+  }
+  return s;
+}
+
+TEST(CrossValidation, MaizeAt320x180WinsBySmoothingBeforeTheIndex) {
+  // At 320 x 180 a maize leaf edge spans a few pixels; half a pixel of blur averages the sensor
+  // noise out of those mixed pixels, and the cross-validation takes it on the tuning half alone.
+  // Without the smoothing stage this split was a tie with CIVE (0.6930 both), as the test above
+  // still is at 160 x 90, where leaves are a pixel wide and blur only loses them.
+  if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
+  const Set tune = doc_maize_half(false), eval = doc_maize_half(true);
+  RecipeTuneOptions opt;
+  opt.folds = 4;
+  const RecipeTuneResult r = tune_recipe(tune.images, tune.masks, opt);
+  EXPECT_GT(r.best.recipe.smooth_sigma_px, 0) << r.best.label;
+  EXPECT_LE(r.best.recipe.smooth_sigma_px, 1.0) << r.best.label;
+  const double tuned = iou_on(eval, r.best.recipe, r.best.chromatic_input);
+  std::printf("maize 320x180: best %s held-out %.4f; unseen light %.4f\n", r.best.label.c_str(), r.best.held_out.iou, tuned);
+  // The same recipe without the smoothing, image by image: the gain is not one lucky image.
+  SegmentOptions unsmoothed = r.best.recipe;
+  unsmoothed.smooth_sigma_px = 0;
+  int better = 0;
+  for (size_t i = 0; i < eval.images.size(); ++i) {
+    const Set one{{eval.images[i]}, {eval.masks[i]}};
+    better += iou_on(one, r.best.recipe, false) > iou_on(one, unsmoothed, false) ? 1 : 0;
+  }
+  EXPECT_GE(better, 6) << "of 8 unseen-light images";
+  for (const Factor& f : presets()) {
+    SegmentOptions o;
+    o.factor = f;
+    const double p = iou_on(eval, o, false);
+    std::printf("  preset %-12s unseen light %.4f\n", f.name.c_str(), p);
+    // 0.004: above the 0.0025 an oracle threshold per image gains over Otsu on this half.
+    EXPECT_GT(tuned, p + 0.004) << "against preset " << f.name;
+  }
 }
 
 TEST(CrossValidation, BedsWithRedLettuceTunedFarAheadOnTheTuningLight) {

@@ -47,6 +47,8 @@ TEST(PresetIoValidation, TheBaseReads) {
   EXPECT_EQ(o.threshold.window_cols, 9);
   EXPECT_EQ(o.flatten_light_sigma_px, 0.0);  // presets written before light flattening: off
   EXPECT_EQ(decode_preset(kPreset + "flatten_light_sigma_px: 16.\n", "my-preset.yaml").flatten_light_sigma_px, 16.0);
+  EXPECT_EQ(o.smooth_sigma_px, 0.0);  // presets written before smoothing: off
+  EXPECT_EQ(decode_preset(kPreset + "smooth_sigma_px: 0.5\n", "my-preset.yaml").smooth_sigma_px, 0.5);
 }
 
 // NUL bytes are refused outright (OpenCV 4.6's in-memory parser, the reader before, read past the end on them).
@@ -61,6 +63,9 @@ TEST(PresetIoValidation, WrongTypesAndValuesNameTheKey) {
   expect_refused(with(kPreset, "range: clamp", "range: stretch"), "range is wrong");
   expect_refused(kPreset + "flatten_light_sigma_px: -4.\n", "flatten_light_sigma_px must be 0 (off) or a blur sigma");
   expect_refused(kPreset + "flatten_light_sigma_px: .nan\n", "flatten_light_sigma_px is .nan");
+  expect_refused(kPreset + "smooth_sigma_px: -0.5\n", "smooth_sigma_px must be 0 (off) or a blur sigma in (0, 10]");
+  expect_refused(kPreset + "smooth_sigma_px: 11\n", "smooth_sigma_px must be 0 (off) or a blur sigma in (0, 10]");
+  expect_refused(kPreset + "smooth_sigma_px: .inf\n", "smooth_sigma_px");
   expect_refused(with(kPreset, "kind: linear", "kind: 3"), "kind must be linear or green_dominant, got 3");
   expect_refused("%YAML:1.0\nfoo: [1, 2\n", "cannot parse 'my-preset.yaml' as YAML: line 3");
   expect_refused("%YAML:1.0\nweights_rgb: [1, 2, 3]\n", "has no furrow_preset key");

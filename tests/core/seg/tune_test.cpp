@@ -52,6 +52,7 @@ TEST(PresetIo, RoundTrip) {
   o.morphology = Morphology::OpenClose;
   o.morph_kernel_px = 7;
   o.flatten_light_sigma_px = 12;
+  o.smooth_sigma_px = 0.7;
   save_preset(dir / "preset.yaml", o);
   const SegmentOptions back = load_preset(dir / "preset.yaml");
   EXPECT_EQ(back.factor.r, -3);
@@ -64,6 +65,7 @@ TEST(PresetIo, RoundTrip) {
   EXPECT_EQ(back.morphology, Morphology::OpenClose);
   EXPECT_EQ(back.morph_kernel_px, 7);
   EXPECT_EQ(back.flatten_light_sigma_px, 12.0);
+  EXPECT_EQ(back.smooth_sigma_px, 0.7);
   EXPECT_THROW(load_preset(dir / "missing.yaml"), Error);
 }
 
