@@ -32,7 +32,7 @@ struct RowsArgs {
   double tilt_deg = 25.0;
   double fov_deg = 78.0;
   double spacing_m = 0;
-  double depth_m = 4.0;
+  double depth_m = seg::RowOptions{}.depth_m;
 };
 
 // A folder of images (sorted by name) or a video file, read through core/dataset.
@@ -63,7 +63,7 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--fov-deg", a->fov_deg, "Diagonal field of view without --calib, degrees (default 78)")
       ->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--spacing-m", a->spacing_m, "Row spacing, m (default: estimated per frame)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 4)")->check(CLI::PositiveNumber);
+  cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 6)")->check(CLI::PositiveNumber);
   cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
   cmd->add_flag("--csv", a->csv, "Print CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg");

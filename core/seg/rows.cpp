@@ -119,14 +119,14 @@ bool polyline_u_at(const std::vector<cv::Point2d>& poly, double v, double& u) {
 RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const RowOptions& o) {
   require(!mask_in.empty() && mask_in.type() == CV_8UC1, "crop rows need an 8-bit single-channel mask");
   for (double v : {o.min_spacing_m, o.max_spacing_m, o.spacing_hint_m, o.half_width_m, o.depth_m, o.max_range_m, o.cell_m,
-                   o.max_heading_deg, o.min_row_support, o.min_row_length, camera.height_m, camera.tilt_deg})
+                   o.max_heading_deg, o.min_row_support, o.min_row_length, o.max_footprint_m, camera.height_m, camera.tilt_deg})
     require(std::isfinite(v), "crop-row options and camera must be finite numbers (got NaN or infinity)");
   require(o.spacing_hint_m == 0 || (o.spacing_hint_m > 0.05 && o.spacing_hint_m < 2 * o.half_width_m),
           "row spacing hint must be 0 (estimate) or between 0.05 m and the grid width");
   require(o.half_width_m <= 20 && o.max_range_m <= 100, "bird's-eye grid limited to +-20 m across and 100 m ahead");
   require(o.min_spacing_m > 0.05 && o.max_spacing_m > o.min_spacing_m, "row spacing range must be 0.05 m < min < max");
   require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
-  require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0, "bird's-eye extent must be positive");
+  require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0 && o.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
   Stopwatch total, stage;
   RowsResult out;
@@ -145,6 +145,14 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   out.far_m = std::min(out.near_m + o.depth_m, o.max_range_m);
   cv::Point2d top_pt;
   if (pixel_to_ground(undistorted, {K(0, 2), 0.0}, top_pt)) out.far_m = std::min(out.far_m, top_pt.y);
+  for (double v = mask.rows - 1.0; v >= 1; v -= 1) {
+    cv::Point2d p, q;
+    if (!pixel_to_ground(undistorted, {K(0, 2), v}, p) || !pixel_to_ground(undistorted, {K(0, 2), v - 1}, q) ||
+        q.y - p.y > o.max_footprint_m) {
+      out.far_m = std::min(out.far_m, p.y);
+      break;
+    }
+  }
   if (out.far_m <= out.near_m + 5 * o.cell_m) {
     out.reason = "the image shows too little floor within the range";
     out.total_ms = total.elapsed_ms();

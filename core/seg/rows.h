@@ -30,8 +30,11 @@ struct RowOptions {
   double max_spacing_m = 1.2;
   double spacing_hint_m = 0;       // > 0: use this spacing instead of estimating it
   double half_width_m = 1.5;       // bird's-eye grid: lateral extent either side of the camera
-  double depth_m = 4.0;            // bird's-eye grid: forward extent from the nearest floor the image shows
+  double depth_m = 6.0;            // bird's-eye grid: forward extent from the nearest floor the image shows
+                                   // (deep: every plant seen steadies the common slope)
   double max_range_m = 12.0;       // never map floor farther than this (far pixels are smeared)
+  double max_footprint_m = 0.22;   // nor where one image row spans more floor than this (the depth a
+                                   // coarse image can use is shorter)
   double cell_m = 0.01;            // bird's-eye cell side
   double max_heading_deg = 25.0;   // heading search range, either side
   bool curved = false;             // also try s = a + b t + c t^2 per row, kept when the bend is
