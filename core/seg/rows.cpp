@@ -92,6 +92,27 @@ bool fit_row(const std::vector<cv::Vec3d>& pts, bool quadratic, CropRow& row) {
   return std::isfinite(row.a) && std::isfinite(row.b) && std::isfinite(row.c);
 }
 
+// Offset of the navigation line between rows `left` and `right` from all rows at once: rows are
+// sown a fixed pitch apart, so their offsets lie on a comb a_k = a0 + k d, and the plants of
+// every row steady the centre line, not only those of the two rows beside it.
+double comb_centre(const std::vector<CropRow>& rows, int left, int right, double spacing) {
+  const double base = rows[left].a;
+  double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;
+  for (const CropRow& r : rows) {
+    const double kf = (r.a - base) / spacing, k = std::round(kf);
+    if (std::abs(kf - k) > 0.25) continue;  // off the comb: a false or a displaced row
+    n += 1;
+    sk += k;
+    skk += k * k;
+    sa += r.a;
+    ska += k * r.a;
+  }
+  const double det = n * skk - sk * sk;
+  if (n < 3 || det < 1e-9) return 0.5 * (rows[left].a + rows[right].a);
+  const double d = (n * ska - sk * sa) / det, a0 = (sa - d * sk) / n;
+  return a0 + 0.5 * std::round((rows[right].a - base) / spacing) * d;
+}
+
 }  // namespace
 
 GroundCamera ground_camera_from_fov(int width, int height, double diagonal_fov_deg, double height_m, double tilt_deg) {
@@ -462,7 +483,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       out.reason = cv::format("the rows either side of the camera are %.2f m apart, not one spacing (%.2f m): a row is missing",
                               r.a - l.a, spacing);
     } else {
-      out.nav.a = 0.5 * (l.a + r.a);
+      out.nav.a = comb_centre(out.rows, out.left_row, out.right_row, spacing);
       out.nav.b = 0.5 * (l.b + r.b);
       out.nav.c = 0.5 * (l.c + r.c);
       out.nav.support = std::min(l.support, r.support);
