@@ -7,8 +7,10 @@
 
 #include "core/seg/rows.h"
 #include "core/seg/segment.h"
+#include "core/synth/farm_dataset.h"
 #include "core/synth/farm_scene.h"
 #include "core/util/error.h"
+#include "tests/sanitizer.h"
 
 namespace furrow::seg {
 namespace {
@@ -116,6 +118,23 @@ TEST(Rows, MaizeRowsTwentyFrames) {
     check_frame(img, o.camera, p, o.row_spacing_m, 0, RowOptions{}, f);
   }
   report("maize", f);
+  EXPECT_EQ(f.frames, 20);
+}
+
+// The CLI's set `furrow synth rows --seed 7 --views 20 --width 320 --height 180` (the renderer's
+// default 2 x 2 anti-aliasing and noise): its views lie along one 1 m stretch, so one stretch's
+// plants set every frame's error; on the 4 m grid with the two-row centre it reached 2.42 cm.
+TEST(Rows, MaizeAt320x180AlongOneStretchTwentyFrames) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  Figures f;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 7, 4 * o.plant_spacing_m)) {
+    const synth::FarmImage img = synth::render_rows(o, p, 7);
+    check_frame(img, o.camera, p, o.row_spacing_m, 0, RowOptions{}, f);
+  }
+  report("maize 320x180 seed 7", f);
   EXPECT_EQ(f.frames, 20);
 }
 
