@@ -874,8 +874,8 @@ void SegmentationPanel::draw_autotune(AppContext& context) {
   if (ImGui::Button(ICON_FLASK "  Auto-tune recipe")) start_tune_job(context);
   ImGui::EndDisabled();
   help("Cross-validation by image: every candidate (presets, fitted integer, zero-sum and chromatic weights; range x "
-       "threshold; morphology) is fitted without the fold it is scored on. IoU held = pooled over the held-out folds, "
-       "IoU in = fitted and scored on all images; the choice is by IoU held (see docs/segmentation.md).");
+       "threshold; smoothing; morphology) is fitted without the fold it is scored on. IoU held = pooled over the "
+       "held-out folds, IoU in = fitted and scored on all images; the choice is by IoU held (see docs/segmentation.md).");
   ImGui::SameLine();
   if (job) {
     ImGui::ProgressBar(static_cast<float>(job->progress), ImVec2(ui(220), 0), job->stage.c_str());
