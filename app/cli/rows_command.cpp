@@ -63,7 +63,7 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--fov-deg", a->fov_deg, "Diagonal field of view without --calib, degrees (default 78)")
       ->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--spacing-m", a->spacing_m, "Row spacing, m (default: estimated per frame)")->check(CLI::NonNegativeNumber);
-  cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 6)")->check(CLI::PositiveNumber);
+  cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 6; shorter where one image row spans > 22 cm of floor)")->check(CLI::PositiveNumber);
   cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
   cmd->add_flag("--csv", a->csv, "Print CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg");

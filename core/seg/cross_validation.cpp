@@ -377,6 +377,14 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::v
     for (const cv::Mat& im : images) flat.push_back(flatten_light(im, sigma));
   }
 
+  std::vector<double> smooth_sigmas;  // distinct, checked before any work
+  for (double sigma : options.smooth_sigmas_px) {
+    require(std::isfinite(sigma) && sigma > 0 && sigma <= kMaxSmoothSigmaPx,
+            "smoothing sigmas must lie in (0, " + std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) + "] pixels, got " +
+                std::to_string(sigma));
+    if (std::find(smooth_sigmas.begin(), smooth_sigmas.end(), sigma) == smooth_sigmas.end()) smooth_sigmas.push_back(sigma);
+  }
+
   // Stage 1: the factor.
   std::vector<RecipeCandidate> stage1;
   for (const Factor& f : presets()) {
@@ -440,15 +448,12 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::v
     const size_t from3 = result.candidates.size();
     result.candidates.push_back(pixel_rule);
     result.candidates.back().stage = "smoothing";
-    for (size_t i = 0; i < options.smooth_sigmas_px.size(); ++i) {
-      const double sigma = options.smooth_sigmas_px[i];
-      require(std::isfinite(sigma) && sigma > 0 && sigma <= kMaxSmoothSigmaPx,
-              "smoothing sigmas must lie in (0, " + std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) +
-                  "] pixels, got " + std::to_string(sigma));
+    for (size_t i = 0; i < smooth_sigmas.size(); ++i) {
+      const double sigma = smooth_sigmas[i];
       RecipeCandidate c = pixel_rule.candidate;
       c.smooth_sigma_px = sigma;
       result.candidates.push_back(evaluate(d, c, fold_of, result.folds, "smoothing", progress));
-      progress.report((2.0 + (i + 1.0) / options.smooth_sigmas_px.size()) / stages, "smoothing");
+      progress.report((2.0 + (i + 1.0) / smooth_sigmas.size()) / stages, "smoothing");
     }
     best = select_candidate(result.candidates, from3, result.candidates.size());
     const CandidateScore smoothed = result.candidates[best];  // a copy: the vector grows below
@@ -475,6 +480,7 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::v
     progress.report(1.0, "morphology");
     best = select_candidate(result.candidates, from4, result.candidates.size());
   }
+  progress.report(1.0, "done");
   result.best = result.candidates[best];
   result.ms = watch.elapsed_ms();
   return result;

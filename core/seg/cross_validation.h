@@ -59,7 +59,7 @@ struct RecipeCandidate {
 };
 
 struct CandidateScore {
-  std::string stage;        // "factor", "smoothing", "range+threshold", "morphology"
+  std::string stage;        // "factor", "range+threshold", "smoothing", "morphology"
   std::string label;        // e.g. "zero-sum 2G-R-B | minmax | otsu | none"
   RecipeCandidate candidate;
   SegmentOptions recipe;    // fitted on all images (what `best` deploys)
@@ -97,7 +97,7 @@ struct RecipeTuneResult {
   std::vector<CandidateScore> candidates;  // every candidate of every stage, in order
   CandidateScore best_factor;              // stage 1 winner (selectable by --factor)
   CandidateScore best;                     // final winner (by held-out IoU, selectable only)
-  std::string why;                         // which factor family won and why, one sentence
+  std::string why;                         // which factor family won and why (and what smoothing gained)
   double ms = 0;
 };
 

@@ -166,13 +166,16 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   out.far_m = std::min(out.near_m + o.depth_m, o.max_range_m);
   cv::Point2d top_pt;
   if (pixel_to_ground(undistorted, {K(0, 2), 0.0}, top_pt)) out.far_m = std::min(out.far_m, top_pt.y);
-  for (double v = mask.rows - 1.0; v >= 1; v -= 1) {
-    cv::Point2d p, q;
-    if (!pixel_to_ground(undistorted, {K(0, 2), v}, p) || !pixel_to_ground(undistorted, {K(0, 2), v - 1}, q) ||
-        q.y - p.y > o.max_footprint_m) {
+  // Up the principal column until one image row spans more floor than max_footprint_m (or the
+  // far end is reached): farther floor is smeared over too few pixels to place a plant.
+  cv::Point2d p = near_pt;
+  for (double v = mask.rows - 1.0; v >= 1 && p.y < out.far_m; v -= 1) {
+    cv::Point2d q;
+    if (!pixel_to_ground(undistorted, {K(0, 2), v - 1}, q) || q.y - p.y > o.max_footprint_m) {
       out.far_m = std::min(out.far_m, p.y);
       break;
     }
+    p = q;
   }
   if (out.far_m <= out.near_m + 5 * o.cell_m) {
     out.reason = "the image shows too little floor within the range";
@@ -483,7 +486,8 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       out.reason = cv::format("the rows either side of the camera are %.2f m apart, not one spacing (%.2f m): a row is missing",
                               r.a - l.a, spacing);
     } else {
-      out.nav.a = comb_centre(out.rows, out.left_row, out.right_row, spacing);
+      // The comb is measured for the centre between two rows; a straddled row keeps its own offset.
+      out.nav.a = o.nav == RowNavMode::Between ? comb_centre(out.rows, out.left_row, out.right_row, spacing) : l.a;
       out.nav.b = 0.5 * (l.b + r.b);
       out.nav.c = 0.5 * (l.c + r.c);
       out.nav.support = std::min(l.support, r.support);

@@ -7,8 +7,9 @@
 //  3. rows: the comb of that spacing that collects most plants, each tooth moved to its local
 //     centroid and then fitted as s = a + b t + c t^2 over the cells near it (s across the rows,
 //     t along them), so gently curved rows follow the plants;
-//  4. navigation: the centre of the two rows either side of the camera (or the row the robot
-//     straddles), with lateral offset and heading on the floor.
+//  4. navigation: the centre of the two rows either side of the camera, its offset from a comb
+//     through every row's offset (rows are sown a fixed pitch apart), or the row the robot
+//     straddles; with lateral offset and heading on the floor.
 #pragma once
 #include <string>
 #include <vector>

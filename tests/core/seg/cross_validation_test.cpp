@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -43,14 +44,14 @@ const synth::FarmLight kTuneLights[] = {light(1.0, 6500, 0.0, 1), light(0.85, 52
 const synth::FarmLight kEvalLights[] = {light(0.6, 3400, 0.6, 11), light(1.45, 11000, 0.0, 12), light(0.75, 4000, 0.5, 13),
                                         light(1.3, 9500, 0.6, 14), light(0.65, 3000, 0.0, 15), light(1.2, 12000, 0.5, 16)};
 
-Set rows_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0, int width = 160, int height = 90) {
+Set rows_set(const synth::FarmLight* lights, int n, uint64_t seed, double along0) {
   Set s;
   for (int i = 0; i < n; ++i) {
     synth::RowsOptions o;
-    o.camera.width = width;
-    o.camera.height = height;
+    o.camera.width = 160;
+    o.camera.height = 90;
     o.supersample = 2;
-    o.light = lights[i % 6];  // the light tables hold 6
+    o.light = lights[i];
     const synth::FarmImage img = render_rows(o, {0.04 * (i % 3 - 1), 3.0 * (i % 4 - 1.5), along0 + 0.9 * i}, seed);
     s.images.push_back(img.image_bgr);
     s.masks.push_back(img.mask);
@@ -196,6 +197,17 @@ TEST(CrossValidation, EquallySimpleTiesGoToTheBrightnessInvariantFactor) {
   std::vector<CandidateScore> simpler{preset_score("ExG-ExR", 0.7200, spread), preset_score("2G-R-B", 0.7201, spread)};
   simpler[1].candidate.threshold = ThresholdKind::Fixed;
   EXPECT_EQ(select_candidate(simpler, 0, simpler.size()), 0u);
+}
+
+TEST(CrossValidation, RefusesBadSmoothingSigmasBeforeAnyWork) {
+  // Checked up front, also when the smoothing stage would not run (factor only).
+  const Set s = rows_set(kTuneLights, 2, 4, 0.0);
+  for (double bad : {-1.0, 0.0, kMaxSmoothSigmaPx + 1, std::nan("")}) {
+    RecipeTuneOptions opt;
+    opt.tune_recipe = false;
+    opt.smooth_sigmas_px = {0.5, bad};
+    EXPECT_THROW(tune_recipe(s.images, s.masks, opt), Error) << bad;
+  }
 }
 
 TEST(CrossValidation, ZeroSumFitSumsToZero) {

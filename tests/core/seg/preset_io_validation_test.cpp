@@ -65,7 +65,8 @@ TEST(PresetIoValidation, WrongTypesAndValuesNameTheKey) {
   expect_refused(kPreset + "flatten_light_sigma_px: .nan\n", "flatten_light_sigma_px is .nan");
   expect_refused(kPreset + "smooth_sigma_px: -0.5\n", "smooth_sigma_px must be 0 (off) or a blur sigma in (0, 10]");
   expect_refused(kPreset + "smooth_sigma_px: 11\n", "smooth_sigma_px must be 0 (off) or a blur sigma in (0, 10]");
-  expect_refused(kPreset + "smooth_sigma_px: .inf\n", "smooth_sigma_px");
+  expect_refused(kPreset + "smooth_sigma_px: .inf\n", "smooth_sigma_px is .inf");
+  expect_refused(kPreset + "smooth_sigma_px: .nan\n", "smooth_sigma_px is .nan");
   expect_refused(with(kPreset, "kind: linear", "kind: 3"), "kind must be linear or green_dominant, got 3");
   expect_refused("%YAML:1.0\nfoo: [1, 2\n", "cannot parse 'my-preset.yaml' as YAML: line 3");
   expect_refused("%YAML:1.0\nweights_rgb: [1, 2, 3]\n", "has no furrow_preset key");

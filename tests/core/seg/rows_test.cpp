@@ -171,9 +171,29 @@ TEST(Rows, GentlyCurvedRowsFollowThePlants) {
 }
 
 TEST(Rows, RefusesNanOptions) {
+  const GroundCamera cam = ground_camera_from_fov(160, 90, 78, 1.0, 25);
   RowOptions o;
   o.spacing_hint_m = std::nan("");
-  EXPECT_THROW(detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), o), Error);
+  EXPECT_THROW(detect_rows(cv::Mat::zeros(90, 160, CV_8U), cam, o), Error);
+  for (double bad : {std::nan(""), 0.0, -0.1}) {
+    RowOptions f;
+    f.max_footprint_m = bad;
+    EXPECT_THROW(detect_rows(cv::Mat::zeros(90, 160, CV_8U), cam, f), Error) << bad;
+  }
+}
+
+TEST(Rows, CoarseImagesFitOverTheFloorTheirRowsResolve) {
+  // From 1 m at 25 degrees, one image row spans more than 22 cm of floor about 4.9 m ahead at
+  // 160 x 90 and about 7 m ahead at 320 x 180, so the 6 m deep grid is cut at 160 x 90 only.
+  const RowOptions o;
+  const RowsResult small = detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), o);
+  const RowsResult large = detect_rows(cv::Mat::zeros(180, 320, CV_8U), ground_camera_from_fov(320, 180, 78, 1.0, 25), o);
+  EXPECT_LT(small.far_m, small.near_m + o.depth_m - 0.5);
+  EXPECT_NEAR(large.far_m, large.near_m + o.depth_m, 1e-9);
+  RowOptions loose = o;
+  loose.max_footprint_m = 10;  // no cut: the requested depth
+  const RowsResult uncut = detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), loose);
+  EXPECT_NEAR(uncut.far_m, uncut.near_m + o.depth_m, 1e-9);
 }
 
 TEST(Rows, NoPlantsNoLine) {
