@@ -379,9 +379,9 @@ RecipeTuneResult tune_recipe(const std::vector<cv::Mat>& images_in, const std::v
 
   std::vector<double> smooth_sigmas;  // distinct, checked before any work
   for (double sigma : options.smooth_sigmas_px) {
-    require(std::isfinite(sigma) && sigma > 0 && sigma <= kMaxSmoothSigmaPx,
-            "smoothing sigmas must lie in (0, " + std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) + "] pixels, got " +
-                std::to_string(sigma));
+    require(smooth_sigma_on_and_valid(sigma), "smoothing sigmas must lie in (0, " +
+                                                  std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) + "] pixels, got " +
+                                                  std::to_string(sigma));
     if (std::find(smooth_sigmas.begin(), smooth_sigmas.end(), sigma) == smooth_sigmas.end()) smooth_sigmas.push_back(sigma);
   }
 

@@ -414,9 +414,9 @@ cv::Mat statistical_filter(const cv::Mat& binary, int window_cols, int window_ro
 
 cv::Mat smooth_frame(const cv::Mat& bgr, double sigma_px) {
   require(!bgr.empty() && bgr.type() == CV_8UC3, "smoothing needs an 8-bit BGR image");
-  require(std::isfinite(sigma_px) && sigma_px > 0 && sigma_px <= kMaxSmoothSigmaPx,
-          "smoothing sigma must lie in (0, " + std::to_string(int(kMaxSmoothSigmaPx)) + "] pixels, got " +
-              std::to_string(sigma_px));
+  if (!smooth_sigma_on_and_valid(sigma_px))
+    throw Error("smoothing sigma must lie in (0, " + std::to_string(int(kMaxSmoothSigmaPx)) + "] pixels, got " +
+                std::to_string(sigma_px));
   cv::Mat out;
   cv::GaussianBlur(bgr, out, cv::Size(0, 0), sigma_px, sigma_px, cv::BORDER_REFLECT_101);
   return out;
@@ -449,15 +449,15 @@ SegmentResult after_pre_steps(const cv::Mat& bgr, const SegmentOptions& options,
   return result;
 }
 
-// True when a pre-step is on; throws for a sigma that is not a number of pixels.
+// True when a pre-step is on; throws for a sigma that is not a number of pixels. Messages are
+// built only on failure: this runs on every frame of the live view.
 bool check_pre_steps(const SegmentOptions& options) {
-  require(std::isfinite(options.flatten_light_sigma_px) && options.flatten_light_sigma_px >= 0,
-          "light flattening sigma must be 0 (off) or a positive number of pixels, got " +
-              std::to_string(options.flatten_light_sigma_px));
-  require(std::isfinite(options.smooth_sigma_px) && options.smooth_sigma_px >= 0 &&
-              options.smooth_sigma_px <= kMaxSmoothSigmaPx,
-          "smoothing sigma must be 0 (off) or a number of pixels up to " + std::to_string(int(kMaxSmoothSigmaPx)) +
-              ", got " + std::to_string(options.smooth_sigma_px));
+  if (!(std::isfinite(options.flatten_light_sigma_px) && options.flatten_light_sigma_px >= 0))
+    throw Error("light flattening sigma must be 0 (off) or a positive number of pixels, got " +
+                std::to_string(options.flatten_light_sigma_px));
+  if (options.smooth_sigma_px != 0 && !smooth_sigma_on_and_valid(options.smooth_sigma_px))
+    throw Error("smoothing sigma must be 0 (off) or a number of pixels up to " + std::to_string(int(kMaxSmoothSigmaPx)) +
+                ", got " + std::to_string(options.smooth_sigma_px));
   return options.flatten_light_sigma_px > 0 || options.smooth_sigma_px > 0;
 }
 

@@ -64,6 +64,11 @@ struct SegmentOptions {
 
 // Smoothing beyond a few pixels blurs plants into soil; the tuner tries 0.5-1 px.
 inline constexpr double kMaxSmoothSigmaPx = 10.0;
+// A smoothing sigma that is on: finite, > 0 and at most kMaxSmoothSigmaPx (the one rule for the
+// pipelines, the tuner and the preset reader).
+inline bool smooth_sigma_on_and_valid(double sigma_px) {
+  return sigma_px > 0 && sigma_px <= kMaxSmoothSigmaPx;  // false for NaN; inf fails the bound
+}
 
 struct StageTiming {
   std::string stage;  // e.g. "index+histogram", "otsu", "threshold", "morphology"
