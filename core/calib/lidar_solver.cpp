@@ -175,11 +175,12 @@ struct EdgeObs {
   double sign, half, expected;
 };
 
-// Which edge each ring end point leaves the board through, under the current state: the
-// rectangle side hit first going on along the ring. End points leaving near a corner, or along
-// an edge, are left out.
 // Where a ray from o along d (board frame) meets the board's plane z = 0.
 Eigen::Vector3d on_board_plane(const Eigen::Vector3d& o, const Eigen::Vector3d& d) { return o + (-o.z() / d.z()) * d; }
+
+// Which edge each ring end point leaves the board through, under the current state: the
+// rectangle side hit first going on along the ring (board_exit). End points leaving near a corner,
+// or along an edge, are left out.
 
 std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput*>& used, const State& s, double w, double h) {
   std::vector<EdgeObs> out;
