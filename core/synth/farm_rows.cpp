@@ -97,6 +97,11 @@ struct RowsShader {
 
 }  // namespace
 
+bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double y_m) {
+  double ignored = 1;
+  return RowsShader{options, seed}.leaf_at(x_m, y_m, ignored) != 0;
+}
+
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed) {
   require(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05, "row spacing must exceed 0.2 m, plant spacing 0.05 m");
   return farm::render_between_rows("rows", options.camera, options.row_spacing_m, pose, options.light, options.supersample,

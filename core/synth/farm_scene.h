@@ -91,6 +91,11 @@ FarmImage render_aisle(const AisleOptions& options, const FarmPose& pose, uint64
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed);
 FarmImage render_beds(const BedsOptions& options, const FarmPose& pose, uint64_t seed);
 
+// Whether a maize leaf covers the floor point (x_m, y_m) (world frame) in render_rows' scene:
+// the plants themselves, without camera or pixels, for tests that measure what a row fit to the
+// leaves can know about the sown line (leaves spread unevenly around each stem).
+bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double y_m);
+
 // World x of crop row k at world y in the rows and beds scenes: rows sit at (k + 0.5) * spacing,
 // so the camera at x = 0 stands between rows -1 and 0.
 double crop_row_x_m(int k, double y_m, double row_spacing_m, double curvature_per_m);

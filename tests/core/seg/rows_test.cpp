@@ -2,8 +2,11 @@
 // within 0.1 of the row spacing on >= 90 % of image rows, navigation line within 2 cm and 1 degree.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <vector>
 
 #include "core/seg/rows.h"
 #include "core/seg/segment.h"
@@ -136,6 +139,133 @@ TEST(Rows, MaizeAt320x180AlongOneStretchTwentyFrames) {
   }
   report("maize 320x180 seed 7", f);
   EXPECT_EQ(f.frames, 20);
+}
+
+// What the leaves alone tell of the sown line, for one frame: the floor the detector's grid
+// covered inside the image, sampled every centimetre in the robot frame; each leaf-covered point
+// goes to its true row; one slope for all rows by least squares, the centre from a comb through
+// the rows' offsets (as detect_rows does). Returns that line's lateral error at the camera, m.
+double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose,
+                                const RowsResult& detected, double half_width_m) {
+  const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
+  struct Sums {
+    double n = 0, y = 0, x = 0, yy = 0, xy = 0;
+  };
+  std::map<int, Sums> rows;
+  for (double Y = detected.near_m + 0.005; Y < detected.far_m; Y += 0.01)
+    for (double X = -half_width_m + 0.005; X < half_width_m; X += 0.01) {
+      const double wx = pose.lateral_offset_m + X * c + Y * s, wy = pose.along_m - X * s + Y * c;
+      cv::Point2d px;
+      if (!synth::project_floor_point(o.camera, pose, wx, wy, px) || px.x < 0 || px.y < 0 || px.x > o.camera.width - 1 ||
+          px.y > o.camera.height - 1 || !synth::rows_leaf_at(o, seed, wx, wy))
+        continue;
+      Sums& r = rows[static_cast<int>(std::floor(wx / o.row_spacing_m))];
+      r.n += 1;
+      r.y += wy;
+      r.x += wx;
+      r.yy += wy * wy;
+      r.xy += wx * wy;
+    }
+  double num = 0, den = 0;
+  for (auto it = rows.begin(); it != rows.end();)
+    if (it->second.n < 200) {
+      it = rows.erase(it);  // a row corner at the edge of the view
+    } else {
+      const Sums& r = it->second;
+      num += r.xy - r.x * r.y / r.n;
+      den += r.yy - r.y * r.y / r.n;
+      ++it;
+    }
+  const double b = num / den;
+  double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;  // comb a_k = a0 + k d
+  for (const auto& [k, r] : rows) {
+    const double a = (r.x - b * r.y) / r.n;
+    n += 1;
+    sk += k;
+    skk += k * k;
+    sa += a;
+    ska += k * a;
+  }
+  const double d = (n * ska - sk * sa) / (n * skk - sk * sk), a0 = (sa - d * sk) / n;
+  const double centre_x = a0 - 0.5 * d + b * pose.along_m;  // between rows -1 and 0, level with the camera
+  return -centre_x;  // the camera's offset from that line minus its offset from the sown line x = 0
+}
+
+// Lateral error of the detector and of the leaf fit on each view of one field at 320 x 180
+// (the views of `furrow synth rows --seed SEED --views N --width 320 --height 180`).
+struct FieldErrors {
+  std::vector<double> detector_m, leaf_fit_m;
+};
+FieldErrors field_errors(uint64_t seed, int views) {
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  const RowOptions ro;
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  FieldErrors out;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, views, seed, 4 * o.plant_spacing_m)) {
+    const synth::FarmImage img = synth::render_rows(o, p, seed);
+    const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
+    EXPECT_TRUE(r.found) << r.reason;
+    if (!r.found) continue;
+    out.detector_m.push_back(r.ground.lateral_m - p.lateral_offset_m);
+    out.leaf_fit_m.push_back(leaf_fit_lateral_error_m(o, seed, p, r, ro.half_width_m));
+  }
+  return out;
+}
+
+// The error left at 320 x 180 is the plants', not the detector's: a flat maize plant's leaf area
+// centres 2.5 cm (rms) across the row from its stem, so one stretch's plants can put every frame's
+// line 1-2 cm off the sown line. Field 14 is such a stretch: a fit to the true leaves on the floor
+// is off by as much, and the detector follows it (measured: mean +1.55 cm vs +1.16 cm, rms
+// difference 0.74 cm; over many fields see DISABLED_LeafFitAcrossFields).
+TEST(Rows, MaizeLateralErrorIsWhatTheLeavesShow) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "10 renders at 320 x 180 and a floor sweep; the release suite runs it";
+  const FieldErrors e = field_errors(14, 10);
+  ASSERT_EQ(e.detector_m.size(), 10u);
+  double mean_leaf = 0, mean_det = 0, rms_diff = 0;
+  for (size_t i = 0; i < e.detector_m.size(); ++i) {
+    std::printf("frame %zu: detector %+.2f cm, leaf fit %+.2f cm\n", i, 100 * e.detector_m[i], 100 * e.leaf_fit_m[i]);
+    mean_det += e.detector_m[i] / 10;
+    mean_leaf += e.leaf_fit_m[i] / 10;
+    rms_diff += (e.detector_m[i] - e.leaf_fit_m[i]) * (e.detector_m[i] - e.leaf_fit_m[i]) / 10;
+  }
+  rms_diff = std::sqrt(rms_diff);
+  std::printf("field 14: mean error detector %+.2f cm, leaf fit %+.2f cm, rms difference %.2f cm\n", 100 * mean_det,
+              100 * mean_leaf, 100 * rms_diff);
+  EXPECT_GT(mean_leaf, 0.008);              // the leaves themselves lie off the sown line here
+  EXPECT_NEAR(mean_det, mean_leaf, 0.006);  // and the detector sees what they show
+  EXPECT_LT(rms_diff, 0.009);
+}
+
+// Measurement, not a check (about 2 minutes): detector and leaf fit over fields 11-25 (10 views
+// each) and 31-70 (3 views each), the sets docs/segmentation.md quotes. Run with (one line)
+//   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
+//     --gtest_filter='Rows.DISABLED_LeafFitAcrossFields'
+TEST(Rows, DISABLED_LeafFitAcrossFields) {
+  std::vector<double> det, leaf;
+  for (int seed = 11; seed <= 70; ++seed) {
+    if (seed > 25 && seed < 31) continue;
+    const FieldErrors e = field_errors(seed, seed <= 25 ? 10 : 3);
+    det.insert(det.end(), e.detector_m.begin(), e.detector_m.end());
+    leaf.insert(leaf.end(), e.leaf_fit_m.begin(), e.leaf_fit_m.end());
+  }
+  const auto summary = [](const char* name, std::vector<double> v) {
+    double rms = 0;
+    for (double& x : v) {
+      x = std::abs(x);
+      rms += x * x;
+    }
+    std::sort(v.begin(), v.end());
+    const auto over = std::count_if(v.begin(), v.end(), [](double x) { return x > 0.02; });
+    std::printf("%s: %zu frames, rms %.2f cm, median %.2f cm, p95 %.2f cm, max %.2f cm, %ld over 2 cm\n", name, v.size(),
+                100 * std::sqrt(rms / v.size()), 100 * v[v.size() / 2], 100 * v[v.size() * 95 / 100], 100 * v.back(),
+                static_cast<long>(over));
+  };
+  summary("detector", det);
+  summary("leaf fit", leaf);
+  EXPECT_EQ(det.size(), 270u);
 }
 
 TEST(Rows, VegetableBedsTwelveFrames) {
