@@ -31,6 +31,7 @@ mkdir -p "$ws"
   --no-board-views 1 >/dev/null
 "$bin" synth aisle --out "$ws/sim-aisle" --seed 9 --views 6 >/dev/null
 "$bin" synth lidar --out "$ws/sim-lidar" --seed 10 --views 3 >/dev/null
+"$bin" synth rows --out "$ws/sim-maize" --seed 7 --views 8 --width 480 --height 270 >/dev/null
 python3 - "$ws" "$opencv" <<'PY'
 import json, os, sys
 ws, cv = sys.argv[1], sys.argv[2]
@@ -49,6 +50,8 @@ manifest = {
          "meta": {**board, "truth": "sim-mono/truth.yaml"}},
         {"name": "simulated poultry aisle", "kind": "image_set", "files": listed("sim-aisle/images", "", ".png"),
          "meta": {"masks": "sim-aisle/masks", "truth": "sim-aisle/truth.yaml", "factor": "4B-3R-2G"}},
+        {"name": "simulated maize rows", "kind": "image_set", "files": listed("sim-maize/images", "", ".png"),
+         "meta": {"masks": "sim-maize/masks", "truth": "sim-maize/truth.yaml", "factor": "2G-R-B"}},
         {"name": "simulated VLP-16 scans", "kind": "cloud_frames", "files": listed("sim-lidar", "cloud_", ".pcd"),
          "meta": {"truth": "sim-lidar/truth.yaml"}},
         {"name": "simulated camera + VLP-16", "kind": "image_set", "files": listed("sim-lidar", "image_", ".png"),
@@ -70,24 +73,31 @@ slug() { tr '[:upper:] ' '[:lower:]-' <<< "$1"; }
 
 failed=0
 count=0
+# shoot PANEL PNG [DATASET]: the panel alone, on its first dataset or the one named.
+shoot() {
+  local extra=()
+  [ -z "${3:-}" ] || extra=(--dataset "$3")
+  if ! "$bin" screenshot --panel "$1" --alone --workspace "$ws" --size 1100x720 "${extra[@]}" --out "$2" >/dev/null; then
+    echo "render-screenshots: FAIL: furrow screenshot --panel '$1' --alone ${3:+--dataset '$3'}" >&2; failed=1; return
+  fi
+  sd=$("$identify" -format '%[fx:standard_deviation]' "$2")
+  if awk -v s="$sd" -v m="$min_sd" 'BEGIN { exit !(s <= m) }'; then
+    echo "render-screenshots: FAIL: $2 is blank (standard deviation $sd <= $min_sd)" >&2; failed=1
+  else
+    echo "render-screenshots: $2 (standard deviation $sd, $((SECONDS - start)) s)"
+  fi
+}
 while IFS= read -r panel; do
   [ -n "$panel" ] || continue
   name=$(slug "$panel")
-  png=$out/$name.png
   count=$((count + 1))
-  if ! "$bin" screenshot --panel "$panel" --alone --workspace "$ws" --size 1100x720 --out "$png" >/dev/null; then
-    echo "render-screenshots: FAIL: furrow screenshot --panel '$panel' --alone" >&2; failed=1; continue
-  fi
-  sd=$("$identify" -format '%[fx:standard_deviation]' "$png")
-  if awk -v s="$sd" -v m="$min_sd" 'BEGIN { exit !(s <= m) }'; then
-    echo "render-screenshots: FAIL: $png is blank (standard deviation $sd <= $min_sd)" >&2; failed=1
-  else
-    echo "render-screenshots: $png (standard deviation $sd, $((SECONDS - start)) s)"
-  fi
+  shoot "$panel" "$out/$name.png"
   if [ ! -f "docs/panels/$name.md" ]; then
     echo "render-screenshots: FAIL: panel '$panel' has no page docs/panels/$name.md" >&2; failed=1
   fi
 done < <("$bin" screenshot --list)
+# Views a panel's page shows besides its first dataset.
+shoot Segmentation "$out/segmentation-rows.png" "simulated maize rows"
 
 [ "$count" -gt 0 ] || { echo "render-screenshots: FAIL: furrow screenshot --list printed no panel" >&2; exit 1; }
 [ "$failed" -eq 0 ] || exit 1

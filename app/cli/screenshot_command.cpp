@@ -1,4 +1,4 @@
-// `furrow screenshot --panel NAME --out FILE.png [--workspace DIR] [--size WxH]` and `--list`:
+// `furrow screenshot --panel NAME --out FILE.png [--workspace DIR] [--dataset NAME] [--size WxH]` and `--list`:
 // renders the workbench with that panel in front (or `--alone`: the panel by itself) through
 // EGL, with no X server. Used by tests and by the docs' screenshots.
 #include <opencv2/imgcodecs.hpp>
@@ -21,6 +21,7 @@ struct ScreenshotOptions {
   std::string panel;
   std::string out;
   std::string workspace;   // empty: the demo workspace
+  std::string dataset;     // empty: the panel's own first choice
   std::string size = "1280x800";
   bool list = false;
   bool alone = false;
@@ -56,14 +57,29 @@ void run_screenshot(const ScreenshotOptions& o) {
   cv::Mat image = bench.render(o.frames, o.alone ? o.panel : std::string());
   // Let background work (demo data, a panel's first computation) finish and show its result;
   // a finished job may start another (new data lets a panel compute), hence a few rounds.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(45);
-  // Round 0 always runs: a job that ends between the last frame and this check has its result
-  // waiting for the next frame's pump, which active_count() does not see.
-  for (int round = 0; round < 6 && (round == 0 || shell.context().jobs.active_count() > 0); ++round) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-    if (left.count() <= 0) break;
-    shell.context().jobs.wait_idle(left);
-    image = bench.render(o.frames, o.alone ? o.panel : std::string());
+  const auto settle = [&] {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(45);
+    // Round 0 always runs: a job that ends between the last frame and this check has its result
+    // waiting for the next frame's pump, which active_count() does not see.
+    for (int round = 0; round < 6 && (round == 0 || shell.context().jobs.active_count() > 0); ++round) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+      if (left.count() <= 0) break;
+      shell.context().jobs.wait_idle(left);
+      image = bench.render(o.frames, o.alone ? o.panel : std::string());
+    }
+  };
+  settle();
+  if (!o.dataset.empty()) {
+    // After the settling: the demo's simulated datasets exist only once their job has finished.
+    const io::Workspace& ws = shell.context().workspace;
+    size_t index = ws.datasets.size();
+    for (size_t i = 0; i < ws.datasets.size() && index == ws.datasets.size(); ++i)
+      if (ws.datasets[i].name == o.dataset) index = i;
+    require(index < ws.datasets.size(), "--dataset '" + o.dataset + "': the workspace has no dataset of that name");
+    Panel* panel = shell.find_panel(o.panel);
+    require(panel->can_open(ws, ws.datasets[index]), "--dataset '" + o.dataset + "': the " + o.panel + " panel cannot show it");
+    panel->open_dataset(shell.context(), index);
+    settle();
   }
   std::error_code ec;
   std::filesystem::remove(settings, ec);
@@ -79,6 +95,7 @@ void add_screenshot_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--panel", o->panel, "Panel to show (see --list)");
   cmd->add_option("--out", o->out, "PNG file to write");
   cmd->add_option("--workspace", o->workspace, "Workspace folder (default: the demo workspace)");
+  cmd->add_option("--dataset", o->dataset, "Open this dataset (by name) in the panel first (default: the panel's first)");
   cmd->add_option("--size", o->size, "Image size WIDTHxHEIGHT")->capture_default_str();
   cmd->add_option("--scale", o->scale, "UI scale (HiDPI)")->check(CLI::Range(0.5f, 4.0f));
   cmd->add_option("--frames", o->frames, "Frames to render before the capture")->check(CLI::Range(2, 100));

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // Bump when the demo's contents change so old copies are regenerated.
-constexpr int kDemoVersion = 5;  // 4: the stereo field scene (Features depth CDF), the camera-LiDAR set from the one simulator; 5: its boards rolled and nearer
+constexpr int kDemoVersion = 6;  // 4: the stereo field scene (Features depth CDF), the camera-LiDAR set from the one simulator; 5: its boards rolled and nearer; 6: maize rows
 constexpr const char* kOpencvData = "/usr/share/doc/opencv-doc/examples/data";
 
 bool demo_is_current(const fs::path& dir) {
@@ -91,7 +91,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   aisle.poses = synth::pair_poses({0.0, 0.05, 0.10, 0.15, -0.10, -0.05, 0.0, 0.08},
                                   {0.0, 2.0, 0.0, 5.0, -5.0, 10.0, -8.0, 3.0}, 0, aisle.seed, 2.5);
   const fs::path aisle_dir = dir / "sim-aisle";
-  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 0.9));
+  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 0.85));
   io::Dataset a;
   a.name = "simulated poultry aisle";
   a.kind = io::DatasetKind::ImageSet;
@@ -102,6 +102,28 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
             {kSimulatedTag, true},
             {"demo_version", kDemoVersion}};
   out.push_back(a);
+
+  // Maize rows 0.65 m apart seen from 1 m up at 25 degrees, for the crop-row navigation line
+  // (the Segmentation panel switches to crop rows from the scene in truth.yaml).
+  synth::FarmDatasetOptions maize;
+  maize.kind = synth::FarmSceneKind::Rows;
+  maize.seed = 7;
+  maize.rows.camera.width = 480;  // the rows' figures hold from 320 x 180 up; small renders fast
+  maize.rows.camera.height = 270;
+  maize.poses = synth::pair_poses({0.0, 0.06, -0.08, 0.12, -0.04, 0.03, -0.12, 0.08},
+                                  {0.0, 3.0, -4.0, 6.0, 8.0, -7.0, 2.0, -2.0}, 0, maize.seed, 4 * maize.rows.plant_spacing_m);
+  const fs::path maize_dir = dir / "sim-maize";
+  synth::write_farm_dataset(maize_dir, maize, progress.sub(0.85, 0.9));
+  io::Dataset r;
+  r.name = "simulated maize rows";
+  r.kind = io::DatasetKind::ImageSet;
+  r.files = listed(maize_dir / "images", "");
+  r.meta = {{"masks", fs::relative(maize_dir / "masks", dir).string()},
+            {"truth", fs::relative(maize_dir / "truth.yaml", dir).string()},
+            {"factor", "2G-R-B"},
+            {kSimulatedTag, true},
+            {"demo_version", kDemoVersion}};
+  out.push_back(r);
 
   // A VLP-16 and a camera looking at a board on a stand between maize stems.
   synth::LidarCalSceneOptions lidar;

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
@@ -63,6 +64,49 @@ TEST(Cli, ScreenshotListNamesEveryPanelAndUnknownPanelFailsInOneLine) {
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("no panel named 'NoSuchPanel'"), std::string::npos) << bad.output;
   EXPECT_EQ(std::count(bad.output.begin(), bad.output.end(), '\n'), 1) << bad.output;
+}
+
+// --dataset opens a named dataset in the panel before the capture: on a workspace whose first
+// image set is an aisle, the Segmentation panel shows the maize rows instead (green leaves on
+// brown soil, where the aisle is grey concrete), and a wrong name or a dataset the panel cannot
+// show fails in one line.
+TEST(Cli, ScreenshotOpensTheNamedDataset) {
+  const fs::path ws = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_screenshot_dataset";
+  fs::remove_all(ws);
+  fs::create_directories(ws);
+  ASSERT_EQ(run_furrow("synth aisle --out " + (ws / "aisle").string() + " --seed 3 --views 1 --width 320 --height 180").exit_code, 0);
+  ASSERT_EQ(run_furrow("synth rows --out " + (ws / "maize").string() + " --seed 3 --views 1 --width 320 --height 180").exit_code, 0);
+  {
+    std::ofstream f(ws / "workspace.json");
+    f << R"({"format": "furrow-workspace", "format_version": 1, "title": "t", "results": [], "datasets": [
+      {"name": "aisle", "kind": "image_set", "files": ["aisle/images/000.png"], "meta": {"masks": "aisle/masks", "truth": "aisle/truth.yaml"}},
+      {"name": "maize", "kind": "image_set", "files": ["maize/images/000.png"], "meta": {"masks": "maize/masks", "truth": "maize/truth.yaml"}}]})";
+  }
+  const auto green_share = [](const fs::path& png) {
+    const cv::Mat img = cv::imread(png.string());
+    if (img.empty()) return -1.0;
+    int green = 0;
+    for (int y = 0; y < img.rows; ++y)
+      for (int x = 0; x < img.cols; ++x) {
+        const cv::Vec3b c = img.at<cv::Vec3b>(y, x);
+        green += c[1] > c[2] + 40 && c[1] > c[0] + 40;
+      }
+    return static_cast<double>(green) / static_cast<double>(img.total());
+  };
+  const std::string base = "screenshot --panel Segmentation --alone --size 900x600 --workspace " + ws.string();
+  ASSERT_EQ(run_furrow(base + " --out " + (ws / "first.png").string()).exit_code, 0);
+  const CliRun named = run_furrow(base + " --dataset maize --out " + (ws / "maize.png").string());
+  ASSERT_EQ(named.exit_code, 0) << named.output;
+  EXPECT_GT(green_share(ws / "maize.png"), green_share(ws / "first.png") + 0.03);
+
+  const CliRun unknown = run_furrow(base + " --dataset 'no such set' --out " + (ws / "x.png").string());
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_NE(unknown.output.find("--dataset 'no such set': the workspace has no dataset of that name"), std::string::npos) << unknown.output;
+  EXPECT_EQ(std::count(unknown.output.begin(), unknown.output.end(), '\n'), 1) << unknown.output;
+  const CliRun wrong = run_furrow("screenshot --panel 'Point clouds' --alone --size 900x600 --workspace " + ws.string() +
+                                  " --dataset maize --out " + (ws / "x.png").string());
+  EXPECT_EQ(wrong.exit_code, 1);
+  EXPECT_NE(wrong.output.find("the Point clouds panel cannot show it"), std::string::npos) << wrong.output;
 }
 
 TEST(Cli, NoDisplaySaysHowToGetOneInsteadOfCrashing) {
