@@ -4,8 +4,10 @@
 # full scale, ImageMagick's identify) or when a panel has no page docs/panels/<panel>.md.
 # Panels added by anyone get a screenshot on the next run.
 #
+# Also the extra views a panel's page shows on another dataset (segmentation-rows.png).
+#
 # The pictures show a docs workspace made here from the CLI (opencv-doc's chessboards, and
-# `furrow synth` mono, aisle and VLP-16 sets), not the built-in demo: the demo simulates its data
+# `furrow synth` mono, aisle, maize-row and VLP-16 sets), not the built-in demo: the demo simulates its data
 # in a background job that a single screenshot may not wait out, so its pictures would change with
 # the machine's load.
 # Usage: docs/render-screenshots.sh [FURROW_BINARY [OUTDIR]]
@@ -77,7 +79,7 @@ count=0
 shoot() {
   local extra=()
   [ -z "${3:-}" ] || extra=(--dataset "$3")
-  if ! "$bin" screenshot --panel "$1" --alone --workspace "$ws" --size 1100x720 "${extra[@]}" --out "$2" >/dev/null; then
+  if ! "$bin" screenshot --panel "$1" --alone --workspace "$ws" --size 1100x720 ${extra[@]+"${extra[@]}"} --out "$2" >/dev/null; then
     echo "render-screenshots: FAIL: furrow screenshot --panel '$1' --alone ${3:+--dataset '$3'}" >&2; failed=1; return
   fi
   sd=$("$identify" -format '%[fx:standard_deviation]' "$2")

@@ -3,6 +3,7 @@
 // EGL, with no X server. Used by tests and by the docs' screenshots.
 #include <opencv2/imgcodecs.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -72,11 +73,12 @@ void run_screenshot(const ScreenshotOptions& o) {
   if (!o.dataset.empty()) {
     // After the settling: the demo's simulated datasets exist only once their job has finished.
     const io::Workspace& ws = shell.context().workspace;
-    size_t index = ws.datasets.size();
-    for (size_t i = 0; i < ws.datasets.size() && index == ws.datasets.size(); ++i)
-      if (ws.datasets[i].name == o.dataset) index = i;
-    require(index < ws.datasets.size(), "--dataset '" + o.dataset + "': the workspace has no dataset of that name");
-    Panel* panel = shell.find_panel(o.panel);
+    const auto it = std::find_if(ws.datasets.begin(), ws.datasets.end(), [&](const io::Dataset& d) { return d.name == o.dataset; });
+    require(it != ws.datasets.end() || shell.context().jobs.active_count() == 0,
+            "--dataset '" + o.dataset + "': not in the workspace yet, its data is still being written (a slow machine? try again)");
+    require(it != ws.datasets.end(), "--dataset '" + o.dataset + "': the workspace has no dataset of that name");
+    const size_t index = static_cast<size_t>(it - ws.datasets.begin());
+    Panel* panel = shell.find_panel(o.panel);  // checked above; panels live as long as the shell
     require(panel->can_open(ws, ws.datasets[index]), "--dataset '" + o.dataset + "': the " + o.panel + " panel cannot show it");
     panel->open_dataset(shell.context(), index);
     settle();
@@ -84,7 +86,8 @@ void run_screenshot(const ScreenshotOptions& o) {
   std::error_code ec;
   std::filesystem::remove(settings, ec);
   if (!cv::imwrite(o.out, image)) throw Error("cannot write " + o.out);
-  std::cout << "wrote " << o.out << " (" << w << "x" << h << ", panel " << o.panel << ")\n";
+  std::cout << "wrote " << o.out << " (" << w << "x" << h << ", panel " << o.panel
+            << (o.dataset.empty() ? std::string() : ", dataset " + o.dataset) << ")\n";
 }
 
 }  // namespace

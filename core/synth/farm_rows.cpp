@@ -98,6 +98,8 @@ struct RowsShader {
 }  // namespace
 
 bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double y_m) {
+  if (!(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05))  // called per floor point: no message built unless it fails
+    throw Error("row spacing must exceed 0.2 m, plant spacing 0.05 m");
   double ignored = 1;
   return RowsShader{options, seed}.leaf_at(x_m, y_m, ignored) != 0;
 }

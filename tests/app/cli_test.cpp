@@ -97,7 +97,11 @@ TEST(Cli, ScreenshotOpensTheNamedDataset) {
   ASSERT_EQ(run_furrow(base + " --out " + (ws / "first.png").string()).exit_code, 0);
   const CliRun named = run_furrow(base + " --dataset maize --out " + (ws / "maize.png").string());
   ASSERT_EQ(named.exit_code, 0) << named.output;
-  EXPECT_GT(green_share(ws / "maize.png"), green_share(ws / "first.png") + 0.03);
+  EXPECT_NE(named.output.find("panel Segmentation, dataset maize)"), std::string::npos) << named.output;
+  const double first = green_share(ws / "first.png"), maize = green_share(ws / "maize.png");
+  ASSERT_GE(first, 0);
+  ASSERT_GE(maize, 0);
+  EXPECT_GT(maize, first + 0.03);  // measured 0.104 against 0.055 (the aisle's road mask overlay is green too)
 
   const CliRun unknown = run_furrow(base + " --dataset 'no such set' --out " + (ws / "x.png").string());
   EXPECT_EQ(unknown.exit_code, 1);
@@ -107,6 +111,7 @@ TEST(Cli, ScreenshotOpensTheNamedDataset) {
                                   " --dataset maize --out " + (ws / "x.png").string());
   EXPECT_EQ(wrong.exit_code, 1);
   EXPECT_NE(wrong.output.find("the Point clouds panel cannot show it"), std::string::npos) << wrong.output;
+  EXPECT_EQ(std::count(wrong.output.begin(), wrong.output.end(), '\n'), 1) << wrong.output;
 }
 
 TEST(Cli, NoDisplaySaysHowToGetOneInsteadOfCrashing) {

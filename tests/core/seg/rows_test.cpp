@@ -108,45 +108,13 @@ void report(const char* scene, const Figures& f) {
               scene, f.frames, f.rows_good, f.rows_checked, 100 * f.worst_share, 100 * f.max_lateral_err, f.max_heading_err);
 }
 
-}  // namespace
-
-TEST(Rows, MaizeRowsTwentyFrames) {
-  synth::RowsOptions o;
-  o.camera.width = 160;
-  o.camera.height = 90;
-  o.supersample = 1;
-  Figures f;
-  for (const synth::FarmPose& p : poses(20, 0.15)) {
-    const synth::FarmImage img = synth::render_rows(o, p, 3);
-    check_frame(img, o.camera, p, o.row_spacing_m, 0, RowOptions{}, f);
-  }
-  report("maize", f);
-  EXPECT_EQ(f.frames, 20);
-}
-
-// The CLI's set `furrow synth rows --seed 7 --views 20 --width 320 --height 180` (the renderer's
-// default 2 x 2 anti-aliasing and noise): its views lie along one 1 m stretch, so one stretch's
-// plants set every frame's error; on the 4 m grid with the two-row centre it reached 2.42 cm.
-TEST(Rows, MaizeAt320x180AlongOneStretchTwentyFrames) {
-  if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
-  synth::RowsOptions o;
-  o.camera.width = 320;
-  o.camera.height = 180;
-  Figures f;
-  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 7, 4 * o.plant_spacing_m)) {
-    const synth::FarmImage img = synth::render_rows(o, p, 7);
-    check_frame(img, o.camera, p, o.row_spacing_m, 0, RowOptions{}, f);
-  }
-  report("maize 320x180 seed 7", f);
-  EXPECT_EQ(f.frames, 20);
-}
-
 // What the leaves alone tell of the sown line, for one frame: the floor the detector's grid
 // covered inside the image, sampled every centimetre in the robot frame; each leaf-covered point
 // goes to its true row; one slope for all rows by least squares, the centre from a comb through
 // the rows' offsets (as detect_rows does). Returns that line's lateral error at the camera, m.
 double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose,
                                 const RowsResult& detected, double half_width_m) {
+  if (o.curvature_per_m != 0) return std::nan("");  // straight rows only: the fit below is a line per row
   const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
   struct Sums {
     double n = 0, y = 0, x = 0, yy = 0, xy = 0;
@@ -176,6 +144,7 @@ double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, cons
       den += r.yy - r.y * r.y / r.n;
       ++it;
     }
+  if (rows.size() < 2 || den <= 0) return std::nan("");  // no comb to measure: the caller's finiteness check fails
   const double b = num / den;
   double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;  // comb a_k = a0 + k d
   for (const auto& [k, r] : rows) {
@@ -209,17 +178,54 @@ FieldErrors field_errors(uint64_t seed, int views) {
     const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
     EXPECT_TRUE(r.found) << r.reason;
     if (!r.found) continue;
+    const double leaf = leaf_fit_lateral_error_m(o, seed, p, r, ro.half_width_m);
+    EXPECT_TRUE(std::isfinite(leaf)) << "field " << seed << ": fewer than two rows of leaves in view";
+    if (!std::isfinite(leaf)) continue;
     out.detector_m.push_back(r.ground.lateral_m - p.lateral_offset_m);
-    out.leaf_fit_m.push_back(leaf_fit_lateral_error_m(o, seed, p, r, ro.half_width_m));
+    out.leaf_fit_m.push_back(leaf);
   }
   return out;
 }
 
-// The error left at 320 x 180 is the plants', not the detector's: a flat maize plant's leaf area
-// centres 2.5 cm (rms) across the row from its stem, so one stretch's plants can put every frame's
-// line 1-2 cm off the sown line. Field 14 is such a stretch: a fit to the true leaves on the floor
-// is off by as much, and the detector follows it (measured: mean +1.55 cm vs +1.16 cm, rms
-// difference 0.74 cm; over many fields see DISABLED_LeafFitAcrossFields).
+}  // namespace
+
+TEST(Rows, MaizeRowsTwentyFrames) {
+  synth::RowsOptions o;
+  o.camera.width = 160;
+  o.camera.height = 90;
+  o.supersample = 1;
+  Figures f;
+  for (const synth::FarmPose& p : poses(20, 0.15)) {
+    const synth::FarmImage img = synth::render_rows(o, p, 3);
+    check_frame(img, o.camera, p, o.row_spacing_m, 0, RowOptions{}, f);
+  }
+  report("maize", f);
+  EXPECT_EQ(f.frames, 20);
+}
+
+// The CLI's set `furrow synth rows --seed 7 --views 20 --width 320 --height 180` (the renderer's
+// default 2 x 2 anti-aliasing and noise): its views lie along one 1 m stretch, so one stretch's
+// plants set every frame's error; on the 4 m grid with the two-row centre it reached 2.42 cm.
+TEST(Rows, MaizeAt320x180AlongOneStretchTwentyFrames) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  Figures f;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 7, 4 * o.plant_spacing_m)) {
+    const synth::FarmImage img = synth::render_rows(o, p, 7);
+    check_frame(img, o.camera, p, o.row_spacing_m, 0, RowOptions{}, f);
+  }
+  report("maize 320x180 seed 7", f);
+  EXPECT_EQ(f.frames, 20);
+}
+
+// The error left at 320 x 180 is the plants', not the detector's: the centre of a simulated maize
+// plant's whole leaf area lies 2.5 cm (rms, across the row) from its stem (measured on the floor
+// at 5 mm), so one stretch's plants can put every frame's line 1-2 cm off the sown line. Field 14
+// is such a stretch: a fit to the true leaves on the floor is off by as much on average as the
+// detector (measured +1.16 cm against +1.55 cm); frame by frame they differ by 0.74 cm rms, the
+// pixels' and the segmentation's share. Over many fields see DISABLED_LeafFitAcrossFields.
 TEST(Rows, MaizeLateralErrorIsWhatTheLeavesShow) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "10 renders at 320 x 180 and a floor sweep; the release suite runs it";
   const FieldErrors e = field_errors(14, 10);
@@ -235,11 +241,11 @@ TEST(Rows, MaizeLateralErrorIsWhatTheLeavesShow) {
   std::printf("field 14: mean error detector %+.2f cm, leaf fit %+.2f cm, rms difference %.2f cm\n", 100 * mean_det,
               100 * mean_leaf, 100 * rms_diff);
   EXPECT_GT(mean_leaf, 0.008);              // the leaves themselves lie off the sown line here
-  EXPECT_NEAR(mean_det, mean_leaf, 0.006);  // and the detector sees what they show
-  EXPECT_LT(rms_diff, 0.009);
+  EXPECT_NEAR(mean_det, mean_leaf, 0.006);  // and the detector's bias on this field is theirs
+  EXPECT_LT(rms_diff, 0.009);               // with no more frame-to-frame noise than measured (0.74 cm)
 }
 
-// Measurement, not a check (about 2 minutes): detector and leaf fit over fields 11-25 (10 views
+// Measurement, not a check (about 70 s): detector and leaf fit over fields 11-25 (10 views
 // each) and 31-70 (3 views each), the sets docs/segmentation.md quotes. Run with (one line)
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='Rows.DISABLED_LeafFitAcrossFields'
@@ -252,6 +258,7 @@ TEST(Rows, DISABLED_LeafFitAcrossFields) {
     leaf.insert(leaf.end(), e.leaf_fit_m.begin(), e.leaf_fit_m.end());
   }
   const auto summary = [](const char* name, std::vector<double> v) {
+    if (v.empty()) return;
     double rms = 0;
     for (double& x : v) {
       x = std::abs(x);
