@@ -181,7 +181,6 @@ Eigen::Vector3d on_board_plane(const Eigen::Vector3d& o, const Eigen::Vector3d& 
 // Which edge each ring end point leaves the board through, under the current state: the
 // rectangle side hit first going on along the ring (board_exit). End points leaving near a corner,
 // or along an edge, are left out.
-
 std::vector<EdgeObs> edge_observations(const std::vector<const LidarCalPoseInput*>& used, const State& s, double w, double h) {
   std::vector<EdgeObs> out;
   for (size_t i = 0; i < used.size(); ++i) {
