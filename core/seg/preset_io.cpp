@@ -76,7 +76,7 @@ SegmentOptions preset_from(const io::YamlField& root, const std::string& where) 
   }
   if (auto f = root.find("smooth_sigma_px")) {
     const double sigma = f->number();
-    if (sigma != 0 && !smooth_sigma_on_and_valid(sigma))
+    if (!smooth_sigma_off_or_valid(sigma))
       f->fail("must be 0 (off) or a blur sigma in (0, " + std::to_string(static_cast<int>(kMaxSmoothSigmaPx)) + "] pixels");
     o.smooth_sigma_px = sigma;
   }

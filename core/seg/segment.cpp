@@ -455,7 +455,7 @@ bool check_pre_steps(const SegmentOptions& options) {
   if (!(std::isfinite(options.flatten_light_sigma_px) && options.flatten_light_sigma_px >= 0))
     throw Error("light flattening sigma must be 0 (off) or a positive number of pixels, got " +
                 std::to_string(options.flatten_light_sigma_px));
-  if (options.smooth_sigma_px != 0 && !smooth_sigma_on_and_valid(options.smooth_sigma_px))
+  if (!smooth_sigma_off_or_valid(options.smooth_sigma_px))
     throw Error("smoothing sigma must be 0 (off) or a number of pixels up to " + std::to_string(int(kMaxSmoothSigmaPx)) +
                 ", got " + std::to_string(options.smooth_sigma_px));
   return options.flatten_light_sigma_px > 0 || options.smooth_sigma_px > 0;

@@ -69,6 +69,8 @@ inline constexpr double kMaxSmoothSigmaPx = 10.0;
 inline bool smooth_sigma_on_and_valid(double sigma_px) {
   return sigma_px > 0 && sigma_px <= kMaxSmoothSigmaPx;  // false for NaN; inf fails the bound
 }
+// What SegmentOptions::smooth_sigma_px and a preset may hold: 0 (off) or a sigma that is on.
+inline bool smooth_sigma_off_or_valid(double sigma_px) { return sigma_px == 0 || smooth_sigma_on_and_valid(sigma_px); }
 
 struct StageTiming {
   std::string stage;  // e.g. "index+histogram", "otsu", "threshold", "morphology"
