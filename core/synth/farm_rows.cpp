@@ -97,15 +97,24 @@ struct RowsShader {
 
 }  // namespace
 
-bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double y_m) {
-  if (!(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05))  // called per floor point: no message built unless it fails
+namespace {
+
+// Called per floor point by rows_leaf_at: the message is built only on failure.
+void check_spacing(const RowsOptions& options) {
+  if (!(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05))
     throw Error("row spacing must exceed 0.2 m, plant spacing 0.05 m");
+}
+
+}  // namespace
+
+bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double y_m) {
+  check_spacing(options);
   double ignored = 1;
   return RowsShader{options, seed}.leaf_at(x_m, y_m, ignored) != 0;
 }
 
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed) {
-  require(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.05, "row spacing must exceed 0.2 m, plant spacing 0.05 m");
+  check_spacing(options);
   return farm::render_between_rows("rows", options.camera, options.row_spacing_m, pose, options.light, options.supersample,
                                    options.noise_sigma, seed, RowsShader{options, seed});
 }
