@@ -84,24 +84,30 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
             {"demo_version", kDemoVersion}};
   out.push_back(s);
 
-  // A poultry-house aisle walked with known offsets and headings, with ground-truth masks.
+  // A farm scene rendered with ground-truth masks, listed as an image set the Segmentation panel opens.
+  auto farm_set = [&](const std::string& name, const std::string& folder, const synth::FarmDatasetOptions& options,
+                      const std::string& factor, const Progress& part) {
+    const fs::path sub = dir / folder;
+    synth::write_farm_dataset(sub, options, part);
+    io::Dataset d;
+    d.name = name;
+    d.kind = io::DatasetKind::ImageSet;
+    d.files = listed(sub / "images", "");
+    d.meta = {{"masks", fs::relative(sub / "masks", dir).string()},
+              {"truth", fs::relative(sub / "truth.yaml", dir).string()},
+              {"factor", factor},
+              {kSimulatedTag, true},
+              {"demo_version", kDemoVersion}};
+    out.push_back(d);
+  };
+
+  // A poultry-house aisle walked with known offsets and headings.
   synth::FarmDatasetOptions aisle;
   aisle.kind = synth::FarmSceneKind::Aisle;
   aisle.seed = 9;
   aisle.poses = synth::pair_poses({0.0, 0.05, 0.10, 0.15, -0.10, -0.05, 0.0, 0.08},
                                   {0.0, 2.0, 0.0, 5.0, -5.0, 10.0, -8.0, 3.0}, 0, aisle.seed, 2.5);
-  const fs::path aisle_dir = dir / "sim-aisle";
-  synth::write_farm_dataset(aisle_dir, aisle, progress.sub(0.8, 0.85));
-  io::Dataset a;
-  a.name = "simulated poultry aisle";
-  a.kind = io::DatasetKind::ImageSet;
-  a.files = listed(aisle_dir / "images", "");
-  a.meta = {{"masks", fs::relative(aisle_dir / "masks", dir).string()},
-            {"truth", fs::relative(aisle_dir / "truth.yaml", dir).string()},
-            {"factor", "4B-3R-2G"},
-            {kSimulatedTag, true},
-            {"demo_version", kDemoVersion}};
-  out.push_back(a);
+  farm_set("simulated poultry aisle", "sim-aisle", aisle, "4B-3R-2G", progress.sub(0.8, 0.85));
 
   // Maize rows 0.65 m apart seen from 1 m up at 25 degrees, for the crop-row navigation line
   // (the Segmentation panel switches to crop rows from the scene in truth.yaml).
@@ -112,18 +118,7 @@ std::vector<io::Dataset> write_simulated_demo_data(const fs::path& dir, const Pr
   maize.rows.camera.height = 270;
   maize.poses = synth::pair_poses({0.0, 0.06, -0.08, 0.12, -0.04, 0.03, -0.12, 0.08},
                                   {0.0, 3.0, -4.0, 6.0, 8.0, -7.0, 2.0, -2.0}, 0, maize.seed, 4 * maize.rows.plant_spacing_m);
-  const fs::path maize_dir = dir / "sim-maize";
-  synth::write_farm_dataset(maize_dir, maize, progress.sub(0.85, 0.9));
-  io::Dataset r;
-  r.name = "simulated maize rows";
-  r.kind = io::DatasetKind::ImageSet;
-  r.files = listed(maize_dir / "images", "");
-  r.meta = {{"masks", fs::relative(maize_dir / "masks", dir).string()},
-            {"truth", fs::relative(maize_dir / "truth.yaml", dir).string()},
-            {"factor", "2G-R-B"},
-            {kSimulatedTag, true},
-            {"demo_version", kDemoVersion}};
-  out.push_back(r);
+  farm_set("simulated maize rows", "sim-maize", maize, "2G-R-B", progress.sub(0.85, 0.9));
 
   // A VLP-16 and a camera looking at a board on a stand between maize stems.
   synth::LidarCalSceneOptions lidar;
