@@ -1,6 +1,7 @@
 // Maize rows: brown soil with clods, stones and straw; plants every 0.25 m in rows 0.65 m
 // apart, each a rosette of leaves with a midrib, casting a soft shadow. The camera stands
 // between two rows; the class is the plants.
+#include <algorithm>
 #include <cmath>
 
 #include "core/synth/farm_render.h"
@@ -17,19 +18,25 @@ struct RowsShader {
   const RowsOptions& o;
   uint64_t seed;
 
+  // Stem of plant j in row r, in the straightened frame; false where the plant is missing.
+  bool stem(int64_t r, int64_t j, double& px, double& py) const {
+    if (hash01(seed + 50, r, j) < o.missing_plant_share) return false;
+    px = (r + 0.5) * o.row_spacing_m + 0.04 * (hash01(seed + 51, r, j) - 0.5);
+    py = j * o.plant_spacing_m + 0.06 * (hash01(seed + 52, r, j) - 0.5);
+    return true;
+  }
+
   // Leaf coverage at floor point (x, y): 0 none, 1 blade, 2 midrib; shadow tests a shifted point.
   int leaf_at(double x, double y, double& shade) const {
     x -= 0.5 * o.curvature_per_m * y * y;  // straighten curved rows
     const double sp = o.row_spacing_m, ps = o.plant_spacing_m;
     const auto row = static_cast<int64_t>(std::floor(x / sp));  // rows at (row + 0.5) * sp
     for (int64_t r = row - 1; r <= row + 1; ++r) {
-      const double rx = (r + 0.5) * sp;
-      if (std::abs(x - rx) > 0.3) continue;
+      if (std::abs(x - (r + 0.5) * sp) > 0.3) continue;
       const auto j0 = static_cast<int64_t>(std::floor(y / ps));
       for (int64_t j = j0 - 1; j <= j0 + 2; ++j) {
-        if (hash01(seed + 50, r, j) < o.missing_plant_share) continue;
-        const double px = rx + 0.04 * (hash01(seed + 51, r, j) - 0.5);
-        const double py = j * ps + 0.06 * (hash01(seed + 52, r, j) - 0.5);
+        double px = 0, py = 0;
+        if (!stem(r, j, px, py)) continue;
         const double dx = x - px, dy = y - py;
         if (dx * dx + dy * dy > 0.28 * 0.28) continue;
         const int leaves = 5 + static_cast<int>(3 * hash01(seed + 53, r, j));
@@ -111,6 +118,28 @@ bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double 
   check_spacing(options);
   double ignored = 1;
   return RowsShader{options, seed}.leaf_at(x_m, y_m, ignored) != 0;
+}
+
+std::vector<RowsStem> rows_stems(const RowsOptions& options, uint64_t seed, double x_min_m, double x_max_m,
+                                 double y_min_m, double y_max_m) {
+  check_spacing(options);
+  require(std::isfinite(x_min_m) && std::isfinite(x_max_m) && std::isfinite(y_min_m) && std::isfinite(y_max_m) &&
+              x_max_m - x_min_m <= 100 && y_max_m - y_min_m <= 1000,
+          "stem window must be finite, at most 100 m across and 1000 m along");
+  const RowsShader shader{options, seed};
+  const double sp = options.row_spacing_m, ps = options.plant_spacing_m;
+  // Stems sit within 2 cm of their row and 3 cm of their slot; a bend moves a row by at most
+  // its sagitta over the window, so widen the rows searched by that.
+  const double bend = 0.5 * std::abs(options.curvature_per_m) * std::max(y_min_m * y_min_m, y_max_m * y_max_m);
+  std::vector<RowsStem> out;
+  for (auto r = static_cast<int64_t>(std::floor((x_min_m - bend) / sp)) - 1; r * sp <= x_max_m + bend + sp; ++r)
+    for (auto j = static_cast<int64_t>(std::floor(y_min_m / ps)) - 1; j * ps <= y_max_m + ps; ++j) {
+      double px = 0, py = 0;
+      if (!shader.stem(r, j, px, py)) continue;
+      px += 0.5 * options.curvature_per_m * py * py;  // back to the bent row
+      if (px >= x_min_m && px <= x_max_m && py >= y_min_m && py <= y_max_m) out.push_back({px, py, r});
+    }
+  return out;
 }
 
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed) {

@@ -9,6 +9,7 @@
 // line_to_ground() reports the same signs.
 #pragma once
 #include <cstdint>
+#include <vector>
 
 #include <opencv2/core.hpp>
 
@@ -95,6 +96,16 @@ FarmImage render_beds(const BedsOptions& options, const FarmPose& pose, uint64_t
 // the plants themselves, without camera or pixels, for tests that measure what a row fit to the
 // leaves can know about the sown line (leaves spread unevenly around each stem).
 bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double y_m);
+
+// The stems of render_rows' plants inside a window of the floor (world frame), with the row each
+// belongs to (row k sown at x = (k + 0.5) * spacing): each stem lies within 2 cm of it, so a fit
+// to the stems shows how well the plants themselves mark the sown line.
+struct RowsStem {
+  double x_m = 0, y_m = 0;
+  int64_t row = 0;
+};
+std::vector<RowsStem> rows_stems(const RowsOptions& options, uint64_t seed, double x_min_m, double x_max_m,
+                                 double y_min_m, double y_max_m);
 
 // World x of crop row k at world y in the rows and beds scenes: rows sit at (k + 0.5) * spacing,
 // so the camera at x = 0 stands between rows -1 and 0.

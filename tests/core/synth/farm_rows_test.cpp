@@ -4,10 +4,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
+#include <vector>
 
 #include "core/seg/metrics.h"
 #include "core/seg/segment.h"
 #include "core/synth/farm_scene.h"
+#include "core/util/error.h"
 
 namespace furrow::synth {
 
@@ -27,6 +30,34 @@ TEST(FarmRows, PlantsSitOnTheRowsAndExgFindsThem) {
   EXPECT_GT(m.iou, 0.6);
   const FarmImage again = render_rows(o, {0, 0, 0.3}, 2);
   EXPECT_EQ(cv::countNonZero(img.image_bgr.reshape(1) != again.image_bgr.reshape(1)), 0);
+}
+
+// rows_stems gives the shader's own stems: each sits within 2 cm of its sown row (bent rows too),
+// the rows lose about missing_plant_share of their plants, and leaves start at every stem.
+TEST(FarmRows, StemsAreThePlantsCentres) {
+  RowsOptions o;
+  o.curvature_per_m = 0.01;
+  const std::vector<RowsStem> stems = rows_stems(o, 4, -1.0, 1.0, 0.0, 10.0);
+  std::map<int64_t, int> per_row;
+  int leafy = 0;
+  for (const RowsStem& st : stems) {
+    ASSERT_TRUE(st.x_m >= -1.0 && st.x_m <= 1.0 && st.y_m >= 0 && st.y_m <= 10.0);
+    const double sown = (st.row + 0.5) * o.row_spacing_m + 0.5 * o.curvature_per_m * st.y_m * st.y_m;
+    EXPECT_LE(std::abs(st.x_m - sown), 0.02 + 1e-9);
+    ++per_row[st.row];
+    bool leaf = false;  // a blade within 3 cm of the stem, in any direction
+    for (int a = 0; a < 72 && !leaf; ++a)
+      for (double r = 0.01; r <= 0.03 && !leaf; r += 0.005)
+        leaf = rows_leaf_at(o, 4, st.x_m + r * std::cos(a * 0.0872665), st.y_m + r * std::sin(a * 0.0872665));
+    leafy += leaf;
+  }
+  EXPECT_EQ(leafy, static_cast<int>(stems.size()));
+  // A row that stays inside the window over its whole 10 m (40 plant slots), at 5 % missing.
+  const auto k = static_cast<int64_t>(-1);  // sown at x = -0.325 + 0.005 y^2: -0.325 .. +0.175
+  ASSERT_TRUE(per_row.count(k));
+  EXPECT_GE(per_row[k], 34);
+  EXPECT_LE(per_row[k], 41);
+  EXPECT_THROW(rows_stems(o, 4, 0, 1e9, 0, 1), Error);
 }
 
 namespace {
