@@ -108,62 +108,100 @@ void report(const char* scene, const Figures& f) {
               scene, f.frames, f.rows_good, f.rows_checked, 100 * f.worst_share, 100 * f.max_lateral_err, f.max_heading_err);
 }
 
-// What the leaves alone tell of the sown line, for one frame: the floor the detector's grid
-// covered inside the image, sampled every centimetre in the robot frame; each leaf-covered point
-// goes to its true row; one slope for all rows by least squares, the centre from a comb through
-// the rows' offsets (as detect_rows does). Returns that line's lateral error at the camera, m.
-double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose,
-                                const RowsResult& detected, double half_width_m) {
-  if (o.curvature_per_m != 0) return std::nan("");  // straight rows only: the fit below is a line per row
-  const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
-  struct Sums {
-    double n = 0, y = 0, x = 0, yy = 0, xy = 0;
-  };
-  std::map<int, Sums> rows;
-  for (double Y = detected.near_m + 0.005; Y < detected.far_m; Y += 0.01)
-    for (double X = -half_width_m + 0.005; X < half_width_m; X += 0.01) {
-      const double wx = pose.lateral_offset_m + X * c + Y * s, wy = pose.along_m - X * s + Y * c;
-      cv::Point2d px;
-      if (!synth::project_floor_point(o.camera, pose, wx, wy, px) || px.x < 0 || px.y < 0 || px.x > o.camera.width - 1 ||
-          px.y > o.camera.height - 1 || !synth::rows_leaf_at(o, seed, wx, wy))
-        continue;
-      Sums& r = rows[static_cast<int>(std::floor(wx / o.row_spacing_m))];
-      r.n += 1;
-      r.y += wy;
-      r.x += wx;
-      r.yy += wy * wy;
-      r.xy += wx * wy;
-    }
+// What the plants alone tell of the sown line, for one frame: points of each row on the floor the
+// detector's grid covered inside the image, fitted as detect_rows fits its rows.
+
+// Per-row sums of floor points (world frame) that a line x = a + b y is fitted to.
+struct RowSums {
+  double n = 0, y = 0, x = 0, yy = 0, xy = 0;
+  void add(double wx, double wy) {
+    n += 1;
+    y += wy;
+    x += wx;
+    yy += wy * wy;
+    xy += wx * wy;
+  }
+};
+
+// One slope for all rows, each row its own offset, then the comb a_k = a0 + k d through the
+// offsets (as the detector does); returns the camera's lateral offset from the line between rows
+// -1 and 0 minus its offset from the sown line x = 0. Rows with fewer than min_points are left
+// out (a row corner at the edge of the view); NaN with fewer than two rows.
+double comb_fit_lateral_error_m(std::map<int64_t, RowSums> rows, double min_points, const synth::FarmPose& pose) {
   double num = 0, den = 0;
   for (auto it = rows.begin(); it != rows.end();)
-    if (it->second.n < 200) {
-      it = rows.erase(it);  // a row corner at the edge of the view
+    if (it->second.n < min_points) {
+      it = rows.erase(it);
     } else {
-      const Sums& r = it->second;
+      const RowSums& r = it->second;
       num += r.xy - r.x * r.y / r.n;
       den += r.yy - r.y * r.y / r.n;
       ++it;
     }
   if (rows.size() < 2 || den <= 0) return std::nan("");  // no comb to measure: the caller's finiteness check fails
   const double b = num / den;
-  double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;  // comb a_k = a0 + k d
+  double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;
   for (const auto& [k, r] : rows) {
     const double a = (r.x - b * r.y) / r.n;
     n += 1;
-    sk += k;
-    skk += k * k;
+    sk += static_cast<double>(k);
+    skk += static_cast<double>(k * k);
     sa += a;
-    ska += k * a;
+    ska += static_cast<double>(k) * a;
   }
   const double d = (n * ska - sk * sa) / (n * skk - sk * sk), a0 = (sa - d * sk) / n;
   const double centre_x = a0 - 0.5 * d + b * pose.along_m;  // between rows -1 and 0, level with the camera
-  return -centre_x;  // the camera's offset from that line minus its offset from the sown line x = 0
+  return -centre_x;
+}
+
+// Whether the floor point at (X right, Y ahead) of the camera's floor point is inside the
+// floor window the detector used and inside the image; (wx, wy) is the same point in the world.
+bool in_view(const synth::RowsOptions& o, const synth::FarmPose& pose, double near_m, double far_m, double half_width_m,
+             double X, double Y, double& wx, double& wy) {
+  const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
+  wx = pose.lateral_offset_m + X * c + Y * s;
+  wy = pose.along_m - X * s + Y * c;
+  cv::Point2d px;
+  return Y >= near_m && Y <= far_m && std::abs(X) <= half_width_m && synth::project_floor_point(o.camera, pose, wx, wy, px) &&
+         px.x >= 0 && px.y >= 0 && px.x <= o.camera.width - 1 && px.y <= o.camera.height - 1;
+}
+
+// The lateral error of lines fitted to the renderer's true leaves on the floor the detector's grid
+// covered inside the image, sampled every centimetre, each leaf point given to its true row.
+double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose, double near_m,
+                                double far_m, double half_width_m) {
+  if (o.curvature_per_m != 0) return std::nan("");  // straight rows only: the fit is a line per row
+  std::map<int64_t, RowSums> rows;
+  for (double Y = near_m + 0.005; Y < far_m; Y += 0.01)
+    for (double X = -half_width_m + 0.005; X < half_width_m; X += 0.01) {
+      double wx = 0, wy = 0;
+      if (in_view(o, pose, near_m, far_m, half_width_m, X, Y, wx, wy) && synth::rows_leaf_at(o, seed, wx, wy))
+        rows[static_cast<int64_t>(std::floor(wx / o.row_spacing_m))].add(wx, wy);
+    }
+  return comb_fit_lateral_error_m(rows, 200, pose);
+}
+
+// The same with the true stems in that window, one point a plant: what a detector that found
+// every stem could know.
+double stem_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose, double near_m,
+                                double far_m, double half_width_m) {
+  if (o.curvature_per_m != 0) return std::nan("");
+  const double reach = std::hypot(far_m, half_width_m);  // a world window that holds the view's
+  std::map<int64_t, RowSums> rows;
+  for (const synth::RowsStem& st : synth::rows_stems(o, seed, pose.lateral_offset_m - reach, pose.lateral_offset_m + reach,
+                                                     pose.along_m - reach, pose.along_m + reach)) {
+    const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
+    const double dx = st.x_m - pose.lateral_offset_m, dy = st.y_m - pose.along_m;
+    double wx = 0, wy = 0;
+    if (in_view(o, pose, near_m, far_m, half_width_m, dx * c - dy * s, dx * s + dy * c, wx, wy)) rows[st.row].add(st.x_m, st.y_m);
+  }
+  return comb_fit_lateral_error_m(rows, 4, pose);
 }
 
 // Lateral error of the detector and of the leaf fit on each view of one field at 320 x 180
 // (the views of `furrow synth rows --seed SEED --views N --width 320 --height 180`).
 struct FieldErrors {
-  std::vector<double> detector_m, leaf_fit_m;
+  std::vector<double> detector_m, leaf_fit_m, stem_fit_m;
 };
 FieldErrors field_errors(uint64_t seed, int views) {
   synth::RowsOptions o;
@@ -178,11 +216,14 @@ FieldErrors field_errors(uint64_t seed, int views) {
     const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
     EXPECT_TRUE(r.found) << r.reason;
     if (!r.found) continue;
-    const double leaf = leaf_fit_lateral_error_m(o, seed, p, r, ro.half_width_m);
+    const double leaf = leaf_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.half_width_m);
+    const double stem = stem_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.half_width_m);
     EXPECT_TRUE(std::isfinite(leaf)) << "field " << seed << ": fewer than two rows of leaves in view";
-    if (!std::isfinite(leaf)) continue;
+    EXPECT_TRUE(std::isfinite(stem)) << "field " << seed << ": fewer than two rows of stems in view";
+    if (!std::isfinite(leaf) || !std::isfinite(stem)) continue;
     out.detector_m.push_back(r.ground.lateral_m - p.lateral_offset_m);
     out.leaf_fit_m.push_back(leaf);
+    out.stem_fit_m.push_back(stem);
   }
   return out;
 }
@@ -245,17 +286,45 @@ TEST(Rows, MaizeLateralErrorIsWhatTheLeavesShow) {
   EXPECT_LT(rms_diff, 0.009);               // with no more frame-to-frame noise than measured (0.74 cm)
 }
 
+// What the detector would reach if it found every stem instead of the leaf mass: lines through the
+// true stems in view (1 to 7 m ahead, 1.5 m either side, inside a 320 x 180 image) of fields
+// 11-25, 20 views each as `synth rows --views 20` places them. Stems lie within +-2 cm of their
+// row (sigma 1.15 cm); with about 100 in view and the lateral error mostly the slope's error
+// carried some 3.5 m back to the camera, the expected rms is about 0.27 cm. The leaf mass on the
+// same frames is 2-3 times worse and the detector's tail over 2 cm (docs/segmentation.md).
+TEST(Rows, StemsWouldPutEveryFrameWithinOneCentimetre) {
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  double rms = 0, worst = 0;
+  int frames = 0;
+  for (uint64_t seed = 11; seed <= 25; ++seed)
+    for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, seed, 4 * o.plant_spacing_m)) {
+      const double e = stem_fit_lateral_error_m(o, seed, p, 1.0, 7.0, 1.5);
+      ASSERT_TRUE(std::isfinite(e)) << "field " << seed << ": fewer than two rows of stems in view";
+      rms += e * e;
+      worst = std::max(worst, std::abs(e));
+      ++frames;
+    }
+  rms = std::sqrt(rms / frames);
+  std::printf("stem fit over %d frames: rms %.2f cm, max %.2f cm\n", frames, 100 * rms, 100 * worst);
+  EXPECT_LT(worst, 0.01);
+  EXPECT_GT(rms, 0.0012);  // the stems' own scatter must show: not a fit to the sown line itself
+  EXPECT_LT(rms, 0.005);
+}
+
 // Measurement, not a check (about 70 s): detector and leaf fit over fields 11-25 (10 views
 // each) and 31-70 (3 views each), the sets docs/segmentation.md quotes. Run with (one line)
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='Rows.DISABLED_LeafFitAcrossFields'
 TEST(Rows, DISABLED_LeafFitAcrossFields) {
-  std::vector<double> det, leaf;
+  std::vector<double> det, leaf, stem;
   for (int seed = 11; seed <= 70; ++seed) {
     if (seed > 25 && seed < 31) continue;
     const FieldErrors e = field_errors(seed, seed <= 25 ? 10 : 3);
     det.insert(det.end(), e.detector_m.begin(), e.detector_m.end());
     leaf.insert(leaf.end(), e.leaf_fit_m.begin(), e.leaf_fit_m.end());
+    stem.insert(stem.end(), e.stem_fit_m.begin(), e.stem_fit_m.end());
   }
   const auto summary = [](const char* name, std::vector<double> v) {
     if (v.empty()) return;
@@ -272,6 +341,7 @@ TEST(Rows, DISABLED_LeafFitAcrossFields) {
   };
   summary("detector", det);
   summary("leaf fit", leaf);
+  summary("stem fit", stem);
   EXPECT_EQ(det.size(), 270u);
 }
 
