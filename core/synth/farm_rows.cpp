@@ -123,22 +123,32 @@ bool rows_leaf_at(const RowsOptions& options, uint64_t seed, double x_m, double 
 std::vector<RowsStem> rows_stems(const RowsOptions& options, uint64_t seed, double x_min_m, double x_max_m,
                                  double y_min_m, double y_max_m) {
   check_spacing(options);
+  constexpr double kMaxCoordinate_m = 1e5;  // keeps every slot and row index far inside int64_t
   require(std::isfinite(x_min_m) && std::isfinite(x_max_m) && std::isfinite(y_min_m) && std::isfinite(y_max_m) &&
-              x_max_m - x_min_m <= 100 && y_max_m - y_min_m <= 1000,
-          "stem window must be finite, at most 100 m across and 1000 m along");
+              std::isfinite(options.curvature_per_m) && std::abs(x_min_m) <= kMaxCoordinate_m &&
+              std::abs(x_max_m) <= kMaxCoordinate_m && std::abs(y_min_m) <= kMaxCoordinate_m &&
+              std::abs(y_max_m) <= kMaxCoordinate_m && x_max_m - x_min_m <= 100 && y_max_m - y_min_m <= 1000,
+          "stem window must be finite, within 100 km of the origin, at most 100 m across and 1000 m along");
   const RowsShader shader{options, seed};
   const double sp = options.row_spacing_m, ps = options.plant_spacing_m;
-  // Stems sit within 2 cm of their row and 3 cm of their slot; a bend moves a row by at most
-  // its sagitta over the window, so widen the rows searched by that.
-  const double bend = 0.5 * std::abs(options.curvature_per_m) * std::max(y_min_m * y_min_m, y_max_m * y_max_m);
   std::vector<RowsStem> out;
-  for (auto r = static_cast<int64_t>(std::floor((x_min_m - bend) / sp)) - 1; r * sp <= x_max_m + bend + sp; ++r)
-    for (auto j = static_cast<int64_t>(std::floor(y_min_m / ps)) - 1; j * ps <= y_max_m + ps; ++j) {
+  for (auto j = static_cast<int64_t>(std::floor(y_min_m / ps)) - 1; j * ps <= y_max_m + ps; ++j) {
+    // A slot's stems lie within 3 cm of j * ps and 2 cm of their straight row, and the bend moves
+    // them by half kappa y^2 there: only the rows that can reach the window are visited, however
+    // far the bend has carried them.
+    const double y_lo = j * ps - 0.03, y_hi = j * ps + 0.03;
+    const double shift_a = 0.5 * options.curvature_per_m * y_lo * y_lo, shift_b = 0.5 * options.curvature_per_m * y_hi * y_hi;
+    const double y0_shift = y_lo < 0 && y_hi > 0 ? 0.0 : shift_a;  // the slot straddles y = 0
+    const double shift_min_m = std::min({shift_a, shift_b, y0_shift}), shift_max_m = std::max({shift_a, shift_b, y0_shift});
+    const auto r0 = static_cast<int64_t>(std::floor((x_min_m - shift_max_m - 0.02) / sp - 0.5)) - 1;
+    const auto r1 = static_cast<int64_t>(std::ceil((x_max_m - shift_min_m + 0.02) / sp - 0.5)) + 1;
+    for (int64_t r = r0; r <= r1; ++r) {
       double px = 0, py = 0;
       if (!shader.stem(r, j, px, py)) continue;
       px += 0.5 * options.curvature_per_m * py * py;  // back to the bent row
       if (px >= x_min_m && px <= x_max_m && py >= y_min_m && py <= y_max_m) out.push_back({px, py, r});
     }
+  }
   return out;
 }
 

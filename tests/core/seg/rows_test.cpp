@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <utility>
 #include <vector>
 
 #include "core/seg/rows.h"
@@ -127,7 +128,7 @@ struct RowSums {
 // offsets (as the detector does); returns the camera's lateral offset from the line between rows
 // -1 and 0 minus its offset from the sown line x = 0. Rows with fewer than min_points are left
 // out (a row corner at the edge of the view); NaN with fewer than two rows.
-double comb_fit_lateral_error_m(std::map<int64_t, RowSums> rows, double min_points, const synth::FarmPose& pose) {
+double comb_fit_lateral_error_m(std::map<int64_t, RowSums> rows, int min_points, const synth::FarmPose& pose) {
   double num = 0, den = 0;
   for (auto it = rows.begin(); it != rows.end();)
     if (it->second.n < min_points) {
@@ -178,7 +179,7 @@ double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, cons
       if (in_view(o, pose, near_m, far_m, half_width_m, X, Y, wx, wy) && synth::rows_leaf_at(o, seed, wx, wy))
         rows[static_cast<int64_t>(std::floor(wx / o.row_spacing_m))].add(wx, wy);
     }
-  return comb_fit_lateral_error_m(rows, 200, pose);
+  return comb_fit_lateral_error_m(std::move(rows), 200, pose);
 }
 
 // The same with the true stems in that window, one point a plant: what a detector that found
@@ -186,19 +187,23 @@ double leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, cons
 double stem_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose, double near_m,
                                 double far_m, double half_width_m) {
   if (o.curvature_per_m != 0) return std::nan("");
-  const double reach = std::hypot(far_m, half_width_m);  // a world window that holds the view's
+  const double reach_m = std::hypot(far_m, half_width_m);  // a world square around the camera that holds its view
+  const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
   std::map<int64_t, RowSums> rows;
-  for (const synth::RowsStem& st : synth::rows_stems(o, seed, pose.lateral_offset_m - reach, pose.lateral_offset_m + reach,
-                                                     pose.along_m - reach, pose.along_m + reach)) {
-    const double psi = pose.heading_deg * 3.14159265358979323846 / 180, c = std::cos(psi), s = std::sin(psi);
-    const double dx = st.x_m - pose.lateral_offset_m, dy = st.y_m - pose.along_m;
+  for (const synth::RowsStem& st : synth::rows_stems(o, seed, pose.lateral_offset_m - reach_m, pose.lateral_offset_m + reach_m,
+                                                     pose.along_m - reach_m, pose.along_m + reach_m)) {
+    const double dx = st.x_m - pose.lateral_offset_m, dy = st.y_m - pose.along_m;  // world -> camera floor frame
     double wx = 0, wy = 0;
-    if (in_view(o, pose, near_m, far_m, half_width_m, dx * c - dy * s, dx * s + dy * c, wx, wy)) rows[st.row].add(st.x_m, st.y_m);
+    if (!in_view(o, pose, near_m, far_m, half_width_m, dx * c - dy * s, dx * s + dy * c, wx, wy)) continue;
+    // in_view maps back to the world: it must land on the stem, or the two frames disagree.
+    EXPECT_NEAR(wx, st.x_m, 1e-9);
+    EXPECT_NEAR(wy, st.y_m, 1e-9);
+    rows[st.row].add(st.x_m, st.y_m);
   }
-  return comb_fit_lateral_error_m(rows, 4, pose);
+  return comb_fit_lateral_error_m(std::move(rows), 4, pose);
 }
 
-// Lateral error of the detector and of the leaf fit on each view of one field at 320 x 180
+// Lateral error of the detector, the leaf fit and the stem fit on each view of one field at 320 x 180
 // (the views of `furrow synth rows --seed SEED --views N --width 320 --height 180`).
 struct FieldErrors {
   std::vector<double> detector_m, leaf_fit_m, stem_fit_m;
@@ -313,7 +318,7 @@ TEST(Rows, StemsWouldPutEveryFrameWithinOneCentimetre) {
   EXPECT_LT(rms, 0.005);
 }
 
-// Measurement, not a check (about 70 s): detector and leaf fit over fields 11-25 (10 views
+// Measurement, not a check (about 70-90 s): detector, leaf fit and stem fit over fields 11-25 (10 views
 // each) and 31-70 (3 views each), the sets docs/segmentation.md quotes. Run with (one line)
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='Rows.DISABLED_LeafFitAcrossFields'

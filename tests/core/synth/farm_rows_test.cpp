@@ -2,9 +2,10 @@
 // farm scenes render the same bytes as before their shared parts moved to farm_render.h.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <map>
+#include <utility>
 #include <vector>
 
 #include "core/seg/metrics.h"
@@ -38,13 +39,11 @@ TEST(FarmRows, StemsAreThePlantsCentres) {
   RowsOptions o;
   o.curvature_per_m = 0.01;
   const std::vector<RowsStem> stems = rows_stems(o, 4, -1.0, 1.0, 0.0, 10.0);
-  std::map<int64_t, int> per_row;
   int leafy = 0;
   for (const RowsStem& st : stems) {
     ASSERT_TRUE(st.x_m >= -1.0 && st.x_m <= 1.0 && st.y_m >= 0 && st.y_m <= 10.0);
     const double sown = (st.row + 0.5) * o.row_spacing_m + 0.5 * o.curvature_per_m * st.y_m * st.y_m;
     EXPECT_LE(std::abs(st.x_m - sown), 0.02 + 1e-9);
-    ++per_row[st.row];
     bool leaf = false;  // a blade within 3 cm of the stem, in any direction
     for (int a = 0; a < 72 && !leaf; ++a)
       for (double r = 0.01; r <= 0.03 && !leaf; r += 0.005)
@@ -52,12 +51,40 @@ TEST(FarmRows, StemsAreThePlantsCentres) {
     leafy += leaf;
   }
   EXPECT_EQ(leafy, static_cast<int>(stems.size()));
-  // A row that stays inside the window over its whole 10 m (40 plant slots), at 5 % missing.
-  const auto k = static_cast<int64_t>(-1);  // sown at x = -0.325 + 0.005 y^2: -0.325 .. +0.175
-  ASSERT_TRUE(per_row.count(k));
-  EXPECT_GE(per_row[k], 34);
-  EXPECT_LE(per_row[k], 41);
+  // Rows -2, -1 and 0 stay inside x = -1 .. 1 for y = 0.1 .. 9.9 (the bend adds at most 0.49 m),
+  // where slots 1 .. 39 put their stems: all 3 x 39 with no plant missing, about 5 % fewer by default.
+  RowsOptions full = o;
+  full.missing_plant_share = 0;
+  const auto count_inner = [](const std::vector<RowsStem>& v) {
+    return std::count_if(v.begin(), v.end(), [](const RowsStem& st) { return st.row >= -2 && st.row <= 0; });
+  };
+  const auto all = count_inner(rows_stems(full, 4, -1.0, 1.0, 0.1, 9.9));
+  const auto present = count_inner(rows_stems(o, 4, -1.0, 1.0, 0.1, 9.9));
+  EXPECT_EQ(all, 117);
+  EXPECT_LT(present, all);
+  EXPECT_GE(present, all - 15);
+  // Far along a bent row every stem is still found: the bend has carried the rows 2-4.5 m
+  // sideways there, and a window eight times as wide, cut down to the same one, agrees.
+  std::vector<std::pair<double, double>> narrow, wide;
+  for (const RowsStem& st : rows_stems(o, 4, 2.0, 4.0, 20.0, 30.0)) narrow.emplace_back(st.x_m, st.y_m);
+  for (const RowsStem& st : rows_stems(o, 4, -6.0, 10.0, 20.0, 30.0))
+    if (st.x_m >= 2.0 && st.x_m <= 4.0) wide.emplace_back(st.x_m, st.y_m);
+  std::sort(narrow.begin(), narrow.end());
+  std::sort(wide.begin(), wide.end());
+  EXPECT_GT(narrow.size(), 80u);  // three rows over 10 m
+  EXPECT_EQ(narrow, wide);
+  RowsOptions left = o;  // bent the other way, and a window behind the camera
+  left.curvature_per_m = -0.01;
+  std::vector<std::pair<double, double>> behind, behind_wide;
+  for (const RowsStem& st : rows_stems(left, 4, -4.0, -2.0, -30.0, -20.0)) behind.emplace_back(st.x_m, st.y_m);
+  for (const RowsStem& st : rows_stems(left, 4, -10.0, 6.0, -30.0, -20.0))
+    if (st.x_m >= -4.0 && st.x_m <= -2.0) behind_wide.emplace_back(st.x_m, st.y_m);
+  std::sort(behind.begin(), behind.end());
+  std::sort(behind_wide.begin(), behind_wide.end());
+  EXPECT_GT(behind.size(), 80u);
+  EXPECT_EQ(behind, behind_wide);
   EXPECT_THROW(rows_stems(o, 4, 0, 1e9, 0, 1), Error);
+  EXPECT_THROW(rows_stems(o, 4, 0, 1, 1e7, 1e7 + 1), Error);  // a bend of 5e11 m: refused, not looped over
 }
 
 namespace {
