@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 struct RowsArgs {
   SegArgs seg;
   std::string input, calib, csv_file;
-  bool csv = false, curved = false, straddle = false;
+  bool csv = false, curved = false, straddle = false, stems = false;
   double camera_height_m = 1.0;
   double tilt_deg = 25.0;
   double fov_deg = 78.0;
@@ -66,6 +66,9 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 6; shorter where one image row spans > 22 cm of floor)")->check(CLI::PositiveNumber);
   cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
+  cmd->add_flag("--stems", a->stems,
+                "Fit the rows to the plants' stems up to 4.5 m ahead (rosette crops such as maize, images that resolve "
+                "the blades, e.g. 1280 x 720; worse on coarse images)");
   cmd->add_flag("--csv", a->csv, "Print CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg");
   cmd->add_option("--csv-file", a->csv_file, "Also write that CSV to this file");
   cmd->callback([&context, a] {
@@ -74,6 +77,7 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     options.spacing_hint_m = a->spacing_m;
     options.depth_m = a->depth_m;
     options.curved = a->curved;
+    options.stems = a->stems;
     options.nav = a->straddle ? seg::RowNavMode::Straddle : seg::RowNavMode::Between;
     std::optional<seg::GroundCamera> calibrated;
     if (!a->calib.empty()) calibrated = seg::read_ground_camera(a->calib, a->camera_height_m, a->tilt_deg);

@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/seg/row_stems.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
@@ -140,7 +141,8 @@ bool polyline_u_at(const std::vector<cv::Point2d>& poly, double v, double& u) {
 RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const RowOptions& o) {
   require(!mask_in.empty() && mask_in.type() == CV_8UC1, "crop rows need an 8-bit single-channel mask");
   for (double v : {o.min_spacing_m, o.max_spacing_m, o.spacing_hint_m, o.half_width_m, o.depth_m, o.max_range_m, o.cell_m,
-                   o.max_heading_deg, o.min_row_support, o.min_row_length, o.max_footprint_m, camera.height_m, camera.tilt_deg})
+                   o.max_heading_deg, o.min_row_support, o.min_row_length, o.max_footprint_m, o.stem_depth_m,
+                   o.stem_weight_cells, o.stem_trim_mad, camera.height_m, camera.tilt_deg})
     require(std::isfinite(v), "crop-row options and camera must be finite numbers (got NaN or infinity)");
   require(o.spacing_hint_m == 0 || (o.spacing_hint_m > 0.05 && o.spacing_hint_m < 2 * o.half_width_m),
           "row spacing hint must be 0 (estimate) or between 0.05 m and the grid width");
@@ -149,6 +151,8 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
   require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0 && o.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
+  require(o.stem_depth_m > 0 && o.stem_weight_cells > 0 && o.stem_trim_mad > 0,
+          "stem depth, weight and trim must be positive");
   Stopwatch total, stage;
   RowsResult out;
 
@@ -360,6 +364,41 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     max_support = std::max(max_support, sum / cnt);
   }
   const double c_psi = std::cos(best_psi), s_psi = std::sin(best_psi);
+  // Stems: votes along the blades; cells beyond stem_depth_m weighted by them (relative to
+  // their mean on the plants), so a row's far leaves count the more the nearer they lie to a stem.
+  cv::Mat votes;
+  double mean_vote = 1;
+  if (o.stems) {
+    votes = blade_axis_votes(bird, o.cell_m, StemVoteOptions{});
+    double sum = 0, n = 0;
+    for (int i = 0; i < ny; ++i)
+      for (int j = 0; j < nx; ++j)
+        if (bird.at<float>(i, j) > 0.5f) {
+          sum += votes.at<float>(i, j);
+          n += 1;
+        }
+    if (sum > 0) mean_vote = sum / n;
+  }
+  const auto grid_index = [&](double X, double Y, int& i, int& j) {
+    j = static_cast<int>(std::lround((X + o.half_width_m) / o.cell_m - 0.5));
+    i = static_cast<int>(std::lround((Y - out.near_m) / o.cell_m - 0.5));
+    return i >= 0 && j >= 0 && i < ny && j < nx;
+  };
+  const auto in_image = [&](int i, int j) {
+    const float u = map_u.at<float>(i, j), v = map_v.at<float>(i, j);
+    return u >= 0 && v >= 0 && u <= mask.cols - 1 && v <= mask.rows - 1;
+  };
+  // The vote at (s, t) in the row frame, bilinear; negative outside the stems' floor or the image.
+  const auto vote_at = [&](double s, double t) {
+    const double X = s * c_psi - t * s_psi, Y = s * s_psi + t * c_psi;
+    if (Y < out.near_m || Y >= o.stem_depth_m || std::abs(X) > o.half_width_m) return -1.0;
+    const double fj = (X + o.half_width_m) / o.cell_m - 0.5, fi = (Y - out.near_m) / o.cell_m - 0.5;
+    const int j0 = static_cast<int>(std::floor(fj)), i0 = static_cast<int>(std::floor(fi));
+    if (i0 < 0 || j0 < 0 || i0 + 1 >= ny || j0 + 1 >= nx || !in_image(i0, j0)) return -1.0;
+    const double a = fj - j0, b = fi - i0;
+    return (1 - a) * (1 - b) * votes.at<float>(i0, j0) + a * (1 - b) * votes.at<float>(i0, j0 + 1) +
+           (1 - a) * b * votes.at<float>(i0 + 1, j0) + a * b * votes.at<float>(i0 + 1, j0 + 1);
+  };
   std::vector<std::vector<cv::Vec3d>> row_points;  // (t, s, w) of the cells each row was fitted to
   for (const Tooth& tooth : teeth) {
     if (tooth.support < o.min_row_support * max_support) continue;
@@ -369,26 +408,58 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
     // plant share: a line; the line or a bend; the same model with plant centres counting more
     // than leaf tips, whose spread is random.
+    // With stems the last pass runs twice: the second drops the stems the first left far off.
     bool ok = true, bend = false;
     std::vector<cv::Vec3d> last_points;
-    for (int pass = 0; pass < 3 && ok; ++pass) {
+    double stem_trim_m = 1e300;
+    const int passes = o.stems ? 4 : 3;
+    for (int run = 0; run < passes && ok; ++run) {
+      const int pass = std::min(run, 2);
+      const bool use_stems = o.stems && pass == 2;
       std::vector<cv::Vec3d>& pts = last_points;
       pts.clear();
       double t_min = 1e300, t_max = -1e300;
       for (const Cell& k : cells) {
-        if (k.w <= 0) continue;
+        if (k.w <= 0 || (use_stems && k.y < o.stem_depth_m)) continue;
         const double s = k.x * c_psi + k.y * s_psi, t = -k.x * s_psi + k.y * c_psi;
         const double d = s - row.s_at(t);
         if (std::abs(d) > 0.4 * spacing) continue;
         const double z = d / (0.2 * spacing);
-        pts.emplace_back(t, s, pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z));
+        double w = pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z);
+        if (use_stems) {
+          int i = 0, j = 0;
+          w *= grid_index(k.x, k.y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
+          if (w <= 0) continue;
+        }
+        pts.emplace_back(t, s, w);
         t_min = std::min(t_min, t);
         t_max = std::max(t_max, t);
       }
+      const size_t first_stem = pts.size();  // the stems follow the cells in pts
+      if (use_stems) {
+        StemPeakOptions peak;
+        peak.band_m = 0.15 * spacing;
+        const auto s_of_t = [&row](double t) { return row.s_at(t); };
+        for (const cv::Point2d& st : stems_along_row(vote_at, s_of_t, out.near_m - o.half_width_m,
+                                                     std::min(o.stem_depth_m, out.far_m) + o.half_width_m, peak)) {
+          const double d = std::abs(st.y - row.s_at(st.x));
+          if (d > 0.25 * spacing || d > stem_trim_m) continue;
+          pts.emplace_back(st.x, st.y, o.stem_weight_cells);
+          t_min = std::min(t_min, st.x);
+          t_max = std::max(t_max, st.x);
+        }
+      }
       ok = pts.size() >= 20 && fit_row(pts, bend, row);
+      if (ok && use_stems && run == 2 && pts.size() >= first_stem + 5) {
+        // The stems' offsets from the row just fitted to them; their median sets the trim.
+        std::vector<double> stem_offsets;
+        for (size_t q = first_stem; q < pts.size(); ++q) stem_offsets.push_back(std::abs(pts[q][1] - row.s_at(pts[q][0])));
+        std::nth_element(stem_offsets.begin(), stem_offsets.begin() + stem_offsets.size() / 2, stem_offsets.end());
+        stem_trim_m = std::max(0.005, o.stem_trim_mad * 1.4826 * stem_offsets[stem_offsets.size() / 2]);
+      }
       // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
       // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
-      if (ok && pass == 1 && o.curved && t_max - t_min > 1.5) {
+      if (ok && run == 1 && o.curved && t_max - t_min > 1.5) {
         CropRow bent = row;
         if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing) {
           row = bent;

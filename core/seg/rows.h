@@ -7,6 +7,7 @@
 //  3. rows: the comb of that spacing that collects most plants, each tooth moved to its local
 //     centroid and then fitted as s = a + b t + c t^2 over the cells near it (s across the rows,
 //     t along them), so gently curved rows follow the plants;
+//     With `stems`, the last passes use the plants' stems near the camera instead of their leaves.
 //  4. navigation: the centre of the two rows either side of the camera, its offset from a comb
 //     through every row's offset (rows are sown a fixed pitch apart), or the row the robot
 //     straddles; with lateral offset and heading on the floor.
@@ -43,6 +44,13 @@ struct RowOptions {
                                    // better without it (docs/segmentation.md)
   double min_row_support = 0.35;   // a row's plant density must reach this share of the densest row
   double min_row_length = 0.3;     // share of the grid depth a row must be seen over
+  bool stems = false;              // fit the rows to the plants' stems near the camera, found by votes
+                                   // along the blades (core/seg/row_stems.h): for images that resolve
+                                   // the blades (about 1 cm a pixel 4.5 m ahead, e.g. 1280 x 720); worse
+                                   // on coarser images, where the leaf mass is the better guide
+  double stem_depth_m = 4.5;       // stems up to this far ahead; the vote-weighted cells beyond
+  double stem_weight_cells = 300;  // one stem counts as this many cells (about one plant's leaf area)
+  double stem_trim_mad = 2.0;      // stems farther off their row than this many MADs are dropped
   RowNavMode nav = RowNavMode::Between;
 };
 

@@ -291,6 +291,50 @@ TEST(Rows, MaizeLateralErrorIsWhatTheLeavesShow) {
   EXPECT_LT(rms_diff, 0.009);               // with no more frame-to-frame noise than measured (0.74 cm)
 }
 
+// At the simulator's default 1280 x 720 the blades are resolved and `stems` fits the rows to the
+// plants' stems near the camera. Field 41 (the poses of `--seed 41 --views 20`, the first 6) and
+// field 72 (`--seed 72 --views 4 --along-m 5`) are stretches whose leaf mass lies off the sown
+// line. Rendered with one ray a pixel (the CLI casts 2 x 2): the leaf-mass fit is off by 1.47 cm
+// on average, the stems by 0.78 cm (at 2 x 2 rays 1.55 and 0.65 cm). A stem is some 1.6 cm off
+// its row against the leaf mass's 2.75 cm, so the stems should halve the error, more where the
+// leaves mislead most; the test allows 0.65 of it.
+TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "10 renders at 1280 x 720; the release suite runs it";
+  synth::RowsOptions o;  // 1280 x 720
+  o.supersample = 1;      // a quarter of the rays: the same plants, a quarter of the time
+  RowOptions with_stems;
+  with_stems.stems = true;
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  Figures f;
+  double leaf_mean = 0, stem_mean = 0;
+  int n = 0;
+  std::vector<std::pair<uint64_t, synth::FarmPose>> views;
+  const std::vector<synth::FarmPose> p41 = synth::pair_poses({}, {}, 20, 41, 4 * o.plant_spacing_m);
+  for (int i = 0; i < 6; ++i) views.emplace_back(41, p41[i]);
+  for (synth::FarmPose p : synth::pair_poses({}, {}, 4, 72, 4 * o.plant_spacing_m)) {
+    p.along_m += 5;
+    views.emplace_back(72, p);
+  }
+  for (const auto& [seed, pose] : views) {
+    const synth::FarmImage img = synth::render_rows(o, pose, seed);
+    check_frame(img, o.camera, pose, o.row_spacing_m, 0, with_stems, f);
+    const cv::Mat mask = segment_fast(img.image_bgr, so).mask;
+    const RowsResult leaf = detect_rows(mask, camera_of(o.camera), RowOptions{});
+    const RowsResult stem = detect_rows(mask, camera_of(o.camera), with_stems);
+    ASSERT_TRUE(leaf.found && stem.found);
+    leaf_mean += std::abs(leaf.ground.lateral_m - pose.lateral_offset_m);
+    stem_mean += std::abs(stem.ground.lateral_m - pose.lateral_offset_m);
+    ++n;
+  }
+  leaf_mean /= n;
+  stem_mean /= n;
+  report("maize 1280x720 with stems", f);
+  std::printf("mean lateral error: leaf mass %.2f cm, stems %.2f cm\n", 100 * leaf_mean, 100 * stem_mean);
+  EXPECT_EQ(f.frames, 10);
+  EXPECT_LT(stem_mean, 0.65 * leaf_mean);
+}
+
 // What the detector would reach if it found every stem instead of the leaf mass: lines through the
 // true stems in view (1 to 7 m ahead, 1.5 m either side, inside a 320 x 180 image) of fields
 // 11-25, 20 views each as `synth rows --views 20` places them. Stems lie within +-2 cm of their
