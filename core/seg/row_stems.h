@@ -21,6 +21,8 @@ struct StemVoteOptions {
 
 // Votes of every plant cell (share >= 0.5) along its blade's axis, blurred and scaled to a
 // maximum of 1. plant_share: CV_32F, 0..1, rows = distance ahead, cols = across; cell_m its side.
+// Cells at the image's edge vote too, although a plant cut there ends in a straight line: leaving
+// them out (a mask eroded by the tensor's window) was measured worse (docs/segmentation.md).
 cv::Mat blade_axis_votes(const cv::Mat& plant_share, double cell_m, const StemVoteOptions& options);
 
 struct StemPeakOptions {
@@ -32,8 +34,9 @@ struct StemPeakOptions {
 };
 
 // Stems along one row: at each step along it (t from t_from_m to t_to_m) the strongest vote
-// within band_m across its line s_of_t, then the maxima along the row. votes_at(s, t) returns the
-// vote at that floor point or a negative number outside the grid or the image. Returns (t, s).
+// within band_m across its line s_of_t, then the maxima along the row (none at the end of a
+// stretch). votes_at(s, t) returns the vote at that floor point, 0 or less where there is none
+// (outside the grid or the image). Returns (t, s).
 std::vector<cv::Point2d> stems_along_row(const std::function<double(double s_m, double t_m)>& votes_at,
                                          const std::function<double(double t_m)>& s_of_t, double t_from_m, double t_to_m,
                                          const StemPeakOptions& options);

@@ -151,8 +151,9 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
   require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0 && o.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
-  require(o.stem_depth_m > 0 && o.stem_weight_cells > 0 && o.stem_trim_mad > 0,
-          "stem depth, weight and trim must be positive");
+  require(o.stem_depth_m > 0 && o.stem_depth_m <= 100 && o.stem_weight_cells > 0 && o.stem_weight_cells <= 1e6 &&
+              o.stem_trim_mad > 0,
+          "stem depth must be in (0, 100] m, stem weight in (0, 1e6] cells and the trim positive");
   Stopwatch total, stage;
   RowsResult out;
 
@@ -373,7 +374,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     double sum = 0, n = 0;
     for (int i = 0; i < ny; ++i)
       for (int j = 0; j < nx; ++j)
-        if (bird.at<float>(i, j) > 0.5f) {
+        if (bird.at<float>(i, j) >= 0.5f) {
           sum += votes.at<float>(i, j);
           n += 1;
         }
@@ -391,7 +392,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   // The vote at (s, t) in the row frame, bilinear; negative outside the stems' floor or the image.
   const auto vote_at = [&](double s, double t) {
     const double X = s * c_psi - t * s_psi, Y = s * s_psi + t * c_psi;
-    if (Y < out.near_m || Y >= o.stem_depth_m || std::abs(X) > o.half_width_m) return -1.0;
+    if (!std::isfinite(X) || !std::isfinite(Y) || Y < out.near_m || Y >= o.stem_depth_m || std::abs(X) > o.half_width_m) return -1.0;
     const double fj = (X + o.half_width_m) / o.cell_m - 0.5, fi = (Y - out.near_m) / o.cell_m - 0.5;
     const int j0 = static_cast<int>(std::floor(fj)), i0 = static_cast<int>(std::floor(fi));
     if (i0 < 0 || j0 < 0 || i0 + 1 >= ny || j0 + 1 >= nx || !in_image(i0, j0)) return -1.0;
@@ -442,6 +443,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
         const auto s_of_t = [&row](double t) { return row.s_at(t); };
         for (const cv::Point2d& st : stems_along_row(vote_at, s_of_t, out.near_m - o.half_width_m,
                                                      std::min(o.stem_depth_m, out.far_m) + o.half_width_m, peak)) {
+          // A stem lies within a few cm of its row; 0.25 spacing keeps the neighbours' out.
           const double d = std::abs(st.y - row.s_at(st.x));
           if (d > 0.25 * spacing || d > stem_trim_m) continue;
           pts.emplace_back(st.x, st.y, o.stem_weight_cells);
@@ -451,7 +453,9 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       }
       ok = pts.size() >= 20 && fit_row(pts, bend, row);
       if (ok && use_stems && run == 2 && pts.size() >= first_stem + 5) {
-        // The stems' offsets from the row just fitted to them; their median sets the trim.
+        // The stems' offsets from the row just fitted to them: their median, scaled as a MAD
+        // to a sigma, sets the trim (at least 5 mm, half a cell either way: a median of
+        // fewer than 5 stems is no estimate).
         std::vector<double> stem_offsets;
         for (size_t q = first_stem; q < pts.size(); ++q) stem_offsets.push_back(std::abs(pts[q][1] - row.s_at(pts[q][0])));
         std::nth_element(stem_offsets.begin(), stem_offsets.begin() + stem_offsets.size() / 2, stem_offsets.end());

@@ -142,4 +142,30 @@ TEST_F(SegmentationRowsPanelTest, DrawsTheRowsAndTheNavigationLineAndTracksThePo
   }
 }
 
+// The Stems switch reaches the row detector: the live result is recomputed with the stems
+// (another line, still on the rows) and switching back gives the leaf-mass line again.
+TEST_F(SegmentationRowsPanelTest, StemsSwitchRefitsTheRows) {
+  HeadlessWorkbench bench(1400, 900, settings_);
+  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "maize"));
+  bench.shell().focus("Segmentation");
+  bench.render(4);
+  auto* panel = dynamic_cast<SegmentationPanel*>(bench.shell().find_panel("Segmentation"));
+  ASSERT_NE(panel, nullptr);
+  ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
+  const double leaf_lateral_m = panel->analysis()->rows->ground.lateral_m;
+  auto o = panel->options();
+  o.row_stems = true;
+  panel->set_options(o);
+  bench.render(3);
+  ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
+  const double stem_lateral_m = panel->analysis()->rows->ground.lateral_m;
+  EXPECT_NE(stem_lateral_m, leaf_lateral_m);
+  EXPECT_NEAR(stem_lateral_m, kTrueLateral[0], 0.04);  // 320 x 180 does not resolve the blades: a looser bound
+  o.row_stems = false;
+  panel->set_options(o);
+  bench.render(3);
+  ASSERT_TRUE(panel->analysis() && panel->analysis()->rows);
+  EXPECT_EQ(panel->analysis()->rows->ground.lateral_m, leaf_lateral_m);
+}
+
 }  // namespace

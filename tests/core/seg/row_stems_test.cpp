@@ -74,6 +74,8 @@ TEST(RowStems, RefusesWhatItCannotUse) {
   const auto line = [](double) { return 0.0; };
   EXPECT_THROW(stems_along_row(none, line, 0, 1e9, {}), Error);
   EXPECT_TRUE(stems_along_row(none, line, 0, 5, {}).empty());
+  // Votes of 0 everywhere: no stem, not one at the edge of the band (it would pull the row aside).
+  EXPECT_TRUE(stems_along_row([](double, double) { return 0.0; }, line, 0, 5, {}).empty());
   // Nothing but plain leaves: no vote pile, no stem anywhere.
   EXPECT_EQ(cv::countNonZero(blade_axis_votes(cv::Mat::zeros(20, 20, CV_32F), 0.01, {})), 0);
 }

@@ -295,7 +295,7 @@ TEST(Rows, MaizeLateralErrorIsWhatTheLeavesShow) {
 // plants' stems near the camera. Field 41 (the poses of `--seed 41 --views 20`, the first 6) and
 // field 72 (`--seed 72 --views 4 --along-m 5`) are stretches whose leaf mass lies off the sown
 // line. Rendered with one ray a pixel (the CLI casts 2 x 2): the leaf-mass fit is off by 1.47 cm
-// on average, the stems by 0.78 cm (at 2 x 2 rays 1.55 and 0.65 cm). A stem is some 1.6 cm off
+// on average, the stems by 0.77 cm. A stem is some 1.6 cm off
 // its row against the leaf mass's 2.75 cm, so the stems should halve the error, more where the
 // leaves mislead most; the test allows 0.65 of it.
 TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
@@ -333,6 +333,28 @@ TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
   std::printf("mean lateral error: leaf mass %.2f cm, stems %.2f cm\n", 100 * leaf_mean, 100 * stem_mean);
   EXPECT_EQ(f.frames, 10);
   EXPECT_LT(stem_mean, 0.65 * leaf_mean);
+}
+
+// The stem path on a frame small enough for the sanitizers: it runs, finds the rows and keeps the
+// line near the truth, though at 320 x 180 the blades are not resolved (hence the loose bound).
+TEST(Rows, StemsOnACoarseFrameStillFindTheLine) {
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  o.supersample = 1;
+  const synth::FarmPose pose{0.06, 3.0, 0.4};
+  const synth::FarmImage img = synth::render_rows(o, pose, 7);
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  RowOptions ro;
+  ro.stems = true;
+  const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
+  ASSERT_TRUE(r.found) << r.reason;
+  EXPECT_GE(r.rows.size(), 3u);
+  EXPECT_NEAR(r.ground.lateral_m, pose.lateral_offset_m, 0.04);
+  EXPECT_NEAR(r.ground.heading_deg, pose.heading_deg, 1.0);
+  ro.stem_weight_cells = 0;
+  EXPECT_THROW(detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro), Error);
 }
 
 // What the detector would reach if it found every stem instead of the leaf mass: lines through the
