@@ -51,6 +51,13 @@ class SegmentationRowsPanelTest : public ::testing::Test {
     w.save();
   }
   void TearDown() override { fs::remove_all(dir_); }
+  // The maize workspace open in the Segmentation panel, its first frame analysed; null on failure.
+  SegmentationPanel* open_panel(HeadlessWorkbench& bench) {
+    if (!bench.shell().open_workspace(dir_ / "maize")) return nullptr;
+    bench.shell().focus("Segmentation");
+    bench.render(4);
+    return dynamic_cast<SegmentationPanel*>(bench.shell().find_panel("Segmentation"));
+  }
   static void save_png(const std::string& name, const cv::Mat& img) {
     fs::create_directories(FURROW_TEST_OUTPUT_DIR);
     cv::imwrite((fs::path(FURROW_TEST_OUTPUT_DIR) / name).string(), img);
@@ -80,10 +87,7 @@ double share_drawn(SegmentationPanel& panel, const std::vector<cv::Point2d>& pol
 
 TEST_F(SegmentationRowsPanelTest, DrawsTheRowsAndTheNavigationLineAndTracksThePose) {
   HeadlessWorkbench bench(1400, 900, settings_);
-  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "maize"));
-  bench.shell().focus("Segmentation");
-  bench.render(4);
-  auto* found = dynamic_cast<SegmentationPanel*>(bench.shell().find_panel("Segmentation"));
+  SegmentationPanel* found = open_panel(bench);
   ASSERT_NE(found, nullptr);
   SegmentationPanel& panel = *found;
   // The truth.yaml of a rows scene: crop-row navigation with its camera (1.0 m, 25 deg).
@@ -146,10 +150,7 @@ TEST_F(SegmentationRowsPanelTest, DrawsTheRowsAndTheNavigationLineAndTracksThePo
 // (another line, still on the rows) and switching back gives the leaf-mass line again.
 TEST_F(SegmentationRowsPanelTest, StemsSwitchRefitsTheRows) {
   HeadlessWorkbench bench(1400, 900, settings_);
-  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "maize"));
-  bench.shell().focus("Segmentation");
-  bench.render(4);
-  auto* panel = dynamic_cast<SegmentationPanel*>(bench.shell().find_panel("Segmentation"));
+  SegmentationPanel* panel = open_panel(bench);
   ASSERT_NE(panel, nullptr);
   ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
   const double leaf_lateral_m = panel->analysis()->rows->ground.lateral_m;
