@@ -203,6 +203,11 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       mv[j] = static_cast<float>(px.y);
     }
   }
+  // A grid cell the image sees (its map lands inside the mask); used by the cells and the stems.
+  const auto in_image = [&](int i, int j) {
+    const float u = map_u.at<float>(i, j), v = map_v.at<float>(i, j);
+    return u >= 0 && v >= 0 && u <= mask.cols - 1 && v <= mask.rows - 1;
+  };
   cv::Mat plant_f, bird;
   cv::Mat binary = mask != 0;
   binary.convertTo(plant_f, CV_32F, 1.0 / 255.0);
@@ -212,11 +217,9 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   coarse.reserve(static_cast<size_t>(nx) * ny / 4 + 1);
   double plant_total = 0;
   for (int i = 0; i < ny; ++i) {
-    const float* mu = map_u.ptr<float>(i);
-    const float* mv = map_v.ptr<float>(i);
     const float* b = bird.ptr<float>(i);
     for (int j = 0; j < nx; ++j) {
-      if (mu[j] < 0 || mv[j] < 0 || mu[j] > mask.cols - 1 || mv[j] > mask.rows - 1) continue;
+      if (!in_image(i, j)) continue;
       cells.push_back({static_cast<float>(-o.half_width_m + (j + 0.5) * o.cell_m),
                        static_cast<float>(out.near_m + (i + 0.5) * o.cell_m), b[j]});
       if (i % 2 == 0 && j % 2 == 0) coarse.push_back(cells.back());
@@ -384,10 +387,6 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     j = static_cast<int>(std::lround((X + o.half_width_m) / o.cell_m - 0.5));
     i = static_cast<int>(std::lround((Y - out.near_m) / o.cell_m - 0.5));
     return i >= 0 && j >= 0 && i < ny && j < nx;
-  };
-  const auto in_image = [&](int i, int j) {
-    const float u = map_u.at<float>(i, j), v = map_v.at<float>(i, j);
-    return u >= 0 && v >= 0 && u <= mask.cols - 1 && v <= mask.rows - 1;
   };
   // The vote at (s, t) in the row frame, bilinear; negative outside the stems' floor or the image.
   const auto vote_at = [&](double s, double t) {
