@@ -45,11 +45,14 @@ struct Figures {
 
 // Checks one frame; returns false (with a message) when a row or the line is off.
 void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, const synth::FarmPose& pose, double spacing,
-                 double curvature, const RowOptions& options, Figures& f, double lateral_tol_m = 0.02) {
+                 double curvature, const RowOptions& options, Figures& f, double lateral_tol_m = 0.02,
+                 RowsResult* result = nullptr, cv::Mat* mask_out = nullptr) {
   SegmentOptions so;
   so.factor = parse_factor("2G-R-B");
   const cv::Mat mask = segment_fast(img.image_bgr, so).mask;
   const RowsResult r = detect_rows(mask, camera_of(cam), options);
+  if (result) *result = r;
+  if (mask_out) *mask_out = mask;
   ++f.frames;
   ASSERT_TRUE(r.found) << r.reason;
   EXPECT_NEAR(r.spacing_m, spacing, 0.05 * spacing);
@@ -304,8 +307,6 @@ TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
   o.supersample = 1;      // a quarter of the rays: the same plants, a quarter of the time
   RowOptions with_stems;
   with_stems.stems = true;
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   Figures f;
   double leaf_mean = 0, stem_mean = 0;
   int n = 0;
@@ -318,10 +319,10 @@ TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
   }
   for (const auto& [seed, pose] : views) {
     const synth::FarmImage img = synth::render_rows(o, pose, seed);
-    check_frame(img, o.camera, pose, o.row_spacing_m, 0, with_stems, f);
-    const cv::Mat mask = segment_fast(img.image_bgr, so).mask;
+    RowsResult stem;
+    cv::Mat mask;
+    check_frame(img, o.camera, pose, o.row_spacing_m, 0, with_stems, f, 0.02, &stem, &mask);
     const RowsResult leaf = detect_rows(mask, camera_of(o.camera), RowOptions{});
-    const RowsResult stem = detect_rows(mask, camera_of(o.camera), with_stems);
     ASSERT_TRUE(leaf.found && stem.found);
     leaf_mean += std::abs(leaf.ground.lateral_m - pose.lateral_offset_m);
     stem_mean += std::abs(stem.ground.lateral_m - pose.lateral_offset_m);
