@@ -36,3 +36,14 @@ if(TARGET furrow_app_tests)
   target_link_libraries(furrow_app_tests PRIVATE furrow_app furrow_test_support)
   add_dependencies(furrow_app_tests furrow)
 endif()
+
+# Under the sanitizers: LeakSanitizer's tracer must survive a dynamic TLS block 16 bytes into a
+# page (tests/lsan.supp, header); fails if the debug preset's intercept_tls_get_addr=0 goes.
+if(FURROW_SANITIZE)
+  add_library(furrow_dtls_block SHARED sanitizer/dtls_block.cpp)
+  add_executable(furrow_dtls_exit sanitizer/dtls_exit.cpp)
+  target_link_libraries(furrow_dtls_exit PRIVATE furrow_warnings Threads::Threads ${CMAKE_DL_LIBS})
+  add_dependencies(furrow_dtls_exit furrow_dtls_block)
+  add_test(NAME sanitizer/LeakCheckSurvivesATlsBlockSixteenBytesIntoAPage
+           COMMAND furrow_dtls_exit $<TARGET_FILE:furrow_dtls_block>)
+endif()
