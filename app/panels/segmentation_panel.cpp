@@ -136,7 +136,7 @@ std::string SegmentationPanel::settings_key() const {
          seg::to_string(so.morphology) + std::to_string(so.morph_kernel_px) + "|" + fmt("%.1f", so.flatten_light_sigma_px) +
          fmt("s%.2f", so.smooth_sigma_px) + "|" + std::to_string(int(options_.lines)) +
          "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg) + "|" +
-         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav));
+         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav)) + (options_.row_stems ? "s" : "");
 }
 
 seg::SequenceOptions SegmentationPanel::analysis_options() const {
@@ -145,6 +145,7 @@ seg::SequenceOptions SegmentationPanel::analysis_options() const {
   a.methods = methods_of(options_.lines);
   a.navigation = options_.navigation;
   a.rows.nav = options_.row_nav;
+  a.rows.stems = options_.row_stems;
   a.camera_height_m = options_.camera_height_m;
   a.tilt_deg = options_.tilt_deg;
   a.max_width_px = std::min(options_.max_width_px, live_max_width_px_);
@@ -1101,6 +1102,11 @@ void SegmentationPanel::draw_controls(AppContext& context) {
       changed = true;
     }
     help("Between: centre line of the nearest rows left and right of the camera. Straddle: the row nearest the camera.");
+    row_label("Stems");
+    if (ImGui::Checkbox("##rowstems", &options_.row_stems)) changed = true;
+    help("Fit the rows to the plants' stems up to 4.5 m ahead, found by votes along the blades (rosette crops such as "
+         "maize), instead of to their leaf mass. For frames that resolve the blades (about 1280 x 720): on coarse frames, "
+         "or with a preview reduced below that, it is worse (docs/segmentation.md).");
   } else {
     row_label("Method");
     int lc = static_cast<int>(options_.lines);
