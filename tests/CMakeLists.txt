@@ -38,12 +38,19 @@ if(TARGET furrow_app_tests)
 endif()
 
 # Under the sanitizers: LeakSanitizer's tracer must survive a dynamic TLS block 16 bytes into a
-# page (tests/lsan.supp, header); fails if the debug preset's intercept_tls_get_addr=0 goes.
+# page (tests/lsan.supp, header). With GCC 12's runtime this fails if the debug preset's
+# intercept_tls_get_addr=0 goes; a runtime without the bug (GCC 14, LLVM 17 and later, by the
+# reports) passes either way, and the option can then go too. Passes only on the report of the
+# one block the program leaks on purpose: the leak check ran to the end.
 if(FURROW_SANITIZE)
   add_library(furrow_dtls_block SHARED sanitizer/dtls_block.cpp)
+  target_link_libraries(furrow_dtls_block PRIVATE furrow_warnings)
   add_executable(furrow_dtls_exit sanitizer/dtls_exit.cpp)
   target_link_libraries(furrow_dtls_exit PRIVATE furrow_warnings Threads::Threads ${CMAKE_DL_LIBS})
   add_dependencies(furrow_dtls_exit furrow_dtls_block)
   add_test(NAME sanitizer/LeakCheckSurvivesATlsBlockSixteenBytesIntoAPage
            COMMAND furrow_dtls_exit $<TARGET_FILE:furrow_dtls_block>)
+  set_tests_properties(sanitizer/LeakCheckSurvivesATlsBlockSixteenBytesIntoAPage PROPERTIES
+    PASS_REGULAR_EXPRESSION "Direct leak of 1337 byte"
+    FAIL_REGULAR_EXPRESSION "Tracer caught;does not test the tracer")
 endif()
