@@ -245,7 +245,7 @@ void SegmentationPanel::recompute(AppContext& context) {
     seg::ScaledFrameAnalysis a = seg::analyse_scaled_frame(frame_->image, frame_->truth, analysis_options(), *camera_);
     // Keep the live path within a frame: a slow frame (a 4K camera) halves the preview width.
     // (Three slow frames in a row, so a cold first call or a busy machine does not shrink it.)
-    slow_frames_ = a.total_ms > 20.0 ? slow_frames_ + 1 : 0;
+    slow_frames_ = a.total_ms > options_.live_budget_ms ? slow_frames_ + 1 : 0;
     if (slow_frames_ >= 3 && a.image.cols > 480) {
       live_max_width_px_ = std::max(480, a.image.cols / 2);
       slow_frames_ = 0;
@@ -744,7 +744,10 @@ void SegmentationPanel::draw_measurements(AppContext&) {
 
 void SegmentationPanel::start_sequence_job(AppContext& context) {
   const dataset::CaptureSpec spec = spec_;
-  const seg::SequenceOptions options = analysis_options();
+  seg::SequenceOptions options = analysis_options();
+  // The live budget shrinks only the preview, which runs on the UI thread; this job runs off it,
+  // at the width the CLI (`--max-width`) would use, whatever the preview came down to.
+  options.max_width_px = options_.max_width_px;
   const int generation = context.workspace_generation;
   std::weak_ptr<int> alive = alive_;
   const std::string key = settings_key();

@@ -42,7 +42,9 @@ struct SegPanelOptions {
   bool show_lines = true;           // navigation line(s), boundaries and triangle
   bool show_region = false;         // outline of the largest region
   bool show_index = false;          // show the 8-bit colour index instead of the colour frame
-  int max_width_px = 1920;          // frames wider than this are reduced for the live preview
+  int max_width_px = 1920;          // frames wider than this are reduced (live preview and Stability)
+  double live_budget_ms = 20.0;     // three live frames in a row slower than this halve the preview's
+                                    // width (the Stability job, off the UI thread, keeps max_width_px)
   float playback_fps = 10.0f;       // image folders; videos use their own rate
   bool loop = true;                 // playback wraps at the end
 };

@@ -74,10 +74,10 @@ class CliPanelParity : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
   // A small simulated aisle (images, masks, truth.yaml) and a workspace listing it.
-  void write_aisle() {
+  void write_aisle(int width = 400, int height = 225) {
     furrow::synth::FarmDatasetOptions o;
-    o.aisle.camera.width = 400;
-    o.aisle.camera.height = 225;
+    o.aisle.camera.width = width;
+    o.aisle.camera.height = height;
     o.aisle.supersample = 1;
     o.seed = 11;
     o.poses = furrow::synth::pair_poses({0.08, -0.04, 0.0}, {4.0, -2.0, 0.0}, 0, 11, o.aisle.lamp_spacing_m);
@@ -183,6 +183,51 @@ TEST_F(CliPanelParity, NavlineGivesTheStabilityTabsDeviationsAndStatistics) {
     EXPECT_NE(r.output.find(furrow::seg::to_string(s.method)), std::string::npos);
     EXPECT_NE(r.output.find(expected), std::string::npos) << "missing '" << expected << "' in\n" << r.output;
   }
+}
+
+// The live budget halves only the preview (it runs on the UI thread); the Stability job keeps the
+// panel's max_width_px, so its numbers are the CLI's whatever the preview came down to.
+TEST_F(CliPanelParity, StabilityKeepsTheFullWidthWhenThePreviewIsReduced) {
+  write_aisle(1000, 562);
+  HeadlessWorkbench bench(1280, 800, settings_);
+  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "aisle"));
+  bench.shell().focus("Segmentation");
+  bench.render(4);
+  auto* panel = dynamic_cast<furrow::app::SegmentationPanel*>(bench.shell().find_panel("Segmentation"));
+  ASSERT_NE(panel, nullptr);
+  ASSERT_NE(panel->analysis(), nullptr);
+  ASSERT_EQ(panel->analysis()->image.cols, 1000);
+  const auto stability = [&] {
+    panel->start_sequence_job(bench.shell().context());
+    EXPECT_TRUE(bench.shell().context().jobs.wait_idle(std::chrono::seconds(60)));
+    bench.render(2);
+    return panel->sequence();
+  };
+  const std::optional<furrow::seg::SequenceResult> full = stability();
+  ASSERT_TRUE(full.has_value());
+  ASSERT_EQ(full->frames, 3);
+
+  auto o = panel->options();
+  o.live_budget_ms = 0;  // every frame is over budget: three of them halve the preview
+  for (int i = 0; i < 4; ++i) {
+    panel->set_options(o);
+    bench.render(1);
+  }
+  ASSERT_NE(panel->analysis(), nullptr);
+  ASSERT_EQ(panel->analysis()->image.cols, 500);
+
+  const std::optional<furrow::seg::SequenceResult> after = stability();
+  ASSERT_TRUE(after.has_value());
+  ASSERT_EQ(after->series.size(), full->series.size());
+  int compared = 0;
+  for (size_t k = 0; k < full->series.size(); ++k)
+    for (int i = 0; i < full->frames; ++i) {
+      const double a = full->series[k].lateral_m[i], b = after->series[k].lateral_m[i];
+      if (!std::isfinite(a) && !std::isfinite(b)) continue;
+      EXPECT_EQ(a, b) << "frame " << i;
+      ++compared;
+    }
+  EXPECT_GT(compared, 0);
 }
 
 // OpenCV's sample chessboard captures (opencv-doc), copied into a workspace with the board in meta.
