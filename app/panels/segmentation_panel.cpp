@@ -984,7 +984,8 @@ void SegmentationPanel::draw_controls(AppContext& context) {
                         analysis_->segment.quantised_weights ? "   weights rounded" : "");
     help(("Raw index range of this frame: " + fmt("%.0f", analysis_->segment.index_min) + " .. " +
           fmt("%.0f", analysis_->segment.index_max) +
-          (analysis_->segment.quantised_weights ? ". Non-integer weights are rounded by the fast path." : "."))
+          (analysis_->segment.quantised_weights ? ". Non-integer weights are rounded by the fast path." : ".") +
+          (analysis_->segment.kernels.empty() ? "" : " Row kernels: " + analysis_->segment.kernels + "."))
              .c_str());
   }
   seg::SegmentOptions& so = options_.segment;

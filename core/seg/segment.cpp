@@ -13,6 +13,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "core/seg/flatten_light.h"
+#include "core/seg/index_kernels.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
 
@@ -73,14 +74,8 @@ void finish(SegmentResult& result, const SegmentOptions& options, Stopwatch& sta
 
 // --- fast path kernels -------------------------------------------------------------------
 
-// Largest |index| the int16 kernels may see: 255 * 128 = 32640 < 32767, so no product, partial
-// sum or biased value can overflow, and the SIMD body and the scalar tail agree exactly.
-constexpr int kMaxWeightSum = 128;
-
-struct IntWeights {
-  int r = 0, g = 0, b = 0;
-  int lo = 0, hi = 0;  // the smallest and largest raw index any pixel can have
-};
+using kernels::IntWeights;
+using kernels::kMaxWeightSum;
 
 void check_factor(const Factor& f) {
   require(std::isfinite(f.r) && std::isfinite(f.g) && std::isfinite(f.b) && std::isfinite(f.offset),
@@ -150,69 +145,6 @@ IntWeights integer_weights(const Factor& f, bool& quantised) {
   require(std::abs(w.r) + std::abs(w.g) + std::abs(w.b) <= kMaxWeightSum,
           "internal error: fast-path weights of '" + f.name + "' exceed the int16 range");
   return w;
-}
-
-#if CV_SIMD128
-// Biased index (raw - lo) of 16 BGR pixels. Wrapping arithmetic, like the scalar tail's cast,
-// so both compute the same value by construction (no value wraps while sum |w| <= 128).
-inline void index16(const uint8_t* bgr, const cv::v_int16x8& vr, const cv::v_int16x8& vg, const cv::v_int16x8& vb,
-                    const cv::v_int16x8& vlo, cv::v_int16x8& v0, cv::v_int16x8& v1) {
-  cv::v_uint8x16 b8, g8, r8;
-  cv::v_load_deinterleave(bgr, b8, g8, r8);
-  cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
-  cv::v_expand(b8, b0, b1);
-  cv::v_expand(g8, g0, g1);
-  cv::v_expand(r8, r0, r1);
-  v0 = cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr),
-                                                    cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg)),
-                                     cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb)),
-                      vlo);
-  v1 = cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr),
-                                                    cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg)),
-                                     cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb)),
-                      vlo);
-}
-#endif
-
-inline uint16_t index1(const uint8_t* px, const IntWeights& w) {
-  return static_cast<uint16_t>(w.r * px[2] + w.g * px[1] + w.b * px[0] - w.lo);
-}
-
-// Biased index (raw - lo, in 0 .. hi - lo) of `n` BGR pixels into `out`.
-inline void index_row(const uint8_t* bgr, int n, const IntWeights& w, uint16_t* out) {
-  int x = 0;
-#if CV_SIMD128
-  const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
-  const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
-  const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
-  const cv::v_int16x8 vlo = cv::v_setall_s16(static_cast<short>(w.lo));
-  for (; x + 16 <= n; x += 16) {
-    cv::v_int16x8 v0, v1;
-    index16(bgr + 3 * x, vr, vg, vb, vlo, v0, v1);
-    cv::v_store(out + x, cv::v_reinterpret_as_u16(v0));
-    cv::v_store(out + x + 8, cv::v_reinterpret_as_u16(v1));
-  }
-#endif
-  for (; x < n; ++x) out[x] = index1(bgr + 3 * x, w);
-}
-
-// mask = biased index > cut, for `n` pixels (cut in -1 .. hi - lo).
-inline void threshold_row(const uint8_t* bgr, int n, const IntWeights& w, int16_t cut, uint8_t* mask) {
-  int x = 0;
-#if CV_SIMD128
-  const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
-  const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
-  const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
-  const cv::v_int16x8 vlo = cv::v_setall_s16(static_cast<short>(w.lo));
-  const cv::v_int16x8 vc = cv::v_setall_s16(cut);
-  for (; x + 16 <= n; x += 16) {
-    cv::v_int16x8 v0, v1;
-    index16(bgr + 3 * x, vr, vg, vb, vlo, v0, v1);
-    const cv::v_int16x8 m0 = v0 > vc, m1 = v1 > vc;
-    cv::v_store(mask + x, cv::v_reinterpret_as_u8(cv::v_pack(m0, m1)));
-  }
-#endif
-  for (; x < n; ++x) mask[x] = static_cast<int16_t>(index1(bgr + 3 * x, w)) > cut ? 255 : 0;
 }
 
 // Histogram of biased index values in four interleaved 16-bit tables: neighbouring pixels often
@@ -547,6 +479,8 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
 
   const IntWeights w = integer_weights(f, result.quantised_weights);
   result.fast_weights_rgb = {w.r, w.g, w.b};
+  const kernels::Isa isa = kernels::pick_isa(w, options.allow_avx2);
+  result.kernels = kernels::to_string(isa);
   const int bins = w.hi - w.lo + 1;  // biased index values 0 .. hi - lo, at most 32641
 
   // Pass 1: biased index per pixel into a row buffer, then one histogram over those values.
@@ -565,7 +499,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
       SplitHistogram hist(bins);
       std::vector<uint16_t> row(cols);
       for (int y = y0; y < y1; ++y) {
-        index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
+        kernels::index_row(bgr.ptr<uint8_t>(y), cols, w, row.data(), isa);
         if (y % hist_step != 0) {  // outside the histogram sample: only the exact range
           const auto [lo, hi] = std::minmax_element(row.begin(), row.end());
           stripe_min[s] = std::min<int>(stripe_min[s], *lo);
@@ -638,7 +572,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
   // Pass 2: index again (cheaper than storing it) and compare.
   const auto cut16 = static_cast<int16_t>(cut);  // -1 .. 32640
   for_rows(cv::Range(0, rows), [&](const cv::Range& r) {
-    for (int y = r.start; y < r.end; ++y) threshold_row(bgr.ptr<uint8_t>(y), cols, w, cut16, result.mask.ptr<uint8_t>(y));
+    for (int y = r.start; y < r.end; ++y) kernels::threshold_row(bgr.ptr<uint8_t>(y), cols, w, cut16, result.mask.ptr<uint8_t>(y), isa);
   }, kStripes);
   result.timings.push_back({"threshold", stage.elapsed_ms()});
 
@@ -647,7 +581,7 @@ SegmentResult segment_fast(const cv::Mat& bgr, const SegmentOptions& options) {
     result.index_image.create(rows, cols, CV_8U);
     std::vector<uint16_t> row(cols);
     for (int y = 0; y < rows; ++y) {
-      index_row(bgr.ptr<uint8_t>(y), cols, w, row.data());
+      kernels::index_row(bgr.ptr<uint8_t>(y), cols, w, row.data(), isa);
       uint8_t* out = result.index_image.ptr<uint8_t>(y);
       for (int x = 0; x < cols; ++x) out[x] = to_u8[row[x] - first];
     }

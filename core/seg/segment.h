@@ -58,6 +58,8 @@ struct SegmentOptions {
                                              // index); 0: off. At most kMaxSmoothSigmaPx.
   bool want_index_image = false;             // fast path: also return the 8-bit index image (for display)
   bool parallel = true;                      // fast path: split rows over the cores (cv::parallel_for_)
+  bool allow_avx2 = true;                    // fast path: AVX2 row kernels on CPUs that have them (the same
+                                             // masks bit for bit; false: the portable SSE2/NEON kernels)
   int histogram_row_step = 1;                // fast path: histogram from every n-th row (min/max stay exact);
                                              // 1 = exact, the same threshold as the reference pipeline
 };
@@ -88,6 +90,8 @@ struct SegmentResult {
   bool quantised_weights = false;   // fast path only: non-integer weights were rounded (see docs)
   std::array<int, 3> fast_weights_rgb{};  // fast path: the integer weights of R, G, B it used (the
                                           // factor itself, or the closest direction with sum |w| <= 128)
+  std::string kernels;              // fast path with a colour index: the row kernels that ran,
+                                    // "avx2" or "portable" (core/seg/index_kernels.h)
   std::vector<StageTiming> timings; // per stage, in order
   double total_ms = 0;
 };

@@ -2,7 +2,8 @@
 // cv::transform, cv::normalize MINMAX, Otsu cv::threshold) on 1080p renders of the poultry
 // aisle, plus the whole aisle pipeline (frame to navigation line on the floor) and a floor case:
 // one plain pass over the same BGR bytes (summing them), the least any pipeline reading the
-// frame must cost. Every case runs at 1 thread and at all threads; ratios compare equal
+// frame must cost. fast_path picks the AVX2 row kernels where the CPU has them, fast_path_portable
+// never does. Every case runs at 1 thread and at all threads; ratios compare equal
 // thread counts. Last line: "speedup=X identical=Y%" (X: all threads each).
 #include <atomic>
 #include <memory>
@@ -125,6 +126,13 @@ Suite segmentation_suite() {
                          size_t i = 0;
                          for (auto _ : st) benchmark::DoNotOptimize(seg::segment_fast(state->frames[i++ % 2], o).mask.data);
                        }, threads});
+      cases.push_back({"fast_path_portable", false, [state, parallel](benchmark::State& st) {
+                         seg::SegmentOptions o;  // the baseline SSE2/NEON kernels, as on a CPU without AVX2
+                         o.parallel = parallel;
+                         o.allow_avx2 = false;
+                         size_t i = 0;
+                         for (auto _ : st) benchmark::DoNotOptimize(seg::segment_fast(state->frames[i++ % 2], o).mask.data);
+                       }, threads});
       cases.push_back({"floor_sum_bgr", false, [state, parallel](benchmark::State& st) {
                          size_t i = 0;
                          for (auto _ : st) benchmark::DoNotOptimize(floor_pass(state->frames[i++ % 2], parallel));
@@ -172,6 +180,8 @@ Suite segmentation_suite() {
       const double floor_ms = ms("floor_sum_bgr", threads);
       return floor_ms > 0 ? ms("fast_path", threads) / floor_ms : 0.0;
     };
+    const std::string kernels =
+        state->frames.empty() ? std::string("none") : seg::segment_fast(state->frames[0], seg::SegmentOptions{}).kernels;
     const double frame_bytes = state->frames.empty() ? 0.0 : static_cast<double>(state->frames[0].total() * 3);
     const double floor_all = ms("floor_sum_bgr", all);
     return std::vector<std::string>{
@@ -183,6 +193,10 @@ Suite segmentation_suite() {
         cv::format("floor: one read of the %.1f MB frame takes %.3f ms at %d threads (%.1f GB/s), %.3f ms at 1 thread",
                    frame_bytes / 1e6, floor_all, all, floor_all > 0 ? frame_bytes / floor_all / 1e6 : 0.0,
                    ms("floor_sum_bgr", 1)),
+        cv::format("kernels=%s; portable_speedup_1thread=%.2f portable_speedup_all_threads=%.2f (fast_path_portable: the "
+                   "baseline kernels a CPU without AVX2 runs, vs opencv_pipeline)",
+                   kernels.c_str(), speedup_over_reference(m, "fast_path_portable", 1),
+                   speedup_over_reference(m, "fast_path_portable", all)),
         cv::format("speedup_1thread=%.2f %s", speedup_over_reference(m, "fast_path", 1),
                    ratio_line(m, "fast_path", "opencv_pipeline", 1).c_str()),
         cv::format("speedup_all_threads=%.2f %s", speedup_over_reference(m, "fast_path", all),
