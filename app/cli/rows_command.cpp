@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 struct RowsArgs {
   SegArgs seg;
   std::string input, calib, csv_file;
-  bool csv = false, curved = false, straddle = false, stems = false;
+  bool csv = false, curved = false, straddle = false, stems = false, no_stems = false;
   double camera_height_m = 1.0;
   double tilt_deg = 25.0;
   double fov_deg = 78.0;
@@ -41,6 +41,12 @@ std::unique_ptr<dataset::Capture> open_input(const std::string& input) {
   require(fs::exists(input, ec), "input not found: " + input + " (give a folder of images or a video file)");
   if (fs::is_directory(input, ec)) return std::make_unique<dataset::ImageSet>(dataset::ImageSet::from_folder(input));
   return std::make_unique<dataset::VideoFile>(input);
+}
+
+std::string fmt_cm(double m) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(2) << 100 * m << " cm";
+  return os.str();
 }
 
 void csv_ends(std::ostream& os, const seg::CropRow& row) {
@@ -66,9 +72,13 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
   cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 6; shorter where one image row spans > 22 cm of floor)")->check(CLI::PositiveNumber);
   cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
-  cmd->add_flag("--stems", a->stems,
-                "Fit the rows to the plants' stems up to 4.5 m ahead (rosette crops such as maize, images that resolve "
-                "the blades, e.g. 1280 x 720; worse on coarse images)");
+  auto* stems = cmd->add_flag("--stems", a->stems,
+                               "Always fit the rows to the plants' stems up to 4.5 m ahead (rosette crops such as maize). "
+                               "Default: the stems only where a pixel spans at most 6 mm of floor 4.5 m ahead (e.g. "
+                               "1280 x 720 from 1 m at 25 degrees) and the plants are blades, not solid heads; the "
+                               "leaf mass otherwise");
+  cmd->add_flag("--no-stems", a->no_stems, "Always fit the rows to the plants' leaf mass, whatever the resolution")
+      ->excludes(stems);
   cmd->add_flag("--csv", a->csv, "Print CSV: frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg");
   cmd->add_option("--csv-file", a->csv_file, "Also write that CSV to this file");
   cmd->callback([&context, a] {
@@ -77,7 +87,7 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     options.spacing_hint_m = a->spacing_m;
     options.depth_m = a->depth_m;
     options.curved = a->curved;
-    options.stems = a->stems;
+    options.stems = a->stems ? seg::RowStems::On : a->no_stems ? seg::RowStems::Off : seg::RowStems::Auto;
     options.nav = a->straddle ? seg::RowNavMode::Straddle : seg::RowNavMode::Between;
     std::optional<seg::GroundCamera> calibrated;
     if (!a->calib.empty()) calibrated = seg::read_ground_camera(a->calib, a->camera_height_m, a->tilt_deg);
@@ -86,7 +96,9 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     const bool video = source->kind() == dataset::CaptureKind::Video;
     std::ostringstream csv;
     csv << "frame,row,u_top,v_top,u_bottom,v_bottom,lateral_m,heading_deg\n";
-    int count = 0, found = 0;
+    int count = 0, found = 0, stem_frames = 0;
+    double stem_pixel_m = 0, thickness_sum_m = 0;
+    int thickness_frames = 0;
     double sum_lat = 0, sum_lat2 = 0, sum_head = 0, sum_head2 = 0, sum_spacing = 0, sum_rows = 0, sum_ms = 0;
     for (std::int64_t i = 0; !size || i < *size; ++i) {
       dataset::Frame f;
@@ -108,6 +120,12 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
       const seg::SegmentResult s = seg::segment_fast(frame, seg_options);
       const seg::RowsResult r = seg::detect_rows(s.mask, camera, options);
       sum_ms += s.total_ms + r.total_ms;
+      stem_frames += r.used_stems ? 1 : 0;
+      stem_pixel_m = r.stem_pixel_m;
+      if (r.plant_thickness_m > 0) {
+        thickness_sum_m += r.plant_thickness_m;
+        ++thickness_frames;
+      }
       for (size_t k = 0; k < r.rows.size(); ++k) {
         csv << name << "," << k << ",";
         csv_ends(csv, r.rows[k]);
@@ -134,7 +152,11 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     std::ostream& summary = a->csv ? std::cerr : std::cout;
     if (a->csv) std::cout << csv.str();
     summary << "frames " << count << ", navigation line in " << found << ", rows per frame " << std::fixed
-            << std::setprecision(2) << sum_rows / count << ", ms per frame " << std::setprecision(3) << sum_ms / count << "\n";
+            << std::setprecision(2) << sum_rows / count << ", ms per frame " << std::setprecision(3) << sum_ms / count
+            << ", fitted to the stems in " << stem_frames << " (" << seg::to_string(options.stems) << "; a pixel spans "
+            << std::setprecision(2) << 100 * stem_pixel_m << " cm of floor " << options.stem_depth_m << " m ahead"
+            << (thickness_frames > 0 ? ", plants " + fmt_cm(thickness_sum_m / thickness_frames) + " thick" : std::string())
+            << ")\n";
     if (found > 0) {
       const double n = found, ml = sum_lat / n, mh = sum_head / n;
       summary << std::setprecision(4) << "spacing_mean_m=" << sum_spacing / n << " lateral_mean_m=" << ml

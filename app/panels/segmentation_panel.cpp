@@ -136,7 +136,7 @@ std::string SegmentationPanel::settings_key() const {
          seg::to_string(so.morphology) + std::to_string(so.morph_kernel_px) + "|" + fmt("%.1f", so.flatten_light_sigma_px) +
          fmt("s%.2f", so.smooth_sigma_px) + "|" + std::to_string(int(options_.lines)) +
          "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg) + "|" +
-         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav)) + (options_.row_stems ? "s" : "");
+         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav)) + seg::to_string(options_.row_stems);
 }
 
 seg::SequenceOptions SegmentationPanel::analysis_options() const {
@@ -656,6 +656,10 @@ void SegmentationPanel::draw_measurements(AppContext&) {
                           r.right_row);
     else
       ImGui::TextDisabled("%d rows, spacing %.3f m", int(r.rows.size()), r.spacing_m);
+    ImGui::PushTextWrapPos(0);
+    ImGui::TextDisabled("fitted to the %s (%s; %.2f cm a pixel 4.5 m ahead)", r.used_stems ? "stems" : "leaf mass",
+                        seg::to_string(options_.row_stems).c_str(), 100 * r.stem_pixel_m);
+    ImGui::PopTextWrapPos();
   }
   ImGui::PushTextWrapPos(0);
   ImGui::TextDisabled("lateral > 0: camera right of the line; heading > 0: camera turned right of it");
@@ -1106,11 +1110,18 @@ void SegmentationPanel::draw_controls(AppContext& context) {
       changed = true;
     }
     help("Between: centre line of the nearest rows left and right of the camera. Straddle: the row nearest the camera.");
-    row_label("Stems");
-    if (ImGui::Checkbox("##rowstems", &options_.row_stems)) changed = true;
-    help("Fit the rows to the plants' stems up to 4.5 m ahead, found by votes along the blades (rosette crops such as "
-         "maize), instead of to their leaf mass. For frames that resolve the blades (about 1280 x 720): on coarse frames, "
-         "or with a preview reduced below that, it is worse (docs/segmentation.md).");
+    row_label("Fit to");
+    const seg::RowStems modes[3] = {seg::RowStems::Auto, seg::RowStems::On, seg::RowStems::Off};
+    int sm = options_.row_stems == seg::RowStems::On ? 1 : options_.row_stems == seg::RowStems::Off ? 2 : 0;
+    if (ImGui::Combo("##rowstems", &sm, "auto (by resolution)\0stems\0leaf mass\0")) {
+      options_.row_stems = modes[std::clamp(sm, 0, 2)];
+      changed = true;
+    }
+    help("Stems: fit the rows to the plants' stems up to 4.5 m ahead, found by votes along the blades (rosette crops "
+         "such as maize). Leaf mass: to the plant cells themselves. Auto: the stems where one pixel spans at most 6 mm "
+         "of floor 4.5 m ahead (about 1280 x 720 from the maize rig) and the plants are blades, not solid heads such as "
+         "lettuce; the leaf mass otherwise, where the stems are worse. A preview reduced for speed switches to the leaf "
+         "mass (docs/segmentation.md).");
   } else {
     row_label("Method");
     int lc = static_cast<int>(options_.lines);

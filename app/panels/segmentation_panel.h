@@ -33,7 +33,7 @@ struct SegPanelOptions {
   seg::Navigation navigation = seg::Navigation::Aisle;  // set from a synth truth.yaml's scene on open
   LineChoice lines = LineChoice::Triangle;          // Navigation::Aisle: which methods
   seg::RowNavMode row_nav = seg::RowNavMode::Between;  // Navigation::Rows: between two rows or along one
-  bool row_stems = false;           // Navigation::Rows: fit the rows to the stems (high-resolution frames)
+  seg::RowStems row_stems = seg::RowStems::Auto;  // Navigation::Rows: fit to the stems, the leaf mass, or by resolution
   double camera_height_m = 0.45;    // optical centre above the floor
   double tilt_deg = 8.0;            // optical axis below the horizontal
   bool show_mask = true;            // mask overlay on the image

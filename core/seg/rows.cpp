@@ -116,6 +116,25 @@ double comb_centre(const std::vector<CropRow>& rows, int left, int right, double
 
 }  // namespace
 
+std::string to_string(RowStems stems) {
+  switch (stems) {
+    case RowStems::Off:
+      return "off";
+    case RowStems::On:
+      return "on";
+    case RowStems::Auto:
+      return "auto";
+  }
+  return "auto";
+}
+
+RowStems row_stems_from_string(const std::string& text) {
+  if (text == "off") return RowStems::Off;
+  if (text == "on") return RowStems::On;
+  if (text == "auto") return RowStems::Auto;
+  throw Error("unknown stem mode '" + text + "': use auto, on or off");
+}
+
 GroundCamera ground_camera_from_fov(int width, int height, double diagonal_fov_deg, double height_m, double tilt_deg) {
   require(width > 0 && height > 0, "camera image size must be positive");
   require(diagonal_fov_deg > 1 && diagonal_fov_deg < 179, "diagonal field of view must be between 1 and 179 degrees");
@@ -142,7 +161,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(!mask_in.empty() && mask_in.type() == CV_8UC1, "crop rows need an 8-bit single-channel mask");
   for (double v : {o.min_spacing_m, o.max_spacing_m, o.spacing_hint_m, o.half_width_m, o.depth_m, o.max_range_m, o.cell_m,
                    o.max_heading_deg, o.min_row_support, o.min_row_length, o.max_footprint_m, o.stem_depth_m,
-                   o.stem_weight_cells, o.stem_trim_mad, camera.height_m, camera.tilt_deg})
+                   o.stem_weight_cells, o.stem_trim_mad, o.stem_max_pixel_m, o.stem_max_thickness_m, camera.height_m, camera.tilt_deg})
     require(std::isfinite(v), "crop-row options and camera must be finite numbers (got NaN or infinity)");
   require(o.spacing_hint_m == 0 || (o.spacing_hint_m > 0.05 && o.spacing_hint_m < 2 * o.half_width_m),
           "row spacing hint must be 0 (estimate) or between 0.05 m and the grid width");
@@ -152,8 +171,8 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0 && o.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
   require(o.stem_depth_m > 0 && o.stem_depth_m <= 100 && o.stem_weight_cells > 0 && o.stem_weight_cells <= 1e6 &&
-              o.stem_trim_mad > 0,
-          "stem depth must be in (0, 100] m, stem weight in (0, 1e6] cells and the trim positive");
+              o.stem_trim_mad > 0 && o.stem_max_pixel_m >= 0 && o.stem_max_thickness_m >= 0,
+          "stem depth must be in (0, 100] m, stem weight in (0, 1e6] cells, the trim positive and the auto limits not negative");
   Stopwatch total, stage;
   RowsResult out;
 
@@ -181,6 +200,13 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       break;
     }
     p = q;
+  }
+  {
+    // The floor one pixel spans across the view at stem_depth_m: 10 cm either side of the
+    // principal column, measured in the image.
+    cv::Point2d a, b;
+    const double Y = std::max(o.stem_depth_m, out.near_m);
+    if (to_image(-0.1, Y, a) && to_image(0.1, Y, b) && b.x - a.x > 1e-9) out.stem_pixel_m = 0.2 / (b.x - a.x);
   }
   if (out.far_m <= out.near_m + 5 * o.cell_m) {
     out.reason = "the image shows too little floor within the range";
@@ -226,6 +252,24 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       plant_total += b[j];
     }
   }
+  // Auto stems: only where the image resolves blades and the plants are blades, thin regions
+  // whose area is mostly boundary (maize), not solid heads (lettuce), measured on the floor the
+  // stems would be read from.
+  if (o.stems == RowStems::Auto && out.stem_pixel_m > 0 && out.stem_pixel_m <= o.stem_max_pixel_m) {
+    const int stem_rows = std::clamp(static_cast<int>((o.stem_depth_m - out.near_m) / o.cell_m), 0, ny);
+    const auto plant = [&](int i, int j) { return i < 0 || j < 0 || i >= ny || j >= nx || bird.at<float>(i, j) >= 0.5f; };
+    double area = 0, boundary = 0;
+    for (int i = 0; i < stem_rows; ++i)
+      for (int j = 0; j < nx; ++j) {
+        if (!in_image(i, j) || !plant(i, j)) continue;
+        area += 1;
+        if (!plant(i - 1, j) || !plant(i + 1, j) || !plant(i, j - 1) || !plant(i, j + 1)) boundary += 1;
+      }
+    if (boundary > 0) out.plant_thickness_m = area / boundary * o.cell_m;
+  }
+  out.used_stems = o.stems == RowStems::On ||
+                   (o.stems == RowStems::Auto && out.stem_pixel_m > 0 && out.stem_pixel_m <= o.stem_max_pixel_m &&
+                    out.plant_thickness_m > 0 && out.plant_thickness_m <= o.stem_max_thickness_m);
   out.timings.push_back({"bird's-eye grid", stage.elapsed_ms()});
   stage.restart();
   if (cells.size() < 100 || plant_total < 20 || plant_total > 0.9 * static_cast<double>(cells.size())) {
@@ -372,7 +416,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   // their mean on the plants), so a row's far leaves count the more the nearer they lie to a stem.
   cv::Mat votes;
   double mean_vote = 1;
-  if (o.stems) {
+  if (out.used_stems) {
     votes = blade_axis_votes(bird, o.cell_m, StemVoteOptions{});
     double sum = 0, n = 0;
     for (int i = 0; i < ny; ++i)
@@ -412,10 +456,10 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     bool ok = true, bend = false;
     std::vector<cv::Vec3d> last_points;
     double stem_trim_m = 1e300;
-    const int passes = o.stems ? 4 : 3;
+    const int passes = out.used_stems ? 4 : 3;
     for (int run = 0; run < passes && ok; ++run) {
       const int pass = std::min(run, 2);
-      const bool use_stems = o.stems && pass == 2;
+      const bool use_stems = out.used_stems && pass == 2;
       std::vector<cv::Vec3d>& pts = last_points;
       pts.clear();
       double t_min = 1e300, t_max = -1e300;

@@ -7,7 +7,8 @@
 //  3. rows: the comb of that spacing that collects most plants, each tooth moved to its local
 //     centroid and then fitted as s = a + b t + c t^2 over the cells near it (s across the rows,
 //     t along them), so gently curved rows follow the plants;
-//     With `stems`, the last passes use the plants' stems near the camera instead of their leaves.
+//     With the stems (by default where the image resolves blades and the plants are blades), the
+//     last passes use the plants' stems near the camera instead of their leaves.
 //  4. navigation: the centre of the two rows either side of the camera, its offset from a comb
 //     through every row's offset (rows are sown a fixed pitch apart), or the row the robot
 //     straddles; with lateral offset and heading on the floor.
@@ -27,6 +28,15 @@ enum class RowNavMode {
   Straddle  // the row nearest to the camera (a robot whose wheels run either side of it)
 };
 
+enum class RowStems {
+  Off,   // the leaf mass: what coarse images show best
+  On,    // the stems up to stem_depth_m, the leaf mass beyond
+  Auto   // On where the image resolves the blades (stem_max_pixel_m) and the plants are blades
+         // (stem_max_thickness_m), else Off
+};
+std::string to_string(RowStems stems);        // "off" | "on" | "auto"
+RowStems row_stems_from_string(const std::string& text);
+
 struct RowOptions {
   double min_spacing_m = 0.25;     // search range of the row spacing
   double max_spacing_m = 1.2;
@@ -44,10 +54,14 @@ struct RowOptions {
                                    // better without it (docs/segmentation.md)
   double min_row_support = 0.35;   // a row's plant density must reach this share of the densest row
   double min_row_length = 0.3;     // share of the grid depth a row must be seen over
-  bool stems = false;              // fit the rows to the plants' stems near the camera, found by votes
-                                   // along the blades (core/seg/row_stems.h): for images that resolve
-                                   // the blades (about 1 cm a pixel 4.5 m ahead, e.g. 1280 x 720); worse
-                                   // on coarser images, where the leaf mass is the better guide
+  RowStems stems = RowStems::Auto; // fit the rows to the plants' stems near the camera, found by votes
+                                   // along the blades (core/seg/row_stems.h), or to their leaf mass
+  double stem_max_pixel_m = 0.006; // Auto: the stems where one pixel spans at most this much floor across
+                                   // at stem_depth_m ahead (0.50 cm at 1280 x 720 from the maize rig,
+                                   // 0.99 cm at 640 x 360, where the stems are no better: docs/segmentation.md)
+  double stem_max_thickness_m = 0.035; // Auto: and where the plants are blades: plant area over boundary on
+                                   // the floor to stem_depth_m at most this (1 cm cells; maize 2.6 cm,
+                                   // lettuce heads 5.0 cm at 1280 x 720), not solid heads
   double stem_depth_m = 4.5;       // stems up to this far ahead; the vote-weighted cells beyond
   double stem_weight_cells = 300;  // one stem counts as this many cells (about one plant's leaf area)
   double stem_trim_mad = 2.0;      // stems farther off their row than this many MADs are dropped
@@ -75,6 +89,9 @@ struct RowsResult {
   ImageLine nav_line;                   // straight image line through nav's ends
   GroundLine ground;                    // lateral_m, heading_deg of the navigation line
   double near_m = 0, far_m = 0;         // floor distances the grid covered
+  bool used_stems = false;              // the rows were fitted to the stems (RowOptions::stems)
+  double stem_pixel_m = 0;              // floor one pixel spans across the view at stem_depth_m ahead
+  double plant_thickness_m = 0;         // Auto stems at a fine enough pixel: plant area over boundary there
   std::vector<StageTiming> timings;
   double total_ms = 0;
 };

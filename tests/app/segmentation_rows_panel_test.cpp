@@ -146,8 +146,8 @@ TEST_F(SegmentationRowsPanelTest, DrawsTheRowsAndTheNavigationLineAndTracksThePo
   }
 }
 
-// The Stems switch reaches the row detector: the live result is recomputed with the stems
-// (another line, still on the rows) and switching back gives the leaf-mass line again.
+// The "Fit to" choice reaches the row detector: the live result is recomputed with the stems
+// (another line, still on the rows) and the leaf mass gives the default's line again.
 TEST_F(SegmentationRowsPanelTest, StemsSwitchRefitsTheRows) {
   HeadlessWorkbench bench(1400, 900, settings_);
   SegmentationPanel* panel = open_panel(bench);
@@ -155,14 +155,16 @@ TEST_F(SegmentationRowsPanelTest, StemsSwitchRefitsTheRows) {
   ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
   const double leaf_lateral_m = panel->analysis()->rows->ground.lateral_m;
   auto o = panel->options();
-  o.row_stems = true;
+  EXPECT_EQ(o.row_stems, furrow::seg::RowStems::Auto);  // the default: the leaf mass at 320 x 180
+  EXPECT_FALSE(panel->analysis()->rows->used_stems);
+  o.row_stems = furrow::seg::RowStems::On;
   panel->set_options(o);
   bench.render(3);
   ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
   const double stem_lateral_m = panel->analysis()->rows->ground.lateral_m;
   EXPECT_NE(stem_lateral_m, leaf_lateral_m);
   EXPECT_NEAR(stem_lateral_m, kTrueLateral[0], 0.04);  // 320 x 180 does not resolve the blades: a looser bound
-  o.row_stems = false;
+  o.row_stems = furrow::seg::RowStems::Off;
   panel->set_options(o);
   bench.render(3);
   ASSERT_TRUE(panel->analysis() && panel->analysis()->rows);

@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
 #include "core/seg/rows.h"
 #include "core/seg/segment.h"
 #include "core/synth/farm_dataset.h"
@@ -305,8 +307,9 @@ TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "10 renders at 1280 x 720; the release suite runs it";
   synth::RowsOptions o;  // 1280 x 720
   o.supersample = 1;      // a quarter of the rays: the same plants, a quarter of the time
-  RowOptions with_stems;
-  with_stems.stems = true;
+  RowOptions with_stems, leaf_mass;
+  with_stems.stems = RowStems::On;
+  leaf_mass.stems = RowStems::Off;
   Figures f;
   double leaf_mean = 0, stem_mean = 0;
   int n = 0;
@@ -322,8 +325,13 @@ TEST(Rows, StemsAt1280x720SteadyFieldsWhoseLeavesMislead) {
     RowsResult stem;
     cv::Mat mask;
     check_frame(img, o.camera, pose, o.row_spacing_m, 0, with_stems, f, 0.02, &stem, &mask);
-    const RowsResult leaf = detect_rows(mask, camera_of(o.camera), RowOptions{});
+    const RowsResult leaf = detect_rows(mask, camera_of(o.camera), leaf_mass);
     ASSERT_TRUE(leaf.found && stem.found);
+    EXPECT_TRUE(stem.used_stems && !leaf.used_stems);
+    // The default (auto) takes the stems at this resolution: the same fit.
+    const RowsResult by_default = detect_rows(mask, camera_of(o.camera), RowOptions{});
+    EXPECT_TRUE(by_default.used_stems);
+    EXPECT_EQ(by_default.ground.lateral_m, stem.ground.lateral_m);
     leaf_mean += std::abs(leaf.ground.lateral_m - pose.lateral_offset_m);
     stem_mean += std::abs(stem.ground.lateral_m - pose.lateral_offset_m);
     ++n;
@@ -348,14 +356,83 @@ TEST(Rows, StemsOnACoarseFrameStillFindTheLine) {
   SegmentOptions so;
   so.factor = parse_factor("2G-R-B");
   RowOptions ro;
-  ro.stems = true;
+  ro.stems = RowStems::On;
   const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
   ASSERT_TRUE(r.found) << r.reason;
+  EXPECT_TRUE(r.used_stems);
   EXPECT_GE(r.rows.size(), 3u);
   EXPECT_NEAR(r.ground.lateral_m, pose.lateral_offset_m, 0.04);
   EXPECT_NEAR(r.ground.heading_deg, pose.heading_deg, 1.0);
   ro.stem_weight_cells = 0;
   EXPECT_THROW(detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro), Error);
+}
+
+// Auto takes the stems only where a pixel spans at most stem_max_pixel_m of floor across the view
+// at stem_depth_m (the plants' thickness, its other gate, is lifted here): for the maize rig (78 degrees diagonal, 1 m, 25 degrees down) that is
+// z / f with z = 4.5 cos 25 + sin 25 = 4.50 m along the axis and f = hypot(W, H) / 2 / tan 39:
+// 0.50 cm at 1280 x 720, 0.66 cm at 960 x 540, 0.99 cm at 640 x 360 and 1.98 cm at 320 x 180.
+TEST(Rows, AutoStemsFollowThePixelFootprint) {
+  const double kDeg = 3.14159265358979323846 / 180;
+  cv::Mat mask(180, 320, CV_8U, cv::Scalar(0));
+  for (int x = 20; x < 320; x += 80) mask.colRange(x, x + 12).setTo(255);  // rows of a sort: the gate comes first
+  struct Size {
+    int w, h;
+    bool stems;
+  };
+  for (const Size s : {Size{1280, 720, true}, Size{960, 540, false}, Size{640, 360, false}, Size{320, 180, false}}) {
+    const GroundCamera cam = ground_camera_from_fov(s.w, s.h, 78.0, 1.0, 25.0);
+    cv::Mat m;
+    cv::resize(mask, m, {s.w, s.h}, 0, 0, cv::INTER_NEAREST);
+    const double f = 0.5 * std::hypot(s.w, s.h) / std::tan(39 * kDeg);
+    const double expected_m = (4.5 * std::cos(25 * kDeg) + std::sin(25 * kDeg)) / f;
+    RowOptions any_thickness;
+    any_thickness.stem_max_thickness_m = 1.0;
+    const RowsResult r = detect_rows(m, cam, any_thickness);
+    EXPECT_NEAR(r.stem_pixel_m, expected_m, 1e-6) << s.w << " x " << s.h;
+    EXPECT_EQ(r.used_stems, s.stems) << s.w << " x " << s.h << ": " << 100 * r.stem_pixel_m << " cm a pixel";
+    RowOptions forced;
+    forced.stems = RowStems::On;
+    EXPECT_TRUE(detect_rows(m, cam, forced).used_stems);
+    forced.stems = RowStems::Off;
+    EXPECT_FALSE(detect_rows(m, cam, forced).used_stems);
+  }
+  EXPECT_EQ(row_stems_from_string("auto"), RowStems::Auto);
+  EXPECT_EQ(to_string(RowStems::Off), "off");
+  EXPECT_THROW(row_stems_from_string("maybe"), Error);
+}
+
+// Auto's other gate, at 1280 x 720: lettuce heads are solid, so their leaf mass marks the row and
+// votes along blades they do not have do not (on the 20 views of `synth beds --seed 8` the forced
+// stems were up to 2.42 cm off where the leaf mass stayed under 0.8 cm, docs/segmentation.md).
+// Plant area over boundary on the near floor tells them from maize blades: measured 5.0 cm and
+// 2.6-2.7 cm; the gate is at 3.5 cm.
+TEST(Rows, AutoStemsTellBladesFromHeadsAt1280x720) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "two renders at 1280 x 720; the release suite runs it";
+  synth::BedsOptions beds;
+  synth::RowsOptions maize;
+  beds.supersample = maize.supersample = 1;
+  const synth::FarmPose pose{0.04, 3.0, 0.5};
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  const cv::Mat bm = segment_fast(synth::render_beds(beds, pose, 8).image_bgr, so).mask;
+  const cv::Mat mm = segment_fast(synth::render_rows(maize, pose, 94).image_bgr, so).mask;
+  const RowsResult b = detect_rows(bm, camera_of(beds.camera), RowOptions{});
+  const RowsResult m = detect_rows(mm, camera_of(maize.camera), RowOptions{});
+  EXPECT_LT(b.stem_pixel_m, 0.006);  // fine enough for the stems: only the thickness says no
+  EXPECT_FALSE(b.used_stems) << 100 * b.plant_thickness_m << " cm thick";
+  EXPECT_GT(b.plant_thickness_m, 0.045);
+  EXPECT_TRUE(m.used_stems) << 100 * m.plant_thickness_m << " cm thick";
+  EXPECT_GT(m.plant_thickness_m, 0.015);
+  EXPECT_LT(m.plant_thickness_m, 0.03);
+  RowOptions leaf_mass;
+  leaf_mass.stems = RowStems::Off;
+  const RowsResult b_leaf = detect_rows(bm, camera_of(beds.camera), leaf_mass);
+  ASSERT_TRUE(b.found && b_leaf.found) << b.reason;
+  EXPECT_EQ(b.ground.lateral_m, b_leaf.ground.lateral_m);
+  EXPECT_NEAR(b.ground.lateral_m, pose.lateral_offset_m, 0.02);
+  EXPECT_NEAR(b.ground.heading_deg, pose.heading_deg, 1.0);
+  ASSERT_TRUE(m.found) << m.reason;
+  EXPECT_NEAR(m.ground.lateral_m, pose.lateral_offset_m, 0.02);
 }
 
 // What the detector would reach if it found every stem instead of the leaf mass: lines through the
