@@ -33,6 +33,8 @@ struct RowsArgs {
   double fov_deg = 78.0;
   double spacing_m = 0;
   double depth_m = seg::RowOptions{}.depth_m;
+  double max_range_m = seg::RowOptions{}.max_range_m;
+  double max_footprint_m = seg::RowOptions{}.max_footprint_m;
 };
 
 // A folder of images (sorted by name) or a video file, read through core/dataset.
@@ -70,6 +72,12 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
       ->check(CLI::Range(1.0, 179.0));
   cmd->add_option("--spacing-m", a->spacing_m, "Row spacing, m (default: estimated per frame)")->check(CLI::NonNegativeNumber);
   cmd->add_option("--depth-m", a->depth_m, "Floor depth the rows are fitted over, m (default 6; shorter where one image row spans > 22 cm of floor)")->check(CLI::PositiveNumber);
+  cmd->add_option("--max-range-m", a->max_range_m, "Never use floor farther than this, m (default 12; at most 100)")
+      ->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--max-footprint-m", a->max_footprint_m,
+                  "Nor floor where one image row spans more than this, m (default 0.22; docs/segmentation.md measures "
+                  "--depth-m 12 --max-range-m 14 --max-footprint-m 1 at 320 x 180)")
+      ->check(CLI::PositiveNumber);
   cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
   auto* stems = cmd->add_flag("--stems", a->stems,
@@ -86,6 +94,8 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     seg::RowOptions options;
     options.spacing_hint_m = a->spacing_m;
     options.depth_m = a->depth_m;
+    options.max_range_m = a->max_range_m;
+    options.max_footprint_m = a->max_footprint_m;
     options.curved = a->curved;
     options.stems = a->stems ? seg::RowStems::On : a->no_stems ? seg::RowStems::Off : seg::RowStems::Auto;
     options.nav = a->straddle ? seg::RowNavMode::Straddle : seg::RowNavMode::Between;

@@ -370,7 +370,7 @@ TEST(Rows, StemsOnACoarseFrameStillFindTheLine) {
 // Auto takes the stems only where a pixel spans at most stem_max_pixel_m of floor across the view
 // at stem_depth_m (the plants' thickness, its other gate, is lifted here): for the maize rig (78 degrees diagonal, 1 m, 25 degrees down) that is
 // z / f with z = 4.5 cos 25 + sin 25 = 4.50 m along the axis and f = hypot(W, H) / 2 / tan 39:
-// 0.50 cm at 1280 x 720, 0.66 cm at 960 x 540, 0.99 cm at 640 x 360 and 1.98 cm at 320 x 180.
+// 0.50 cm at 1280 x 720, 0.66 cm at 960 x 540, 0.99 cm at 640 x 360 and 1.99 cm at 320 x 180.
 TEST(Rows, AutoStemsFollowThePixelFootprint) {
   const double kDeg = 3.14159265358979323846 / 180;
   cv::Mat mask(180, 320, CV_8U, cv::Scalar(0));
