@@ -494,6 +494,62 @@ TEST(Rows, DISABLED_LeafFitAcrossFields) {
   EXPECT_EQ(det.size(), 270u);
 }
 
+// The table of docs/segmentation.md, "A deeper floor": the navigation line's lateral error over
+// the 20-view sets of `furrow synth rows --seed S --views 20 --width 320 --height 180` with the
+// default floor (6 m deep, 12 m range, 22 cm footprint) and the deeper one (12 m, 14 m, no
+// footprint limit to speak of). Prints a line per set and per setting; 400 renders, about a minute.
+//   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
+//     --gtest_filter='Rows.DISABLED_DeeperFloorOverTwentyViewSets'  (one command line)
+TEST(Rows, DISABLED_DeeperFloorOverTwentyViewSets) {
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  RowOptions deep;
+  deep.depth_m = 12;
+  deep.max_range_m = 14;
+  deep.max_footprint_m = 1;
+  struct Tally {
+    int sets_over = 0, frames_over = 0, lines = 0;
+    double sum_of_means = 0, worst = 0;
+  };
+  Tally tally[2];
+  std::vector<uint64_t> seeds = {7, 14, 19, 41, 88, 89, 90, 91};
+  for (uint64_t s = 100; s <= 111; ++s) seeds.push_back(s);
+  for (const uint64_t seed : seeds) {
+    double mean[2] = {0, 0}, worst[2] = {0, 0};
+    int found[2] = {0, 0};
+    for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, seed, 4 * o.plant_spacing_m)) {
+      const cv::Mat mask = segment_fast(synth::render_rows(o, p, seed).image_bgr, so).mask;
+      for (int k = 0; k < 2; ++k) {
+        const RowsResult r = detect_rows(mask, camera_of(o.camera), k == 0 ? RowOptions{} : deep);
+        if (!r.found) continue;
+        const double e = std::abs(r.ground.lateral_m - p.lateral_offset_m);
+        mean[k] += e;
+        worst[k] = std::max(worst[k], e);
+        ++found[k];
+        tally[k].frames_over += e > 0.02 ? 1 : 0;
+      }
+    }
+    for (int k = 0; k < 2; ++k) {
+      tally[k].lines += found[k];
+      tally[k].sum_of_means += found[k] > 0 ? mean[k] / found[k] : 0.0;
+      tally[k].worst = std::max(tally[k].worst, worst[k]);
+      tally[k].sets_over += worst[k] > 0.02 ? 1 : 0;
+    }
+    std::printf("seed %3llu: default %d lines mean %.2f max %.2f cm | deeper %d lines mean %.2f max %.2f cm\n",
+                static_cast<unsigned long long>(seed), found[0], 100 * mean[0] / std::max(1, found[0]), 100 * worst[0],
+                found[1], 100 * mean[1] / std::max(1, found[1]), 100 * worst[1]);
+  }
+  for (int k = 0; k < 2; ++k)
+    std::printf("%s: %d of %zu sets over 2 cm, %d frames, mean of the sets' means %.2f cm, worst %.2f cm, %d lines\n",
+                k == 0 ? "default" : "deeper ", tally[k].sets_over, seeds.size(), tally[k].frames_over,
+                100 * tally[k].sum_of_means / static_cast<double>(seeds.size()), 100 * tally[k].worst, tally[k].lines);
+  EXPECT_EQ(tally[0].lines, 400);
+  EXPECT_EQ(tally[1].lines, 400);
+}
+
 TEST(Rows, VegetableBedsTwelveFrames) {
   synth::BedsOptions o;
   o.camera.width = 160;
