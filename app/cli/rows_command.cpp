@@ -45,12 +45,6 @@ std::unique_ptr<dataset::Capture> open_input(const std::string& input) {
   return std::make_unique<dataset::VideoFile>(input);
 }
 
-std::string fmt_cm(double m) {
-  std::ostringstream os;
-  os << std::fixed << std::setprecision(2) << 100 * m << " cm";
-  return os.str();
-}
-
 void csv_ends(std::ostream& os, const seg::CropRow& row) {
   os << std::fixed << std::setprecision(2) << row.top_px.x << "," << row.top_px.y << "," << row.bottom_px.x << ","
      << row.bottom_px.y;
@@ -165,7 +159,7 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
             << std::setprecision(2) << sum_rows / count << ", ms per frame " << std::setprecision(3) << sum_ms / count
             << ", fitted to the stems in " << stem_frames << " (" << seg::to_string(options.stems) << "; a pixel spans "
             << std::setprecision(2) << 100 * stem_pixel_m << " cm of floor " << options.stem_depth_m << " m ahead"
-            << (thickness_frames > 0 ? ", plants " + fmt_cm(thickness_sum_m / thickness_frames) + " thick" : std::string())
+            << (thickness_frames > 0 ? cv::format(", plants %.2f cm thick", 100 * thickness_sum_m / thickness_frames) : std::string())
             << ")\n";
     if (found > 0) {
       const double n = found, ml = sum_lat / n, mh = sum_head / n;

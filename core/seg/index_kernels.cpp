@@ -22,37 +22,43 @@ inline uint16_t index1(const uint8_t* px, const IntWeights& w) {
 // --- portable ---------------------------------------------------------------------------
 
 #if CV_SIMD128
+// The weights and the bias, broadcast to every lane.
+struct PortableConsts {
+  cv::v_int16x8 r, g, b, lo;
+  explicit PortableConsts(const IntWeights& w)
+      : r(cv::v_setall_s16(static_cast<short>(w.r))),
+        g(cv::v_setall_s16(static_cast<short>(w.g))),
+        b(cv::v_setall_s16(static_cast<short>(w.b))),
+        lo(cv::v_setall_s16(static_cast<short>(w.lo))) {}
+};
+
 // Biased index of 16 BGR pixels. Wrapping arithmetic, like the scalar tail's cast, so both
 // compute the same value by construction (no value wraps while sum |w| <= kMaxWeightSum).
-inline void index16(const uint8_t* bgr, const cv::v_int16x8& vr, const cv::v_int16x8& vg, const cv::v_int16x8& vb,
-                    const cv::v_int16x8& vlo, cv::v_int16x8& v0, cv::v_int16x8& v1) {
+inline void index16(const uint8_t* bgr, const PortableConsts& k, cv::v_int16x8& v0, cv::v_int16x8& v1) {
   cv::v_uint8x16 b8, g8, r8;
   cv::v_load_deinterleave(bgr, b8, g8, r8);
   cv::v_uint16x8 b0, b1, g0, g1, r0, r1;
   cv::v_expand(b8, b0, b1);
   cv::v_expand(g8, g0, g1);
   cv::v_expand(r8, r0, r1);
-  v0 = cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r0), vr),
-                                                    cv::v_mul_wrap(cv::v_reinterpret_as_s16(g0), vg)),
-                                     cv::v_mul_wrap(cv::v_reinterpret_as_s16(b0), vb)),
-                      vlo);
-  v1 = cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r1), vr),
-                                                    cv::v_mul_wrap(cv::v_reinterpret_as_s16(g1), vg)),
-                                     cv::v_mul_wrap(cv::v_reinterpret_as_s16(b1), vb)),
-                      vlo);
+  const auto weigh = [&k](const cv::v_uint16x8& r, const cv::v_uint16x8& g, const cv::v_uint16x8& b) {
+    return cv::v_sub_wrap(cv::v_add_wrap(cv::v_add_wrap(cv::v_mul_wrap(cv::v_reinterpret_as_s16(r), k.r),
+                                                        cv::v_mul_wrap(cv::v_reinterpret_as_s16(g), k.g)),
+                                         cv::v_mul_wrap(cv::v_reinterpret_as_s16(b), k.b)),
+                          k.lo);
+  };
+  v0 = weigh(r0, g0, b0);
+  v1 = weigh(r1, g1, b1);
 }
 #endif
 
 void index_row_portable(const uint8_t* bgr, int n, const IntWeights& w, uint16_t* out) {
   int x = 0;
 #if CV_SIMD128
-  const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
-  const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
-  const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
-  const cv::v_int16x8 vlo = cv::v_setall_s16(static_cast<short>(w.lo));
+  const PortableConsts k(w);
   for (; x + 16 <= n; x += 16) {
     cv::v_int16x8 v0, v1;
-    index16(bgr + 3 * x, vr, vg, vb, vlo, v0, v1);
+    index16(bgr + 3 * x, k, v0, v1);
     cv::v_store(out + x, cv::v_reinterpret_as_u16(v0));
     cv::v_store(out + x + 8, cv::v_reinterpret_as_u16(v1));
   }
@@ -63,14 +69,11 @@ void index_row_portable(const uint8_t* bgr, int n, const IntWeights& w, uint16_t
 void threshold_row_portable(const uint8_t* bgr, int n, const IntWeights& w, int16_t cut, uint8_t* mask) {
   int x = 0;
 #if CV_SIMD128
-  const cv::v_int16x8 vr = cv::v_setall_s16(static_cast<short>(w.r));
-  const cv::v_int16x8 vg = cv::v_setall_s16(static_cast<short>(w.g));
-  const cv::v_int16x8 vb = cv::v_setall_s16(static_cast<short>(w.b));
-  const cv::v_int16x8 vlo = cv::v_setall_s16(static_cast<short>(w.lo));
+  const PortableConsts k(w);
   const cv::v_int16x8 vc = cv::v_setall_s16(cut);
   for (; x + 16 <= n; x += 16) {
     cv::v_int16x8 v0, v1;
-    index16(bgr + 3 * x, vr, vg, vb, vlo, v0, v1);
+    index16(bgr + 3 * x, k, v0, v1);
     const cv::v_int16x8 m0 = v0 > vc, m1 = v1 > vc;
     cv::v_store(mask + x, cv::v_reinterpret_as_u8(cv::v_pack(m0, m1)));
   }

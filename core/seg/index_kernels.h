@@ -8,6 +8,7 @@
 // tests/core/seg/index_kernels_test.cpp holds the two against each other.
 #pragma once
 #include <cstdint>
+#include <initializer_list>
 
 namespace furrow::seg::kernels {
 
@@ -19,6 +20,16 @@ struct IntWeights {
   int r = 0, g = 0, b = 0;
   int lo = 0, hi = 0;  // the smallest and largest raw index any pixel can have
 };
+
+// The weights with their index range: lo sums the negative weights times 255, hi the positive.
+inline IntWeights int_weights(int r, int g, int b) {
+  IntWeights w;
+  w.r = r;
+  w.g = g;
+  w.b = b;
+  for (int c : {r, g, b}) (c < 0 ? w.lo : w.hi) += 255 * c;
+  return w;
+}
 
 enum class Isa { Portable, Avx2 };
 const char* to_string(Isa isa);  // "portable" | "avx2"

@@ -114,6 +114,25 @@ double comb_centre(const std::vector<CropRow>& rows, int left, int right, double
   return a0 + 0.5 * std::round((rows[right].a - base) / spacing) * d;
 }
 
+// Plant cells (share >= 0.5) over those with a 4-neighbour that is not a plant, times the cell,
+// in the grid's first `rows` rows where `seen(i, j)`: about half a blade's width for maize, a
+// head's radius for lettuce; 0 without plants. Beyond the grid counts as plant, so a row that
+// leaves it is not cut there.
+template <typename Seen>
+double plant_thickness_m(const cv::Mat& share, int rows, double cell_m, const Seen& seen) {
+  const auto plant = [&](int i, int j) {
+    return i < 0 || j < 0 || i >= share.rows || j >= share.cols || share.at<float>(i, j) >= 0.5f;
+  };
+  double area = 0, boundary = 0;
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < share.cols; ++j) {
+      if (!seen(i, j) || !plant(i, j)) continue;
+      area += 1;
+      if (!plant(i - 1, j) || !plant(i + 1, j) || !plant(i, j - 1) || !plant(i, j + 1)) boundary += 1;
+    }
+  return boundary > 0 ? area / boundary * cell_m : 0.0;
+}
+
 }  // namespace
 
 std::string to_string(RowStems stems) {
@@ -257,15 +276,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   // stems would be read from.
   if (o.stems == RowStems::Auto && out.stem_pixel_m > 0 && out.stem_pixel_m <= o.stem_max_pixel_m) {
     const int stem_rows = std::clamp(static_cast<int>((o.stem_depth_m - out.near_m) / o.cell_m), 0, ny);
-    const auto plant = [&](int i, int j) { return i < 0 || j < 0 || i >= ny || j >= nx || bird.at<float>(i, j) >= 0.5f; };
-    double area = 0, boundary = 0;
-    for (int i = 0; i < stem_rows; ++i)
-      for (int j = 0; j < nx; ++j) {
-        if (!in_image(i, j) || !plant(i, j)) continue;
-        area += 1;
-        if (!plant(i - 1, j) || !plant(i + 1, j) || !plant(i, j - 1) || !plant(i, j + 1)) boundary += 1;
-      }
-    if (boundary > 0) out.plant_thickness_m = area / boundary * o.cell_m;
+    out.plant_thickness_m = plant_thickness_m(bird, stem_rows, o.cell_m, in_image);
   }
   out.used_stems = o.stems == RowStems::On ||
                    (o.stems == RowStems::Auto && out.stem_pixel_m > 0 && out.stem_pixel_m <= o.stem_max_pixel_m &&

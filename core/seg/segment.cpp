@@ -137,11 +137,7 @@ IntWeights integer_weights(const Factor& f, bool& quantised) {
     }
     for (int i = 0; i < 3; ++i) out[i] = in[i] < 0 ? -best[i] : best[i];
   }
-  IntWeights w;
-  w.r = out[0];
-  w.g = out[1];
-  w.b = out[2];
-  for (int c : out) (c < 0 ? w.lo : w.hi) += 255 * c;
+  const IntWeights w = kernels::int_weights(out[0], out[1], out[2]);
   require(std::abs(w.r) + std::abs(w.g) + std::abs(w.b) <= kMaxWeightSum,
           "internal error: fast-path weights of '" + f.name + "' exceed the int16 range");
   return w;

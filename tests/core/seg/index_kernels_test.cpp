@@ -18,14 +18,7 @@
 namespace furrow::seg::kernels {
 namespace {
 
-IntWeights weights(int r, int g, int b) {
-  IntWeights w;
-  w.r = r;
-  w.g = g;
-  w.b = b;
-  for (int c : {r, g, b}) (c < 0 ? w.lo : w.hi) += 255 * c;
-  return w;
-}
+IntWeights weights(int r, int g, int b) { return int_weights(r, g, b); }
 
 // The index as the issue defines it, in plain int arithmetic: what both kernels must return.
 uint16_t scalar_index(const uint8_t* px, const IntWeights& w) {
