@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <string>
 
 #include "app/shell/help_button.h"
 #include "core/dataset/image_sets.h"
@@ -651,9 +652,14 @@ void SegmentationPanel::draw_measurements(AppContext&) {
     const seg::RowsResult& r = *a.rows;
     if (r.left_row >= 0 && r.left_row == r.right_row)
       ImGui::TextDisabled("%d rows, spacing %.3f m; along row %d", int(r.rows.size()), r.spacing_m, r.left_row);
-    else if (r.left_row >= 0)
+    else if (r.left_row >= 0 && r.right_row >= 0)
       ImGui::TextDisabled("%d rows, spacing %.3f m; between rows %d and %d", int(r.rows.size()), r.spacing_m, r.left_row,
                           r.right_row);
+    else if (r.found)  // a row beside the line was not seen: placed from the others' pitch
+      ImGui::TextDisabled("%d rows, spacing %.3f m; between row %s and one filled in from the pitch", int(r.rows.size()),
+                          r.spacing_m, r.left_row >= 0 ? std::to_string(r.left_row).c_str()
+                                       : r.right_row >= 0 ? std::to_string(r.right_row).c_str()
+                                                           : "(filled)");
     else
       ImGui::TextDisabled("%d rows, spacing %.3f m", int(r.rows.size()), r.spacing_m);
     ImGui::PushTextWrapPos(0);

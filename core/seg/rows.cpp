@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -16,9 +17,13 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Cell {
-  float x, y;  // floor point, robot frame (X right, Y forward), metres
-  float w;     // plant share of the cell, 0..1
+// The bird's-eye grid: column j at x[j], row i at y[i] (metres, robot frame: X right, Y forward),
+// each cell's plant share (0..1) and whether the image sees it. Read in place rather than copied
+// into a list of cells: a deep grid's list would be megabytes, touched afresh every frame.
+struct Grid {
+  cv::Mat share;  // CV_32F
+  cv::Mat seen;   // CV_8U, nonzero where the cell's centre maps inside the mask
+  std::vector<float> x, y;
 };
 
 // Floor point (X, Y) in the robot frame -> undistorted pixel; false behind the camera.
@@ -40,7 +45,8 @@ struct Profile {
   std::vector<double> plant, cells;
 };
 
-Profile project(const std::vector<Cell>& cells, double psi, double lo, double hi, double bin) {
+// Every `stride`-th cell in x and in y the image sees (stride 2: the coarse heading search).
+Profile project(const Grid& g, int stride, double psi, double lo, double hi, double bin) {
   Profile p;
   p.lo = lo;
   p.bin = bin;
@@ -48,11 +54,17 @@ Profile project(const std::vector<Cell>& cells, double psi, double lo, double hi
   p.plant.assign(n, 0);
   p.cells.assign(n, 0);
   const double c = std::cos(psi), s = std::sin(psi);
-  for (const Cell& k : cells) {
-    const int b = static_cast<int>((k.x * c + k.y * s - lo) / bin);
-    if (b < 0 || b >= n) continue;
-    p.plant[b] += k.w;
-    p.cells[b] += 1;
+  for (int i = 0; i < g.share.rows; i += stride) {
+    const float* w = g.share.ptr<float>(i);
+    const uchar* seen = g.seen.ptr<uchar>(i);
+    const double ys = g.y[i] * s;
+    for (int j = 0; j < g.share.cols; j += stride) {
+      if (!seen[j]) continue;
+      const int b = static_cast<int>((g.x[j] * c + ys - lo) / bin);
+      if (b < 0 || b >= n) continue;
+      p.plant[b] += w[j];
+      p.cells[b] += 1;
+    }
   }
   return p;
 }
@@ -93,25 +105,41 @@ bool fit_row(const std::vector<cv::Vec3d>& pts, bool quadratic, CropRow& row) {
   return std::isfinite(row.a) && std::isfinite(row.b) && std::isfinite(row.c);
 }
 
-// Offset of the navigation line between rows `left` and `right` from all rows at once: rows are
-// sown a fixed pitch apart, so their offsets lie on a comb a_k = a0 + k d, and the plants of
-// every row steady the centre line, not only those of the two rows beside it.
-double comb_centre(const std::vector<CropRow>& rows, int left, int right, double spacing) {
-  const double base = rows[left].a;
+// Rows are sown a fixed pitch apart, so their offsets lie on a comb a_k = a0 + k d, k counted
+// from the row `base`; rows more than a quarter spacing off it (false or displaced rows) are left
+// out. n: the rows on it; d and a0 are fitted when n >= 2 (d from the spacing estimate when every
+// row on it has the same k, which cannot happen for distinct rows).
+struct Comb {
+  int n = 0;
+  double a0 = 0, d = 0;
+};
+Comb fit_comb(const std::vector<CropRow>& rows, double base, double spacing) {
   double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;
   for (const CropRow& r : rows) {
     const double kf = (r.a - base) / spacing, k = std::round(kf);
-    if (std::abs(kf - k) > 0.25) continue;  // off the comb: a false or a displaced row
+    if (std::abs(kf - k) > 0.25) continue;
     n += 1;
     sk += k;
     skk += k * k;
     sa += r.a;
     ska += k * r.a;
   }
+  Comb c;
+  c.n = static_cast<int>(n);
   const double det = n * skk - sk * sk;
-  if (n < 3 || det < 1e-9) return 0.5 * (rows[left].a + rows[right].a);
-  const double d = (n * ska - sk * sa) / det, a0 = (sa - d * sk) / n;
-  return a0 + 0.5 * std::round((rows[right].a - base) / spacing) * d;
+  if (n < 2 || det < 1e-9) return c;
+  c.d = (n * ska - sk * sa) / det;
+  c.a0 = (sa - c.d * sk) / n;
+  return c;
+}
+
+// Offset of the navigation line between rows `left` and `right` from all rows at once: the plants
+// of every row steady the centre line through the comb, not only those of the two rows beside it.
+double comb_centre(const std::vector<CropRow>& rows, int left, int right, double spacing) {
+  const double base = rows[left].a;
+  const Comb c = fit_comb(rows, base, spacing);
+  if (c.n < 3) return 0.5 * (rows[left].a + rows[right].a);
+  return c.a0 + 0.5 * std::round((rows[right].a - base) / spacing) * c.d;
 }
 
 // Plant cells (share >= 0.5) over those with a 4-neighbour that is not a plant, times the cell,
@@ -178,16 +206,17 @@ bool polyline_u_at(const std::vector<cv::Point2d>& poly, double v, double& u) {
 
 RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const RowOptions& o) {
   require(!mask_in.empty() && mask_in.type() == CV_8UC1, "crop rows need an 8-bit single-channel mask");
-  for (double v : {o.min_spacing_m, o.max_spacing_m, o.spacing_hint_m, o.half_width_m, o.depth_m, o.max_range_m, o.cell_m,
-                   o.max_heading_deg, o.min_row_support, o.min_row_length, o.max_footprint_m, o.stem_depth_m,
+  const RowFloor& fl = o.active_floor();
+  for (double v : {o.min_spacing_m, o.max_spacing_m, o.spacing_hint_m, fl.half_width_m, fl.depth_m, fl.max_range_m, o.cell_m,
+                   o.max_heading_deg, o.min_row_support, o.min_row_length, fl.max_footprint_m, o.stem_depth_m,
                    o.stem_weight_cells, o.stem_trim_mad, o.stem_max_pixel_m, o.stem_max_thickness_m, camera.height_m, camera.tilt_deg})
     require(std::isfinite(v), "crop-row options and camera must be finite numbers (got NaN or infinity)");
-  require(o.spacing_hint_m == 0 || (o.spacing_hint_m > 0.05 && o.spacing_hint_m < 2 * o.half_width_m),
+  require(o.spacing_hint_m == 0 || (o.spacing_hint_m > 0.05 && o.spacing_hint_m < 2 * fl.half_width_m),
           "row spacing hint must be 0 (estimate) or between 0.05 m and the grid width");
-  require(o.half_width_m <= 20 && o.max_range_m <= 100, "bird's-eye grid limited to +-20 m across and 100 m ahead");
+  require(fl.half_width_m <= 20 && fl.max_range_m <= 100, "bird's-eye grid limited to +-20 m across and 100 m ahead");
   require(o.min_spacing_m > 0.05 && o.max_spacing_m > o.min_spacing_m, "row spacing range must be 0.05 m < min < max");
   require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
-  require(o.half_width_m > 0 && o.depth_m > 0 && o.max_range_m > 0 && o.max_footprint_m > 0, "bird's-eye extent must be positive");
+  require(fl.half_width_m > 0 && fl.depth_m > 0 && fl.max_range_m > 0 && fl.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
   require(o.stem_depth_m > 0 && o.stem_depth_m <= 100 && o.stem_weight_cells > 0 && o.stem_weight_cells <= 1e6 &&
               o.stem_trim_mad > 0 && o.stem_max_pixel_m >= 0 && o.stem_max_thickness_m >= 0,
@@ -206,7 +235,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(pixel_to_ground(undistorted, {K(0, 2), mask.rows - 1.0}, near_pt),
           "the bottom image row is above the horizon: the camera must look down at the floor (check --tilt-deg)");
   out.near_m = near_pt.y;
-  out.far_m = std::min(out.near_m + o.depth_m, o.max_range_m);
+  out.far_m = std::min(out.near_m + fl.depth_m, fl.max_range_m);
   cv::Point2d top_pt;
   if (pixel_to_ground(undistorted, {K(0, 2), 0.0}, top_pt)) out.far_m = std::min(out.far_m, top_pt.y);
   // Up the principal column until one image row spans more floor than max_footprint_m (or the
@@ -214,7 +243,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   cv::Point2d p = near_pt;
   for (double v = mask.rows - 1.0; v >= 1 && p.y < out.far_m; v -= 1) {
     cv::Point2d q;
-    if (!pixel_to_ground(undistorted, {K(0, 2), v - 1}, q) || q.y - p.y > o.max_footprint_m) {
+    if (!pixel_to_ground(undistorted, {K(0, 2), v - 1}, q) || q.y - p.y > fl.max_footprint_m) {
       out.far_m = std::min(out.far_m, p.y);
       break;
     }
@@ -234,42 +263,49 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   }
 
   // Bird's-eye grid: row i at Y = near + (i + 0.5) cell, column j at X = -hw + (j + 0.5) cell.
-  const int nx = static_cast<int>(std::ceil(2 * o.half_width_m / o.cell_m));
+  const int nx = static_cast<int>(std::ceil(2 * fl.half_width_m / o.cell_m));
   const int ny = static_cast<int>(std::ceil((out.far_m - out.near_m) / o.cell_m));
-  cv::Mat map_u(ny, nx, CV_32F), map_v(ny, nx, CV_32F);
-  for (int i = 0; i < ny; ++i) {
-    const double Y = out.near_m + (i + 0.5) * o.cell_m;
-    float* mu = map_u.ptr<float>(i);
-    float* mv = map_v.ptr<float>(i);
-    for (int j = 0; j < nx; ++j) {
-      cv::Point2d px;
-      if (!to_image(-o.half_width_m + (j + 0.5) * o.cell_m, Y, px)) px = {-1e6, -1e6};
-      mu[j] = static_cast<float>(px.x);
-      mv[j] = static_cast<float>(px.y);
+  // Mapped a strip of grid rows at a time: the maps of a deep grid would be megabytes, and
+  // first-touch page faults cost more than the mapping itself.
+  cv::Mat plant_f, binary = mask != 0;
+  binary.convertTo(plant_f, CV_32F, 1.0 / 255.0);
+  cv::Mat bird(ny, nx, CV_32F), seen(ny, nx, CV_8U);  // seen: the cell's map lands inside the mask
+  {
+    constexpr int kStrip = 64;
+    cv::Mat map_u(kStrip, nx, CV_32F), map_v(kStrip, nx, CV_32F);
+    for (int i0 = 0; i0 < ny; i0 += kStrip) {
+      const int n = std::min(kStrip, ny - i0);
+      for (int di = 0; di < n; ++di) {
+        const double Y = out.near_m + (i0 + di + 0.5) * o.cell_m;
+        float* mu = map_u.ptr<float>(di);
+        float* mv = map_v.ptr<float>(di);
+        uchar* sn = seen.ptr<uchar>(i0 + di);
+        for (int j = 0; j < nx; ++j) {
+          cv::Point2d px;
+          if (!to_image(-fl.half_width_m + (j + 0.5) * o.cell_m, Y, px)) px = {-1e6, -1e6};
+          mu[j] = static_cast<float>(px.x);
+          mv[j] = static_cast<float>(px.y);
+          sn[j] = mu[j] >= 0 && mv[j] >= 0 && mu[j] <= mask.cols - 1 && mv[j] <= mask.rows - 1;
+        }
+      }
+      cv::Mat rows = bird.rowRange(i0, i0 + n);
+      cv::remap(plant_f, rows, map_u.rowRange(0, n), map_v.rowRange(0, n), cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
     }
   }
-  // A grid cell the image sees (its map lands inside the mask); used by the cells and the stems.
-  const auto in_image = [&](int i, int j) {
-    const float u = map_u.at<float>(i, j), v = map_v.at<float>(i, j);
-    return u >= 0 && v >= 0 && u <= mask.cols - 1 && v <= mask.rows - 1;
-  };
-  cv::Mat plant_f, bird;
-  cv::Mat binary = mask != 0;
-  binary.convertTo(plant_f, CV_32F, 1.0 / 255.0);
-  cv::remap(plant_f, bird, map_u, map_v, cv::INTER_LINEAR, cv::BORDER_CONSTANT, 0);
-  std::vector<Cell> cells, coarse;  // coarse: every other cell in x and y, for the heading search
-  cells.reserve(static_cast<size_t>(nx) * ny);
-  coarse.reserve(static_cast<size_t>(nx) * ny / 4 + 1);
-  double plant_total = 0;
+  // A grid cell the image sees; used by the cells and the stems.
+  const auto in_image = [&](int i, int j) { return seen.at<uchar>(i, j) != 0; };
+  Grid grid{bird, seen, std::vector<float>(nx), std::vector<float>(ny)};
+  for (int j = 0; j < nx; ++j) grid.x[j] = static_cast<float>(-fl.half_width_m + (j + 0.5) * o.cell_m);
+  for (int i = 0; i < ny; ++i) grid.y[i] = static_cast<float>(out.near_m + (i + 0.5) * o.cell_m);
+  double plant_total = 0, seen_cells = 0;
   for (int i = 0; i < ny; ++i) {
     const float* b = bird.ptr<float>(i);
-    for (int j = 0; j < nx; ++j) {
-      if (!in_image(i, j)) continue;
-      cells.push_back({static_cast<float>(-o.half_width_m + (j + 0.5) * o.cell_m),
-                       static_cast<float>(out.near_m + (i + 0.5) * o.cell_m), b[j]});
-      if (i % 2 == 0 && j % 2 == 0) coarse.push_back(cells.back());
-      plant_total += b[j];
-    }
+    const uchar* sn = seen.ptr<uchar>(i);
+    for (int j = 0; j < nx; ++j)
+      if (sn[j]) {
+        plant_total += b[j];
+        seen_cells += 1;
+      }
   }
   // Auto stems: only where the image resolves blades and the plants are blades, thin regions
   // whose area is mostly boundary (maize), not solid heads (lettuce), measured on the floor the
@@ -283,7 +319,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
                     out.plant_thickness_m > 0 && out.plant_thickness_m <= o.stem_max_thickness_m);
   out.timings.push_back({"bird's-eye grid", stage.elapsed_ms()});
   stage.restart();
-  if (cells.size() < 100 || plant_total < 20 || plant_total > 0.9 * static_cast<double>(cells.size())) {
+  if (seen_cells < 100 || plant_total < 20 || plant_total > 0.9 * seen_cells) {
     out.reason = plant_total < 20 ? "the mask has (almost) no plants on the floor in view"
                                   : "the mask is (almost) all plants: no rows to tell apart";
     out.total_ms = total.elapsed_ms();
@@ -291,17 +327,23 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   }
 
   // 1. Heading: sharpest perpendicular projection, coarse then fine.
-  const double reach = o.half_width_m + out.far_m;
+  const double reach = fl.half_width_m + out.far_m;
   const double max_psi = std::clamp(o.max_heading_deg, 0.0, 60.0) * kPi / 180.0;
   double best_psi = 0, best_score = -1;
+  // Each angle's profile is independent: scored in parallel, picked in order (the first best wins,
+  // as a serial scan would pick it).
   const auto search = [&](double from, double to, double step) {
-    for (double psi = from; psi <= to + 1e-12; psi += step) {
-      const double sc = sharpness(project(coarse, psi, -reach, reach, 0.02));
-      if (sc > best_score) {
-        best_score = sc;
-        best_psi = psi;
+    std::vector<double> angles;
+    for (double psi = from; psi <= to + 1e-12; psi += step) angles.push_back(psi);
+    std::vector<double> scores(angles.size());
+    cv::parallel_for_(cv::Range(0, static_cast<int>(angles.size())), [&](const cv::Range& range) {
+      for (int a = range.start; a < range.end; ++a) scores[a] = sharpness(project(grid, 2, angles[a], -reach, reach, 0.02));
+    });
+    for (size_t a = 0; a < angles.size(); ++a)
+      if (scores[a] > best_score) {
+        best_score = scores[a];
+        best_psi = angles[a];
       }
-    }
   };
   search(-max_psi, max_psi, kPi / 180.0);
   const double centre = best_psi;
@@ -311,7 +353,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   stage.restart();
 
   // 2. Spacing from the autocorrelation of the plant density across the rows.
-  const Profile prof = project(cells, best_psi, -reach, reach, o.cell_m);
+  const Profile prof = project(grid, 1, best_psi, -reach, reach, o.cell_m);
   const int nb = static_cast<int>(prof.plant.size());
   const double max_cells = *std::max_element(prof.cells.begin(), prof.cells.end());
   std::vector<double> density(nb, 0);
@@ -439,15 +481,15 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     if (sum > 0) mean_vote = sum / n;
   }
   const auto grid_index = [&](double X, double Y, int& i, int& j) {
-    j = static_cast<int>(std::lround((X + o.half_width_m) / o.cell_m - 0.5));
+    j = static_cast<int>(std::lround((X + fl.half_width_m) / o.cell_m - 0.5));
     i = static_cast<int>(std::lround((Y - out.near_m) / o.cell_m - 0.5));
     return i >= 0 && j >= 0 && i < ny && j < nx;
   };
   // The vote at (s, t) in the row frame, bilinear; negative outside the stems' floor or the image.
   const auto vote_at = [&](double s, double t) {
     const double X = s * c_psi - t * s_psi, Y = s * s_psi + t * c_psi;
-    if (!std::isfinite(X) || !std::isfinite(Y) || Y < out.near_m || Y >= o.stem_depth_m || std::abs(X) > o.half_width_m) return -1.0;
-    const double fj = (X + o.half_width_m) / o.cell_m - 0.5, fi = (Y - out.near_m) / o.cell_m - 0.5;
+    if (!std::isfinite(X) || !std::isfinite(Y) || Y < out.near_m || Y >= o.stem_depth_m || std::abs(X) > fl.half_width_m) return -1.0;
+    const double fj = (X + fl.half_width_m) / o.cell_m - 0.5, fi = (Y - out.near_m) / o.cell_m - 0.5;
     const int j0 = static_cast<int>(std::floor(fj)), i0 = static_cast<int>(std::floor(fi));
     if (i0 < 0 || j0 < 0 || i0 + 1 >= ny || j0 + 1 >= nx || !in_image(i0, j0)) return -1.0;
     const double a = fj - j0, b = fi - i0;
@@ -455,81 +497,110 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
            (1 - a) * b * votes.at<float>(i0 + 1, j0) + a * b * votes.at<float>(i0 + 1, j0 + 1);
   };
   std::vector<std::vector<cv::Vec3d>> row_points;  // (t, s, w) of the cells each row was fitted to
-  for (const Tooth& tooth : teeth) {
-    if (tooth.support < o.min_row_support * max_support) continue;
-    CropRow row;
-    row.a = tooth.s;
-    row.support = tooth.support;
-    // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
-    // plant share: a line; the line or a bend; the same model with plant centres counting more
-    // than leaf tips, whose spread is random.
-    // With stems the last pass runs twice: the second drops the stems the first left far off.
-    bool ok = true, bend = false;
-    std::vector<cv::Vec3d> last_points;
-    double stem_trim_m = 1e300;
-    const int passes = out.used_stems ? 4 : 3;
-    for (int run = 0; run < passes && ok; ++run) {
-      const int pass = std::min(run, 2);
-      const bool use_stems = out.used_stems && pass == 2;
-      std::vector<cv::Vec3d>& pts = last_points;
-      pts.clear();
-      double t_min = 1e300, t_max = -1e300;
-      for (const Cell& k : cells) {
-        if (k.w <= 0 || (use_stems && k.y < o.stem_depth_m)) continue;
-        const double s = k.x * c_psi + k.y * s_psi, t = -k.x * s_psi + k.y * c_psi;
-        const double d = s - row.s_at(t);
-        if (std::abs(d) > 0.4 * spacing) continue;
-        const double z = d / (0.2 * spacing);
-        double w = pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z);
-        if (use_stems) {
-          int i = 0, j = 0;
-          w *= grid_index(k.x, k.y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
-          if (w <= 0) continue;
-        }
-        pts.emplace_back(t, s, w);
-        t_min = std::min(t_min, t);
-        t_max = std::max(t_max, t);
-      }
-      const size_t first_stem = pts.size();  // the stems follow the cells in pts
-      if (use_stems) {
-        StemPeakOptions peak;
-        peak.band_m = 0.15 * spacing;
-        const auto s_of_t = [&row](double t) { return row.s_at(t); };
-        for (const cv::Point2d& st : stems_along_row(vote_at, s_of_t, out.near_m - o.half_width_m,
-                                                     std::min(o.stem_depth_m, out.far_m) + o.half_width_m, peak)) {
-          // A stem lies within a few cm of its row; 0.25 spacing keeps the neighbours' out.
-          const double d = std::abs(st.y - row.s_at(st.x));
-          if (d > 0.25 * spacing || d > stem_trim_m) continue;
-          pts.emplace_back(st.x, st.y, o.stem_weight_cells);
-          t_min = std::min(t_min, st.x);
-          t_max = std::max(t_max, st.x);
-        }
-      }
-      ok = pts.size() >= 20 && fit_row(pts, bend, row);
-      if (ok && use_stems && run == 2 && pts.size() >= first_stem + 5) {
-        // The stems' offsets from the row just fitted to them: their median, scaled as a MAD
-        // to a sigma, sets the trim (at least 5 mm, half a cell either way: a median of
-        // fewer than 5 stems is no estimate).
-        std::vector<double> stem_offsets;
-        for (size_t q = first_stem; q < pts.size(); ++q) stem_offsets.push_back(std::abs(pts[q][1] - row.s_at(pts[q][0])));
-        std::nth_element(stem_offsets.begin(), stem_offsets.begin() + stem_offsets.size() / 2, stem_offsets.end());
-        stem_trim_m = std::max(0.005, o.stem_trim_mad * 1.4826 * stem_offsets[stem_offsets.size() / 2]);
-      }
-      // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
-      // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
-      if (ok && run == 1 && o.curved && t_max - t_min > 1.5) {
-        CropRow bent = row;
-        if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing) {
-          row = bent;
-          bend = true;
-        }
-      }
-    }
-    if (ok) {
-      out.rows.push_back(row);
-      row_points.push_back(std::move(last_points));
+  // The plant cells in the row frame, once: each row's passes look only at these.
+  struct PlantCell {
+    double s, t;
+    float x, y, w;
+  };
+  std::vector<PlantCell> plants;
+  plants.reserve(static_cast<size_t>(cv::countNonZero((bird > 0) & seen)));
+  for (int i = 0; i < ny; ++i) {
+    const float* b = bird.ptr<float>(i);
+    const uchar* sn = seen.ptr<uchar>(i);
+    for (int j = 0; j < nx; ++j) {
+      if (!sn[j] || b[j] <= 0) continue;
+      const float x = grid.x[j], y = grid.y[i];
+      plants.push_back({x * c_psi + y * s_psi, -x * s_psi + y * c_psi, x, y, b[j]});
     }
   }
+  // Each tooth's row is fitted on its own (in parallel), then kept in the teeth's order.
+  std::vector<CropRow> fitted(teeth.size());
+  std::vector<std::vector<cv::Vec3d>> fitted_points(teeth.size());
+  std::vector<char> fitted_ok(teeth.size(), 0);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(teeth.size())), [&](const cv::Range& range) {
+    for (int q = range.start; q < range.end; ++q) {
+      const Tooth& tooth = teeth[q];
+      if (tooth.support < o.min_row_support * max_support) continue;
+      CropRow row;
+      row.a = tooth.s;
+      row.support = tooth.support;
+      // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
+      // plant share: a line; the line or a bend; the same model with plant centres counting more
+      // than leaf tips, whose spread is random.
+      // With stems the last pass runs twice: the second drops the stems the first left far off.
+      bool ok = true, bend = false;
+      std::vector<cv::Vec3d> last_points;
+      double stem_trim_m = 1e300;
+      const int passes = out.used_stems ? 4 : 3;
+      for (int run = 0; run < passes && ok; ++run) {
+        const int pass = std::min(run, 2);
+        const bool use_stems = out.used_stems && pass == 2;
+        std::vector<cv::Vec3d>& pts = last_points;
+        pts.clear();
+        double t_min = 1e300, t_max = -1e300;
+        for (const PlantCell& k : plants) {
+          if (use_stems && k.y < o.stem_depth_m) continue;
+          const double s = k.s, t = k.t;
+          const double d = s - row.s_at(t);
+          if (std::abs(d) > 0.4 * spacing) continue;
+          const double z = d / (0.2 * spacing);
+          double w = pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z);
+          if (use_stems) {
+            int i = 0, j = 0;
+            w *= grid_index(k.x, k.y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
+            if (w <= 0) continue;
+          }
+          pts.emplace_back(t, s, w);
+          t_min = std::min(t_min, t);
+          t_max = std::max(t_max, t);
+        }
+        const size_t first_stem = pts.size();  // the stems follow the cells in pts
+        if (use_stems) {
+          StemPeakOptions peak;
+          peak.band_m = 0.15 * spacing;
+          const auto s_of_t = [&row](double t) { return row.s_at(t); };
+          for (const cv::Point2d& st : stems_along_row(vote_at, s_of_t, out.near_m - fl.half_width_m,
+                                                       std::min(o.stem_depth_m, out.far_m) + fl.half_width_m, peak)) {
+            // A stem lies within a few cm of its row; 0.25 spacing keeps the neighbours' out.
+            const double d = std::abs(st.y - row.s_at(st.x));
+            if (d > 0.25 * spacing || d > stem_trim_m) continue;
+            pts.emplace_back(st.x, st.y, o.stem_weight_cells);
+            t_min = std::min(t_min, st.x);
+            t_max = std::max(t_max, st.x);
+          }
+        }
+        ok = pts.size() >= 20 && fit_row(pts, bend, row);
+        if (ok && use_stems && run == 2 && pts.size() >= first_stem + 5) {
+          // The stems' offsets from the row just fitted to them: their median, scaled as a MAD
+          // to a sigma, sets the trim (at least 5 mm, half a cell either way: a median of
+          // fewer than 5 stems is no estimate).
+          std::vector<double> stem_offsets;
+          for (size_t q = first_stem; q < pts.size(); ++q) stem_offsets.push_back(std::abs(pts[q][1] - row.s_at(pts[q][0])));
+          std::nth_element(stem_offsets.begin(), stem_offsets.begin() + stem_offsets.size() / 2, stem_offsets.end());
+          stem_trim_m = std::max(0.005, o.stem_trim_mad * 1.4826 * stem_offsets[stem_offsets.size() / 2]);
+        }
+        // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
+        // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
+        if (ok && run == 1 && o.curved && t_max - t_min > 1.5) {
+          CropRow bent = row;
+          if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing) {
+            row = bent;
+            bend = true;
+          }
+        }
+      }
+      if (ok) {
+        fitted[q] = row;
+        fitted_points[q] = std::move(last_points);
+        fitted_ok[q] = 1;
+      }
+    }
+  });
+  for (size_t q = 0; q < teeth.size(); ++q)
+    if (fitted_ok[q]) {
+      out.rows.push_back(fitted[q]);
+      row_points.push_back(std::move(fitted_points[q]));
+    }
   // Rows are parallel on the floor: one slope (and, when most rows bend, one bend) for all of
   // them with each row's own offset, so every row's plants set the direction the navigation
   // line depends on.
@@ -570,10 +641,10 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   const auto trace = [&](CropRow& row) {
     row.polyline_px.clear();
     const double step = 0.02;
-    for (double t = out.near_m - o.half_width_m; t <= out.far_m + o.half_width_m; t += step) {
+    for (double t = out.near_m - fl.half_width_m; t <= out.far_m + fl.half_width_m; t += step) {
       const double s = row.s_at(t);
       const double X = s * c_psi - t * s_psi, Y = s * s_psi + t * c_psi;
-      if (Y < out.near_m || Y > out.far_m || std::abs(X) > o.half_width_m) continue;
+      if (Y < out.near_m || Y > out.far_m || std::abs(X) > fl.half_width_m) continue;
       cv::Point2d px;
       if (!to_image(X, Y, px) || px.x < 0 || px.y < 0 || px.x > mask.cols - 1 || px.y > mask.rows - 1) continue;
       if (!camera.distortion.empty()) {
@@ -606,40 +677,87 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       if (out.rows[i].a >= 0 && out.right_row < 0) out.right_row = i;
     }
   }
-  if (out.left_row < 0 || out.right_row < 0) {
-    out.reason = o.nav == RowNavMode::Straddle ? "no row found" : "no row found on one side of the camera";
+  // The line's offset, slope and bend on the floor, from the rows either side (or the one
+  // straddled); a row the mask misses beside the camera is placed from the others' comb.
+  bool have_line = false;
+  double nav_a = 0, nav_b = 0, nav_c = 0, nav_support = 0;
+  const bool pair_seen = out.left_row >= 0 && out.right_row >= 0;
+  const double gap = pair_seen ? out.rows[out.right_row].a - out.rows[out.left_row].a : 0.0;
+  if (o.nav == RowNavMode::Straddle) {
+    if (out.left_row < 0) {
+      out.reason = "no row found";
+    } else {
+      const CropRow& l = out.rows[out.left_row];
+      std::tie(nav_a, nav_b, nav_c, nav_support) = std::make_tuple(l.a, l.b, l.c, l.support);
+      have_line = true;
+    }
+  } else if (pair_seen && std::abs(gap - spacing) <= 0.35 * spacing) {
+    const CropRow &l = out.rows[out.left_row], &r = out.rows[out.right_row];
+    nav_a = comb_centre(out.rows, out.left_row, out.right_row, spacing);
+    nav_b = 0.5 * (l.b + r.b);
+    nav_c = 0.5 * (l.c + r.c);
+    nav_support = std::min(l.support, r.support);
+    have_line = true;
+  } else {
+    // Rows on the comb with nothing seen beside the camera: fill the gap from the pitch.
+    const int near = pair_seen ? (std::abs(out.rows[out.left_row].a) < std::abs(out.rows[out.right_row].a) ? out.left_row
+                                                                                                              : out.right_row)
+                               : std::max(out.left_row, out.right_row);
+    const Comb c = near >= 0 ? fit_comb(out.rows, out.rows[near].a, spacing) : Comb{};
+    if (o.fill_missing_rows && c.n >= 2 && c.d > 0.5 * spacing) {
+      const double base = out.rows[near].a, k = std::floor(-c.a0 / c.d);  // rows k and k + 1 lie either side
+      nav_a = c.a0 + (k + 0.5) * c.d;
+      out.left_row = out.right_row = -1;
+      double n = 0;
+      nav_support = 1;
+      for (int i = 0; i < static_cast<int>(out.rows.size()); ++i) {
+        const CropRow& row = out.rows[i];
+        const double kf = (row.a - base) / spacing;
+        if (std::abs(kf - std::round(kf)) > 0.25) continue;
+        nav_b += row.b;
+        nav_c += row.c;
+        n += 1;
+        if (std::round(kf) == k) out.left_row = i;
+        if (std::round(kf) == k + 1) out.right_row = i;
+        if (std::round(kf) == k || std::round(kf) == k + 1) nav_support = std::min(nav_support, row.support);
+      }
+      nav_b /= n;
+      nav_c /= n;
+      out.filled_rows = (out.left_row < 0 ? 1 : 0) + (out.right_row < 0 ? 1 : 0);
+      have_line = true;
+    } else if (!pair_seen) {
+      out.reason = "no row found on one side of the camera";
+    } else {
+      out.reason = cv::format("the rows either side of the camera are %.2f m apart, not one spacing (%.2f m): a row is missing",
+                              gap, spacing);
+    }
+  }
+  if (!have_line) {
     out.left_row = out.right_row = -1;
   } else {
-    const CropRow &l = out.rows[out.left_row], &r = out.rows[out.right_row];
-    if (o.nav == RowNavMode::Between && std::abs((r.a - l.a) - spacing) > 0.35 * spacing) {
-      out.reason = cv::format("the rows either side of the camera are %.2f m apart, not one spacing (%.2f m): a row is missing",
-                              r.a - l.a, spacing);
-    } else {
-      // The comb is measured for the centre between two rows; a straddled row keeps its own offset.
-      out.nav.a = o.nav == RowNavMode::Between ? comb_centre(out.rows, out.left_row, out.right_row, spacing) : l.a;
-      out.nav.b = 0.5 * (l.b + r.b);
-      out.nav.c = 0.5 * (l.c + r.c);
-      out.nav.support = std::min(l.support, r.support);
-      trace(out.nav);
-      // At the camera's own floor point (t = 0): the curve extrapolated from the nearest floor seen.
-      const double t0 = 0;
-      const double s0 = out.nav.s_at(t0), ds = out.nav.b + 2 * out.nav.c * t0;
-      const cv::Point2d p0(s0 * c_psi - t0 * s_psi, s0 * s_psi + t0 * c_psi);
-      cv::Point2d d(ds * c_psi - s_psi, ds * s_psi + c_psi);
-      d *= 1.0 / std::hypot(d.x, d.y);
-      out.ground.valid = true;
-      out.ground.heading_deg = -std::atan2(d.x, d.y) * 180.0 / kPi;
-      out.ground.lateral_m = p0.y * d.x - p0.x * d.y;
-      out.ground.near_point_m = p0;
-      const double t1 = out.far_m;
-      const double s1 = out.nav.s_at(t1);
-      out.ground.far_point_m = {s1 * c_psi - t1 * s_psi, s1 * s_psi + t1 * c_psi};
-      if (out.nav.polyline_px.size() >= 2) {
-        const cv::Point2d b = out.nav.bottom_px, t = out.nav.top_px;
-        out.nav_line = {b.x, b.y, std::abs(t.y - b.y) > 1e-9 ? (t.x - b.x) / (t.y - b.y) : 0.0};
-      }
-      out.found = true;
+    out.nav.a = nav_a;
+    out.nav.b = nav_b;
+    out.nav.c = nav_c;
+    out.nav.support = nav_support;
+    trace(out.nav);
+    // At the camera's own floor point (t = 0): the curve extrapolated from the nearest floor seen.
+    const double t0 = 0;
+    const double s0 = out.nav.s_at(t0), ds = out.nav.b + 2 * out.nav.c * t0;
+    const cv::Point2d p0(s0 * c_psi - t0 * s_psi, s0 * s_psi + t0 * c_psi);
+    cv::Point2d d(ds * c_psi - s_psi, ds * s_psi + c_psi);
+    d *= 1.0 / std::hypot(d.x, d.y);
+    out.ground.valid = true;
+    out.ground.heading_deg = -std::atan2(d.x, d.y) * 180.0 / kPi;
+    out.ground.lateral_m = p0.y * d.x - p0.x * d.y;
+    out.ground.near_point_m = p0;
+    const double t1 = out.far_m;
+    const double s1 = out.nav.s_at(t1);
+    out.ground.far_point_m = {s1 * c_psi - t1 * s_psi, s1 * s_psi + t1 * c_psi};
+    if (out.nav.polyline_px.size() >= 2) {
+      const cv::Point2d b = out.nav.bottom_px, t = out.nav.top_px;
+      out.nav_line = {b.x, b.y, std::abs(t.y - b.y) > 1e-9 ? (t.x - b.x) / (t.y - b.y) : 0.0};
     }
+    out.found = true;
   }
   out.timings.push_back({"navigation", stage.elapsed_ms()});
   out.total_ms = total.elapsed_ms();

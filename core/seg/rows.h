@@ -1,6 +1,7 @@
 // Crop rows from a vegetation mask, and the navigation line between them. The mask is mapped to
 // a bird's-eye grid on the floor with the calibrated camera (GroundCamera, as for the aisle), so
-// rows that converge in the image are parallel there; then:
+// rows that converge in the image are parallel there (RowFloor: 12 m deep and +-1.75 m wide for
+// straight rows, nearer for curved ones); then:
 //  1. heading: the angle whose perpendicular projection of the plant cells is sharpest
 //     (coarse 1 degree, then 0.1 degree);
 //  2. spacing: the first strong peak of the projection's autocorrelation within the search range;
@@ -11,7 +12,8 @@
 //     last passes use the plants' stems near the camera instead of their leaves.
 //  4. navigation: the centre of the two rows either side of the camera, its offset from a comb
 //     through every row's offset (rows are sown a fixed pitch apart), or the row the robot
-//     straddles; with lateral offset and heading on the floor.
+//     straddles; with lateral offset and heading on the floor. A row beside the camera that the
+//     mask misses is filled in from the comb of the others.
 #pragma once
 #include <string>
 #include <vector>
@@ -37,21 +39,32 @@ enum class RowStems {
 std::string to_string(RowStems stems);        // "off" | "on" | "auto"
 RowStems row_stems_from_string(const std::string& text);
 
+// The bird's-eye grid's extent on the floor.
+struct RowFloor {
+  double half_width_m;     // lateral extent either side of the camera
+  double depth_m;          // forward extent from the nearest floor the image shows
+  double max_range_m;      // never map floor farther than this (far pixels are smeared)
+  double max_footprint_m;  // nor where one image row spans more floor than this (a coarse image's
+                           // usable depth is shorter)
+};
+
 struct RowOptions {
   double min_spacing_m = 0.25;     // search range of the row spacing
   double max_spacing_m = 1.2;
   double spacing_hint_m = 0;       // > 0: use this spacing instead of estimating it
-  double half_width_m = 1.5;       // bird's-eye grid: lateral extent either side of the camera
-  double depth_m = 6.0;            // bird's-eye grid: forward extent from the nearest floor the image shows
-                                   // (deep: every plant seen steadies the common slope)
-  double max_range_m = 12.0;       // never map floor farther than this (far pixels are smeared)
-  double max_footprint_m = 0.22;   // nor where one image row spans more floor than this (the depth a
-                                   // coarse image can use is shorter)
+  // The floor the rows are fitted over (RowFloor, above): deep and wide for straight rows, because
+  // the lateral error at the camera is mostly the common slope's error carried back, and every
+  // plant seen farther off or in another row steadies that slope; near for curved rows, whose
+  // bend carries the outer rows out of a deep grid (docs/segmentation.md, "The floor").
+  RowFloor straight_floor{1.75, 12.0, 14.0, 1.0};
+  RowFloor curved_floor{1.5, 6.0, 12.0, 0.22};
+  RowFloor& active_floor() { return curved ? curved_floor : straight_floor; }
+  const RowFloor& active_floor() const { return curved ? curved_floor : straight_floor; }
   double cell_m = 0.01;            // bird's-eye cell side
   double max_heading_deg = 25.0;   // heading search range, either side
   bool curved = false;             // also try s = a + b t + c t^2 per row, kept when the bend is
-                                   // real (sagitta >= 5 % of the spacing); straight rows are measured
-                                   // better without it (docs/segmentation.md)
+                                   // real (sagitta >= 5 % of the spacing), over curved_floor; straight
+                                   // rows are measured better without it (docs/segmentation.md)
   double min_row_support = 0.35;   // a row's plant density must reach this share of the densest row
   double min_row_length = 0.3;     // share of the grid depth a row must be seen over
   RowStems stems = RowStems::Auto; // fit the rows to the plants' stems near the camera, found by votes
@@ -66,6 +79,9 @@ struct RowOptions {
   double stem_weight_cells = 300;  // one stem counts as this many cells (about one plant's leaf area)
   double stem_trim_mad = 2.0;      // stems farther off their row than this many MADs are dropped
   RowNavMode nav = RowNavMode::Between;
+  bool fill_missing_rows = true;   // Between: a row the mask misses beside the camera (a gap in the
+                                   // planting, a variety the factor does not see) is placed from the
+                                   // comb of at least two others, a fixed pitch apart
 };
 
 // One row on the floor in the row frame: s across the rows (metres, + to the right), t along
@@ -84,7 +100,9 @@ struct RowsResult {
   double spacing_m = 0;                 // estimated (or the hint)
   double rows_heading_deg = 0;          // camera heading relative to the rows (same sign as GroundLine)
   std::vector<CropRow> rows;            // left to right
-  int left_row = -1, right_row = -1;    // the rows the navigation line runs between (equal: straddled)
+  int left_row = -1, right_row = -1;    // the rows the navigation line runs between (equal: straddled;
+                                        // -1 with a line found: that row was filled in)
+  int filled_rows = 0;                  // rows beside the line placed from the others' pitch (0-2)
   CropRow nav;                          // the navigation line as a row (its polyline and ends)
   ImageLine nav_line;                   // straight image line through nav's ends
   GroundLine ground;                    // lateral_m, heading_deg of the navigation line

@@ -220,6 +220,40 @@ TEST(Cli, RowsPrintsARowPerCropRowAndANavLineAndTunePrintsBothIoUColumns) {
   EXPECT_EQ(t.output.find('\n', best), t.output.size() - 1) << "best= must be the last line";
 }
 
+// The floor flags set the floor in use (straight rows, or curved with --curved), the summary says
+// which floor was used, and --no-fill-rows leaves a row the mask misses unfilled.
+TEST(Cli, RowsFloorFlagsAndRowFillingReachTheDetector) {
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_rows_floor";
+  fs::remove_all(dir);
+  // Field 112's beds: the row right of the camera is red lettuce, which 2G-R-B does not see.
+  const CliRun s = run_furrow("synth beds --out '" + dir.string() + "' --seed 112 --views 2 --width 320 --height 180 --supersample 1");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  const std::string base = "rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" + (dir / "truth.yaml").string() + "'";
+  const auto floor_of = [](const std::string& out, double& near_m, double& far_m, double& half_m) {
+    const size_t at = out.find(", floor ");
+    return at != std::string::npos && std::sscanf(out.c_str() + at, ", floor %lf-%lf m ahead and %lf m either side", &near_m, &far_m, &half_m) == 3;
+  };
+  double near_m = 0, far_m = 0, half_m = 0;
+  const CliRun d = run_furrow(base);
+  ASSERT_EQ(d.exit_code, 0) << d.output;
+  ASSERT_TRUE(floor_of(d.output, near_m, far_m, half_m)) << d.output;
+  EXPECT_DOUBLE_EQ(half_m, 1.75);
+  EXPECT_NEAR(near_m, 0.64, 0.01) << d.output;  // truth.yaml: 0.8 m up, 30 degrees down (not 1 m, 25)
+  EXPECT_NEAR(far_m, 5.38, 0.05) << d.output;   // the image's top row
+  EXPECT_NE(d.output.find("navigation line in 2 (2 beside a row filled in from the pitch)"), std::string::npos) << d.output;
+
+  const CliRun c = run_furrow(base + " --curved --depth-m 2 --half-width-m 1");
+  ASSERT_EQ(c.exit_code, 0) << c.output;
+  ASSERT_TRUE(floor_of(c.output, near_m, far_m, half_m)) << c.output;
+  EXPECT_DOUBLE_EQ(half_m, 1.0);
+  EXPECT_NEAR(far_m - near_m, 2.0, 0.011) << c.output;
+
+  const CliRun n = run_furrow(base + " --no-fill-rows");
+  ASSERT_EQ(n.exit_code, 0) << n.output;
+  EXPECT_NE(n.output.find("navigation line in 0,"), std::string::npos) << n.output;
+  EXPECT_NE(n.output.find("a row is missing"), std::string::npos) << n.output;
+}
+
 TEST(Cli, SynthAlongMovesTheViewsAlongTheSameField) {
   // Same seed and poses, 20 m further on: the same field's other plants (a split where only the
   // light need change), recorded in truth.yaml.

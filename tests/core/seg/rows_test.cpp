@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -42,8 +43,12 @@ std::vector<cv::Point2d> true_row_px(const synth::FarmCamera& cam, const synth::
 
 struct Figures {
   int frames = 0, rows_checked = 0, rows_good = 0;
+  int rows_short = 0;  // seen over at most a tenth of the image's rows (outer rows at the image's side)
   double worst_share = 1, max_lateral_err = 0, max_heading_err = 0;
 };
+
+// True rows -kTruthRows ... kTruthRows - 1 are matched to the detected ones (row k sown at (k + 0.5) spacing).
+constexpr int kTruthRows = 8;
 
 // Checks one frame; returns false (with a message) when a row or the line is off.
 void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, const synth::FarmPose& pose, double spacing,
@@ -65,7 +70,7 @@ void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, cons
     int best_k = 0;
     double best_d = 1e300;
     std::vector<std::vector<cv::Point2d>> truth;
-    for (int k = -4; k <= 3; ++k) {
+    for (int k = -kTruthRows; k < kTruthRows; ++k) {
       truth.push_back(true_row_px(cam, pose, k, spacing, curvature));
       double u = 0;
       if (polyline_u_at(truth.back(), row.bottom_px.y, u) && std::abs(u - row.bottom_px.x) < best_d) {
@@ -73,8 +78,9 @@ void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, cons
         best_k = k;
       }
     }
-    const auto& t = truth[best_k + 4];
-    const auto& t_next = truth[best_k + 5 < static_cast<int>(truth.size()) ? best_k + 5 : best_k + 3];
+    const auto& t = truth[best_k + kTruthRows];
+    const auto& t_next = truth[best_k + kTruthRows + 1 < static_cast<int>(truth.size()) ? best_k + kTruthRows + 1
+                                                                                         : best_k + kTruthRows - 1];
     int rows_seen = 0, rows_ok = 0;
     for (int v = static_cast<int>(std::ceil(row.top_px.y)); v <= std::min(h - 1, static_cast<int>(row.bottom_px.y)); ++v) {
       double u = 0, ut = 0, un = 0;
@@ -82,7 +88,10 @@ void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, cons
       ++rows_seen;
       if (std::abs(u - ut) <= 0.1 * std::abs(un - ut)) ++rows_ok;
     }
-    ASSERT_GT(rows_seen, h / 10) << "row " << best_k << " spans too few image rows";
+    // An outer row the grid reaches only at the image's side may span few image rows; it must be
+    // as close over those, but is counted apart (enough rows to judge: 8).
+    ASSERT_GE(rows_seen, 8) << "row " << best_k << " spans too few image rows to judge";
+    if (rows_seen <= h / 10) ++f.rows_short;
     const double share = static_cast<double>(rows_ok) / rows_seen;
     f.worst_share = std::min(f.worst_share, share);
     ++f.rows_checked;
@@ -109,9 +118,10 @@ std::vector<synth::FarmPose> poses(int n, double max_offset_m) {
 }
 
 void report(const char* scene, const Figures& f) {
-  std::printf("%s: %d frames, %d/%d rows within 0.1 spacing on >= 90%% of image rows (worst %.1f%%), max lateral error "
-              "%.2f cm, max heading error %.2f deg\n",
-              scene, f.frames, f.rows_good, f.rows_checked, 100 * f.worst_share, 100 * f.max_lateral_err, f.max_heading_err);
+  std::printf("%s: %d frames, %d/%d rows within 0.1 spacing on >= 90%% of image rows (worst %.1f%%; %d rows seen over "
+              "at most a tenth of the image), max lateral error %.2f cm, max heading error %.2f deg\n",
+              scene, f.frames, f.rows_good, f.rows_checked, 100 * f.worst_share, f.rows_short, 100 * f.max_lateral_err,
+              f.max_heading_err);
 }
 
 // What the plants alone tell of the sown line, for one frame: points of each row on the floor the
@@ -226,8 +236,8 @@ FieldErrors field_errors(uint64_t seed, int views) {
     const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
     EXPECT_TRUE(r.found) << r.reason;
     if (!r.found) continue;
-    const double leaf = leaf_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.half_width_m);
-    const double stem = stem_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.half_width_m);
+    const double leaf = leaf_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.active_floor().half_width_m);
+    const double stem = stem_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.active_floor().half_width_m);
     EXPECT_TRUE(std::isfinite(leaf)) << "field " << seed << ": fewer than two rows of leaves in view";
     EXPECT_TRUE(std::isfinite(stem)) << "field " << seed << ": fewer than two rows of stems in view";
     if (!std::isfinite(leaf) || !std::isfinite(stem)) continue;
@@ -269,6 +279,68 @@ TEST(Rows, MaizeAt320x180AlongOneStretchTwentyFrames) {
   }
   report("maize 320x180 seed 7", f);
   EXPECT_EQ(f.frames, 20);
+}
+
+// Field 41 at 320 x 180 (`furrow synth rows --seed 41 --views 20 --width 320 --height 180`): a
+// stretch whose leaf mass is biased, every frame the same way. The near floor the rows were once
+// fitted over (6 m deep, +-1.5 m, 22 cm footprint; curved_floor now) puts it 3.5 cm off; the
+// straight rows' deep, wide floor sees enough plants to keep it within 2 cm.
+TEST(Rows, DeepWideFloorSteadiesABiasedStretch) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  RowOptions near;
+  near.straight_floor = near.curved_floor;
+  double worst_deep = 0, worst_near = 0;
+  int lines = 0;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 41, 4 * o.plant_spacing_m)) {
+    const cv::Mat mask = segment_fast(synth::render_rows(o, p, 41).image_bgr, so).mask;
+    const RowsResult deep = detect_rows(mask, camera_of(o.camera), RowOptions{});
+    const RowsResult shallow = detect_rows(mask, camera_of(o.camera), near);
+    ASSERT_TRUE(deep.found && shallow.found) << deep.reason << " / " << shallow.reason;
+    ++lines;
+    EXPECT_GT(deep.far_m, shallow.far_m + 5);  // the deep floor is what is tested
+    worst_deep = std::max(worst_deep, std::abs(deep.ground.lateral_m - p.lateral_offset_m));
+    worst_near = std::max(worst_near, std::abs(shallow.ground.lateral_m - p.lateral_offset_m));
+    EXPECT_LE(std::abs(deep.ground.heading_deg - p.heading_deg), 1.0);
+  }
+  std::printf("field 41 at 320 x 180: worst lateral error %.2f cm on the deep, wide floor, %.2f cm on the near one\n",
+              100 * worst_deep, 100 * worst_near);
+  EXPECT_EQ(lines, 20);
+  EXPECT_LE(worst_deep, 0.02);
+  EXPECT_GT(worst_near, 0.025);
+}
+
+// Beds of red and green lettuce, 2G-R-B: the red heads are not plants to it, so on field 112 the
+// row right of the camera is not seen at all. Its place follows from the pitch of the rows that are.
+TEST(Rows, ARowTheMaskMissesIsFilledInFromThePitch) {
+  synth::BedsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  o.supersample = 1;
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  RowOptions strict;
+  strict.fill_missing_rows = false;
+  int filled = 0;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 3, 112, 4 * o.plant_spacing_m)) {
+    const cv::Mat mask = segment_fast(synth::render_beds(o, p, 112).image_bgr, so).mask;
+    const RowsResult r = detect_rows(mask, camera_of(o.camera), RowOptions{});
+    ASSERT_TRUE(r.found) << r.reason;
+    EXPECT_NEAR(r.spacing_m, o.row_spacing_m, 0.05 * o.row_spacing_m);
+    EXPECT_LE(std::abs(r.ground.lateral_m - p.lateral_offset_m), 0.02);
+    EXPECT_LE(std::abs(r.ground.heading_deg - p.heading_deg), 1.0);
+    if (r.filled_rows == 0) continue;
+    ++filled;
+    EXPECT_TRUE(r.left_row < 0 || r.right_row < 0);
+    const RowsResult no_fill = detect_rows(mask, camera_of(o.camera), strict);
+    EXPECT_FALSE(no_fill.found);
+    EXPECT_NE(no_fill.reason.find("row"), std::string::npos) << no_fill.reason;
+  }
+  EXPECT_GE(filled, 2);
 }
 
 // The error left at 320 x 180 is the plants', not the detector's: the centre of a simulated maize
@@ -494,42 +566,42 @@ TEST(Rows, DISABLED_LeafFitAcrossFields) {
   EXPECT_EQ(det.size(), 270u);
 }
 
-// The table of docs/segmentation.md, "A deeper floor": the navigation line's lateral error over
-// the 20-view sets of `furrow synth rows --seed S --views 20 --width 320 --height 180` with the
-// default floor (6 m deep, 12 m range, 22 cm footprint) and the deeper one (12 m, 14 m, no
-// footprint limit to speak of). Prints a line per set and per setting; 400 renders, about a minute.
+// The table of docs/segmentation.md, "The floor": the navigation line's lateral error over the
+// 20-view sets of `furrow synth rows --seed S --views 20 --width 320 --height 180` on the near floor
+// straight rows were once fitted over (curved_floor: 6 m deep, 12 m range, 22 cm footprint, +-1.5 m)
+// and on today's straight_floor (12 m, 14 m, 1 m, +-1.75 m). Prints a line per set and per floor;
+// 640 renders, about four minutes.
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
-//     --gtest_filter='Rows.DISABLED_DeeperFloorOverTwentyViewSets'  (one command line)
-TEST(Rows, DISABLED_DeeperFloorOverTwentyViewSets) {
+//     --gtest_filter='Rows.DISABLED_FloorOverTwentyViewSets'  (one command line)
+TEST(Rows, DISABLED_FloorOverTwentyViewSets) {
   synth::RowsOptions o;
   o.camera.width = 320;
   o.camera.height = 180;
   SegmentOptions so;
   so.factor = parse_factor("2G-R-B");
-  RowOptions deep;
-  deep.depth_m = 12;
-  deep.max_range_m = 14;
-  deep.max_footprint_m = 1;
+  RowOptions near;
+  near.straight_floor = near.curved_floor;
   struct Tally {
     int sets_over = 0, frames_over = 0, lines = 0;
-    double sum_of_means = 0, worst = 0;
+    double sum_of_means = 0, worst = 0, worst_heading_deg = 0;
   };
   Tally tally[2];
   std::vector<uint64_t> seeds = {7, 14, 19, 41, 88, 89, 90, 91};
-  for (uint64_t s = 100; s <= 111; ++s) seeds.push_back(s);
+  for (uint64_t s = 100; s <= 123; ++s) seeds.push_back(s);
   for (const uint64_t seed : seeds) {
     double mean[2] = {0, 0}, worst[2] = {0, 0};
     int found[2] = {0, 0};
     for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, seed, 4 * o.plant_spacing_m)) {
       const cv::Mat mask = segment_fast(synth::render_rows(o, p, seed).image_bgr, so).mask;
       for (int k = 0; k < 2; ++k) {
-        const RowsResult r = detect_rows(mask, camera_of(o.camera), k == 0 ? RowOptions{} : deep);
+        const RowsResult r = detect_rows(mask, camera_of(o.camera), k == 0 ? near : RowOptions{});
         if (!r.found) continue;
         const double e = std::abs(r.ground.lateral_m - p.lateral_offset_m);
         mean[k] += e;
         worst[k] = std::max(worst[k], e);
         ++found[k];
         tally[k].frames_over += e > 0.02 ? 1 : 0;
+        tally[k].worst_heading_deg = std::max(tally[k].worst_heading_deg, std::abs(r.ground.heading_deg - p.heading_deg));
       }
     }
     for (int k = 0; k < 2; ++k) {
@@ -538,16 +610,17 @@ TEST(Rows, DISABLED_DeeperFloorOverTwentyViewSets) {
       tally[k].worst = std::max(tally[k].worst, worst[k]);
       tally[k].sets_over += worst[k] > 0.02 ? 1 : 0;
     }
-    std::printf("seed %3llu: default %d lines mean %.2f max %.2f cm | deeper %d lines mean %.2f max %.2f cm\n",
+    std::printf("seed %3llu: near %d lines mean %.2f max %.2f cm | deep and wide (default) %d lines mean %.2f max %.2f cm\n",
                 static_cast<unsigned long long>(seed), found[0], 100 * mean[0] / std::max(1, found[0]), 100 * worst[0],
                 found[1], 100 * mean[1] / std::max(1, found[1]), 100 * worst[1]);
   }
   for (int k = 0; k < 2; ++k)
-    std::printf("%s: %d of %zu sets over 2 cm, %d frames, mean of the sets' means %.2f cm, worst %.2f cm, %d lines\n",
-                k == 0 ? "default" : "deeper ", tally[k].sets_over, seeds.size(), tally[k].frames_over,
-                100 * tally[k].sum_of_means / static_cast<double>(seeds.size()), 100 * tally[k].worst, tally[k].lines);
-  EXPECT_EQ(tally[0].lines, 400);
-  EXPECT_EQ(tally[1].lines, 400);
+    std::printf("%s: %d of %zu sets over 2 cm, %d frames, mean of the sets' means %.2f cm, worst %.2f cm, heading %.2f deg, "
+                "%d lines\n",
+                k == 0 ? "near         " : "deep and wide", tally[k].sets_over, seeds.size(), tally[k].frames_over,
+                100 * tally[k].sum_of_means / static_cast<double>(seeds.size()), 100 * tally[k].worst, tally[k].worst_heading_deg, tally[k].lines);
+  EXPECT_EQ(tally[0].lines, 20 * static_cast<int>(seeds.size()));
+  EXPECT_EQ(tally[1].lines, 20 * static_cast<int>(seeds.size()));
 }
 
 TEST(Rows, VegetableBedsTwelveFrames) {
@@ -589,7 +662,7 @@ TEST(Rows, RefusesNanOptions) {
   EXPECT_THROW(detect_rows(cv::Mat::zeros(90, 160, CV_8U), cam, o), Error);
   for (double bad : {std::nan(""), 0.0, -0.1}) {
     RowOptions f;
-    f.max_footprint_m = bad;
+    f.active_floor().max_footprint_m = bad;
     EXPECT_THROW(detect_rows(cv::Mat::zeros(90, 160, CV_8U), cam, f), Error) << bad;
   }
 }
@@ -600,12 +673,12 @@ TEST(Rows, CoarseImagesFitOverTheFloorTheirRowsResolve) {
   const RowOptions o;
   const RowsResult small = detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), o);
   const RowsResult large = detect_rows(cv::Mat::zeros(180, 320, CV_8U), ground_camera_from_fov(320, 180, 78, 1.0, 25), o);
-  EXPECT_LT(small.far_m, small.near_m + o.depth_m - 0.5);
-  EXPECT_NEAR(large.far_m, large.near_m + o.depth_m, 1e-9);
+  EXPECT_LT(small.far_m, small.near_m + o.active_floor().depth_m - 0.5);
+  EXPECT_NEAR(large.far_m, large.near_m + o.active_floor().depth_m, 1e-9);
   RowOptions loose = o;
-  loose.max_footprint_m = 10;  // no cut: the requested depth
+  loose.active_floor().max_footprint_m = 10;  // no cut: the requested depth
   const RowsResult uncut = detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), loose);
-  EXPECT_NEAR(uncut.far_m, uncut.near_m + o.depth_m, 1e-9);
+  EXPECT_NEAR(uncut.far_m, uncut.near_m + o.active_floor().depth_m, 1e-9);
 }
 
 TEST(Rows, NoPlantsNoLine) {
