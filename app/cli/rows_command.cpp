@@ -112,6 +112,10 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
     std::optional<seg::GroundCamera> calibrated;
     const std::optional<seg::SceneSetup> scene = seg::read_scene_setup(a->calib);
     const bool scene_pose = scene && scene->camera_height_m > 0;
+    if (scene && scene->pose_rejected && (!a->camera_height_m || !a->tilt_deg))
+      std::cerr << "warning: " << a->calib
+                << " has camera_height_m and tilt_deg that are not a camera over the floor (both needed, height > 0, "
+                   "|tilt| < 89 degrees); using --camera-height/--tilt-deg or 1 m and 25 degrees\n";
     const double camera_height_m = a->camera_height_m.value_or(scene_pose ? scene->camera_height_m : 1.0);
     const double tilt_deg = a->tilt_deg.value_or(scene_pose ? scene->tilt_deg : 25.0);
     if (!a->calib.empty()) calibrated = seg::read_ground_camera(a->calib, camera_height_m, tilt_deg);

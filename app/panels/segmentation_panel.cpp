@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
-#include <string>
 
 #include "app/shell/help_button.h"
 #include "core/dataset/image_sets.h"
@@ -655,11 +654,12 @@ void SegmentationPanel::draw_measurements(AppContext&) {
     else if (r.left_row >= 0 && r.right_row >= 0)
       ImGui::TextDisabled("%d rows, spacing %.3f m; between rows %d and %d", int(r.rows.size()), r.spacing_m, r.left_row,
                           r.right_row);
-    else if (r.found)  // a row beside the line was not seen: placed from the others' pitch
-      ImGui::TextDisabled("%d rows, spacing %.3f m; between row %s and one filled in from the pitch", int(r.rows.size()),
-                          r.spacing_m, r.left_row >= 0 ? std::to_string(r.left_row).c_str()
-                                       : r.right_row >= 0 ? std::to_string(r.right_row).c_str()
-                                                           : "(filled)");
+    else if (r.found && r.filled_rows == 1)  // a row beside the line was not seen: placed from the others' pitch
+      ImGui::TextDisabled("%d rows, spacing %.3f m; between row %d and one filled in from the pitch", int(r.rows.size()),
+                          r.spacing_m, std::max(r.left_row, r.right_row));
+    else if (r.found)
+      ImGui::TextDisabled("%d rows, spacing %.3f m; between two rows filled in from the pitch", int(r.rows.size()),
+                          r.spacing_m);
     else
       ImGui::TextDisabled("%d rows, spacing %.3f m", int(r.rows.size()), r.spacing_m);
     ImGui::PushTextWrapPos(0);

@@ -107,10 +107,10 @@ bool fit_row(const std::vector<cv::Vec3d>& pts, bool quadratic, CropRow& row) {
 
 // Rows are sown a fixed pitch apart, so their offsets lie on a comb a_k = a0 + k d, k counted
 // from the row `base`; rows more than a quarter spacing off it (false or displaced rows) are left
-// out. n: the rows on it; d and a0 are fitted when n >= 2 (d from the spacing estimate when every
-// row on it has the same k, which cannot happen for distinct rows).
+// out. n: the rows on it; fitted: a0 and d were fitted (two teeth or more).
 struct Comb {
   int n = 0;
+  bool fitted = false;
   double a0 = 0, d = 0;
 };
 Comb fit_comb(const std::vector<CropRow>& rows, double base, double spacing) {
@@ -130,6 +130,7 @@ Comb fit_comb(const std::vector<CropRow>& rows, double base, double spacing) {
   if (n < 2 || det < 1e-9) return c;
   c.d = (n * ska - sk * sa) / det;
   c.a0 = (sa - c.d * sk) / n;
+  c.fitted = std::isfinite(c.d) && std::isfinite(c.a0);
   return c;
 }
 
@@ -138,7 +139,7 @@ Comb fit_comb(const std::vector<CropRow>& rows, double base, double spacing) {
 double comb_centre(const std::vector<CropRow>& rows, int left, int right, double spacing) {
   const double base = rows[left].a;
   const Comb c = fit_comb(rows, base, spacing);
-  if (c.n < 3) return 0.5 * (rows[left].a + rows[right].a);
+  if (c.n < 3 || !c.fitted) return 0.5 * (rows[left].a + rows[right].a);
   return c.a0 + 0.5 * std::round((rows[right].a - base) / spacing) * c.d;
 }
 
@@ -699,32 +700,39 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     nav_support = std::min(l.support, r.support);
     have_line = true;
   } else {
-    // Rows on the comb with nothing seen beside the camera: fill the gap from the pitch.
-    const int near = pair_seen ? (std::abs(out.rows[out.left_row].a) < std::abs(out.rows[out.right_row].a) ? out.left_row
-                                                                                                              : out.right_row)
-                               : std::max(out.left_row, out.right_row);
-    const Comb c = near >= 0 ? fit_comb(out.rows, out.rows[near].a, spacing) : Comb{};
-    if (o.fill_missing_rows && c.n >= 2 && c.d > 0.5 * spacing) {
-      const double base = out.rows[near].a, k = std::floor(-c.a0 / c.d);  // rows k and k + 1 lie either side
+    // Seen rows either side, too far apart: the rows between them are not seen. With three or
+    // more rows on the comb and its pitch the spacing, the line goes between the teeth either
+    // side of the camera. Only between seen rows: beyond the last one may be the field's edge.
+    const Comb c = pair_seen ? fit_comb(out.rows, out.rows[out.left_row].a, spacing) : Comb{};
+    if (o.nav == RowNavMode::Between && o.fill_missing_rows && c.fitted && c.n >= 3 && gap > spacing &&
+        std::abs(c.d - spacing) <= 0.1 * spacing) {
+      const double base = out.rows[out.left_row].a, k = std::floor(-c.a0 / c.d);  // teeth k and k + 1 either side
       nav_a = c.a0 + (k + 0.5) * c.d;
+      // Its slope and bend: the rows on the comb's (all rows share one slope by now); its support:
+      // that of the seen rows it was placed between.
+      nav_support = std::min(out.rows[out.left_row].support, out.rows[out.right_row].support);
+      const int seen_left = out.left_row, seen_right = out.right_row;
       out.left_row = out.right_row = -1;
       double n = 0;
-      nav_support = 1;
       for (int i = 0; i < static_cast<int>(out.rows.size()); ++i) {
         const CropRow& row = out.rows[i];
-        const double kf = (row.a - base) / spacing;
-        if (std::abs(kf - std::round(kf)) > 0.25) continue;
+        const double kf = (row.a - base) / spacing, kr = std::round(kf);
+        if (std::abs(kf - kr) > 0.25) continue;
         nav_b += row.b;
         nav_c += row.c;
         n += 1;
-        if (std::round(kf) == k) out.left_row = i;
-        if (std::round(kf) == k + 1) out.right_row = i;
-        if (std::round(kf) == k || std::round(kf) == k + 1) nav_support = std::min(nav_support, row.support);
+        if (kr == k) out.left_row = i;
+        if (kr == k + 1) out.right_row = i;
       }
-      nav_b /= n;
+      nav_b /= n;  // n >= 3: c.n rows passed the same test
       nav_c /= n;
       out.filled_rows = (out.left_row < 0 ? 1 : 0) + (out.right_row < 0 ? 1 : 0);
-      have_line = true;
+      // The teeth either side must lie between the seen rows (a tooth off by rounding is no fill).
+      have_line = out.filled_rows > 0 && nav_a > out.rows[seen_left].a && nav_a < out.rows[seen_right].a;
+      if (!have_line) {
+        out.filled_rows = 0;
+        out.reason = "the rows either side of the camera do not fit the comb of the others: a row is missing";
+      }
     } else if (!pair_seen) {
       out.reason = "no row found on one side of the camera";
     } else {

@@ -136,12 +136,17 @@ std::optional<SceneSetup> read_scene_setup(const fs::path& truth_file) {
     if (!f.isOpened() || !f["scene"].isString()) return std::nullopt;
     SceneSetup s;
     s.scene = static_cast<std::string>(f["scene"]);
-    s.camera_height_m = (f["camera_height_m"].isReal() || f["camera_height_m"].isInt()) ? static_cast<double>(f["camera_height_m"]) : 0.0;
-    s.tilt_deg = (f["tilt_deg"].isReal() || f["tilt_deg"].isInt()) ? static_cast<double>(f["tilt_deg"]) : 0.0;
-    // A pose that cannot be a camera over the floor is no pose: keep the viewer's own.
-    if (!std::isfinite(s.camera_height_m) || s.camera_height_m <= 0 || !std::isfinite(s.tilt_deg) ||
-        std::abs(s.tilt_deg) >= 89)
+    const auto number = [&](const char* key) { return f[key].isReal() || f[key].isInt(); };
+    const bool has_height = number("camera_height_m"), has_tilt = number("tilt_deg");
+    s.camera_height_m = has_height ? static_cast<double>(f["camera_height_m"]) : 0.0;
+    s.tilt_deg = has_tilt ? static_cast<double>(f["tilt_deg"]) : 0.0;
+    // A pose needs both numbers, and one that cannot be a camera over the floor is no pose: keep
+    // the viewer's own (pose_rejected says the file had one).
+    if (!has_height || !has_tilt || !std::isfinite(s.camera_height_m) || s.camera_height_m <= 0 ||
+        !std::isfinite(s.tilt_deg) || std::abs(s.tilt_deg) >= 89) {
+      s.pose_rejected = has_height || has_tilt || !f["camera_height_m"].empty() || !f["tilt_deg"].empty();
       s.camera_height_m = s.tilt_deg = 0;
+    }
     return s;
   } catch (const cv::Exception&) {
     return std::nullopt;  // not a synth truth file

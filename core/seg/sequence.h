@@ -123,7 +123,8 @@ std::vector<TruePose> read_true_poses(const std::filesystem::path& truth_file);
 // floor; nullopt for any other file (a calibration, nothing). Lets a viewer pick the navigation.
 struct SceneSetup {
   std::string scene;
-  double camera_height_m = 0, tilt_deg = 0;
+  double camera_height_m = 0, tilt_deg = 0;  // 0, 0: no usable pose in the file
+  bool pose_rejected = false;                 // the file gave a pose, but not a usable one
   Navigation navigation() const { return scene == "rows" || scene == "beds" ? Navigation::Rows : Navigation::Aisle; }
 };
 std::optional<SceneSetup> read_scene_setup(const std::filesystem::path& truth_file);

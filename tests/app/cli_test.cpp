@@ -12,6 +12,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <set>
+#include <sstream>
+#include <string>
 
 namespace fs = std::filesystem;
 
@@ -247,6 +249,28 @@ TEST(Cli, RowsFloorFlagsAndRowFillingReachTheDetector) {
   ASSERT_TRUE(floor_of(c.output, near_m, far_m, half_m)) << c.output;
   EXPECT_DOUBLE_EQ(half_m, 1.0);
   EXPECT_NEAR(far_m - near_m, 2.0, 0.011) << c.output;
+
+  // The flags win over the file's pose; a pose that cannot be one is refused with a warning.
+  const CliRun f = run_furrow(base + " --camera-height 1.0 --tilt-deg 25");
+  ASSERT_EQ(f.exit_code, 0) << f.output;
+  ASSERT_TRUE(floor_of(f.output, near_m, far_m, half_m)) << f.output;
+  EXPECT_NEAR(near_m, 0.95, 0.01) << f.output;
+  {
+    std::ifstream in(dir / "truth.yaml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string yaml = text.str();
+    const size_t at = yaml.find("camera_height_m:");
+    ASSERT_NE(at, std::string::npos);
+    yaml.replace(at, yaml.find('\n', at) - at, "camera_height_m: .nan");
+    std::ofstream(dir / "nan_pose.yaml") << yaml;
+  }
+  const CliRun bad = run_furrow("rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" +
+                                (dir / "nan_pose.yaml").string() + "'");
+  ASSERT_EQ(bad.exit_code, 0) << bad.output;
+  EXPECT_NE(bad.output.find("not a camera over the floor"), std::string::npos) << bad.output;
+  ASSERT_TRUE(floor_of(bad.output, near_m, far_m, half_m)) << bad.output;
+  EXPECT_NEAR(near_m, 0.95, 0.01) << bad.output;  // 1 m, 25 degrees
 
   const CliRun n = run_furrow(base + " --no-fill-rows");
   ASSERT_EQ(n.exit_code, 0) << n.output;

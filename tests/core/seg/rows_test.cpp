@@ -335,12 +335,37 @@ TEST(Rows, ARowTheMaskMissesIsFilledInFromThePitch) {
     EXPECT_LE(std::abs(r.ground.heading_deg - p.heading_deg), 1.0);
     if (r.filled_rows == 0) continue;
     ++filled;
-    EXPECT_TRUE(r.left_row < 0 || r.right_row < 0);
+    // Placed between rows that were seen, never beyond them.
+    const auto left_seen = std::count_if(r.rows.begin(), r.rows.end(), [&](const CropRow& row) { return row.a < r.nav.a; });
+    EXPECT_GT(left_seen, 0);
+    EXPECT_LT(left_seen, static_cast<long>(r.rows.size()));
     const RowsResult no_fill = detect_rows(mask, camera_of(o.camera), strict);
     EXPECT_FALSE(no_fill.found);
-    EXPECT_NE(no_fill.reason.find("row"), std::string::npos) << no_fill.reason;
+    EXPECT_NE(no_fill.reason.find("a row is missing"), std::string::npos) << no_fill.reason;
   }
   EXPECT_GE(filled, 2);
+}
+
+// Rows seen on one side only may be the field's edge: no row is invented beyond the last one.
+TEST(Rows, NoRowIsInventedBeyondTheLastOneSeen) {
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  o.supersample = 1;
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  // Straight ahead on the centre line the rows right of the camera stay right of the image's
+  // middle column, up to the vanishing point there: blank that half.
+  const synth::FarmPose pose{0.0, 0.0, 0.0};
+  cv::Mat mask = segment_fast(synth::render_rows(o, pose, 7).image_bgr, so).mask;
+  const RowsResult both = detect_rows(mask, camera_of(o.camera), RowOptions{});
+  ASSERT_TRUE(both.found) << both.reason;
+  mask.colRange(o.camera.width / 2, o.camera.width).setTo(0);
+  const RowsResult left_only = detect_rows(mask, camera_of(o.camera), RowOptions{});
+  EXPECT_GE(left_only.rows.size(), 2u);
+  EXPECT_FALSE(left_only.found);
+  EXPECT_EQ(left_only.filled_rows, 0);
+  EXPECT_NE(left_only.reason.find("no row found on one side"), std::string::npos) << left_only.reason;
 }
 
 // The error left at 320 x 180 is the plants', not the detector's: the centre of a simulated maize
