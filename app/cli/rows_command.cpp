@@ -85,8 +85,8 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
   cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
   cmd->add_flag("--no-fill-rows", a->no_fill_rows,
-                "No line where a row beside the camera is not seen (default: placed from the pitch of two or more "
-                "others, e.g. a red-leaf variety that --factor does not see)");
+                "No line where a row beside the camera is not seen (default: placed from the pitch of three or more "
+                "others, between rows seen either side, e.g. a red-leaf variety that --factor does not see)");
   auto* stems = cmd->add_flag("--stems", a->stems,
                                "Always fit the rows to the plants' stems up to 4.5 m ahead (rosette crops such as maize). "
                                "Default: the stems only where a pixel spans at most 6 mm of floor 4.5 m ahead (e.g. "

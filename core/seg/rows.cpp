@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <tuple>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -514,88 +513,83 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       plants.push_back({x * c_psi + y * s_psi, -x * s_psi + y * c_psi, x, y, b[j]});
     }
   }
+  // One tooth's row: its curve into `row`, the (t, s, w) it was last fitted to into `last_points`.
+  const auto fit_tooth = [&](const Tooth& tooth, CropRow& row, std::vector<cv::Vec3d>& last_points) {
+    row.a = tooth.s;
+    row.support = tooth.support;
+    // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
+    // plant share: a line; the line or a bend; the same model with plant centres counting more
+    // than leaf tips, whose spread is random.
+    // With stems the last pass runs twice: the second drops the stems the first left far off.
+    bool ok = true, bend = false;
+    double stem_trim_m = 1e300;
+    const int passes = out.used_stems ? 4 : 3;
+    for (int run = 0; run < passes && ok; ++run) {
+      const int pass = std::min(run, 2);
+      const bool use_stems = out.used_stems && pass == 2;
+      std::vector<cv::Vec3d>& pts = last_points;
+      pts.clear();
+      double t_min = 1e300, t_max = -1e300;
+      for (const PlantCell& k : plants) {
+        if (use_stems && k.y < o.stem_depth_m) continue;
+        const double s = k.s, t = k.t;
+        const double d = s - row.s_at(t);
+        if (std::abs(d) > 0.4 * spacing) continue;
+        const double z = d / (0.2 * spacing);
+        double w = pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z);
+        if (use_stems) {
+          int i = 0, j = 0;
+          w *= grid_index(k.x, k.y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
+          if (w <= 0) continue;
+        }
+        pts.emplace_back(t, s, w);
+        t_min = std::min(t_min, t);
+        t_max = std::max(t_max, t);
+      }
+      const size_t first_stem = pts.size();  // the stems follow the cells in pts
+      if (use_stems) {
+        StemPeakOptions peak;
+        peak.band_m = 0.15 * spacing;
+        const auto s_of_t = [&row](double t) { return row.s_at(t); };
+        for (const cv::Point2d& st : stems_along_row(vote_at, s_of_t, out.near_m - fl.half_width_m,
+                                                     std::min(o.stem_depth_m, out.far_m) + fl.half_width_m, peak)) {
+          // A stem lies within a few cm of its row; 0.25 spacing keeps the neighbours' out.
+          const double d = std::abs(st.y - row.s_at(st.x));
+          if (d > 0.25 * spacing || d > stem_trim_m) continue;
+          pts.emplace_back(st.x, st.y, o.stem_weight_cells);
+          t_min = std::min(t_min, st.x);
+          t_max = std::max(t_max, st.x);
+        }
+      }
+      ok = pts.size() >= 20 && fit_row(pts, bend, row);
+      if (ok && use_stems && run == 2 && pts.size() >= first_stem + 5) {
+        // The stems' offsets from the row just fitted to them: their median, scaled as a MAD
+        // to a sigma, sets the trim (at least 5 mm, half a cell either way: a median of
+        // fewer than 5 stems is no estimate).
+        std::vector<double> stem_offsets;
+        for (size_t q = first_stem; q < pts.size(); ++q) stem_offsets.push_back(std::abs(pts[q][1] - row.s_at(pts[q][0])));
+        std::nth_element(stem_offsets.begin(), stem_offsets.begin() + stem_offsets.size() / 2, stem_offsets.end());
+        stem_trim_m = std::max(0.005, o.stem_trim_mad * 1.4826 * stem_offsets[stem_offsets.size() / 2]);
+      }
+      // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
+      // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
+      if (ok && run == 1 && o.curved && t_max - t_min > 1.5) {
+        CropRow bent = row;
+        if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing) {
+          row = bent;
+          bend = true;
+        }
+      }
+    }
+    return ok;
+  };
   // Each tooth's row is fitted on its own (in parallel), then kept in the teeth's order.
   std::vector<CropRow> fitted(teeth.size());
   std::vector<std::vector<cv::Vec3d>> fitted_points(teeth.size());
   std::vector<char> fitted_ok(teeth.size(), 0);
   cv::parallel_for_(cv::Range(0, static_cast<int>(teeth.size())), [&](const cv::Range& range) {
-    for (int q = range.start; q < range.end; ++q) {
-      const Tooth& tooth = teeth[q];
-      if (tooth.support < o.min_row_support * max_support) continue;
-      CropRow row;
-      row.a = tooth.s;
-      row.support = tooth.support;
-      // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
-      // plant share: a line; the line or a bend; the same model with plant centres counting more
-      // than leaf tips, whose spread is random.
-      // With stems the last pass runs twice: the second drops the stems the first left far off.
-      bool ok = true, bend = false;
-      std::vector<cv::Vec3d> last_points;
-      double stem_trim_m = 1e300;
-      const int passes = out.used_stems ? 4 : 3;
-      for (int run = 0; run < passes && ok; ++run) {
-        const int pass = std::min(run, 2);
-        const bool use_stems = out.used_stems && pass == 2;
-        std::vector<cv::Vec3d>& pts = last_points;
-        pts.clear();
-        double t_min = 1e300, t_max = -1e300;
-        for (const PlantCell& k : plants) {
-          if (use_stems && k.y < o.stem_depth_m) continue;
-          const double s = k.s, t = k.t;
-          const double d = s - row.s_at(t);
-          if (std::abs(d) > 0.4 * spacing) continue;
-          const double z = d / (0.2 * spacing);
-          double w = pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z);
-          if (use_stems) {
-            int i = 0, j = 0;
-            w *= grid_index(k.x, k.y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
-            if (w <= 0) continue;
-          }
-          pts.emplace_back(t, s, w);
-          t_min = std::min(t_min, t);
-          t_max = std::max(t_max, t);
-        }
-        const size_t first_stem = pts.size();  // the stems follow the cells in pts
-        if (use_stems) {
-          StemPeakOptions peak;
-          peak.band_m = 0.15 * spacing;
-          const auto s_of_t = [&row](double t) { return row.s_at(t); };
-          for (const cv::Point2d& st : stems_along_row(vote_at, s_of_t, out.near_m - fl.half_width_m,
-                                                       std::min(o.stem_depth_m, out.far_m) + fl.half_width_m, peak)) {
-            // A stem lies within a few cm of its row; 0.25 spacing keeps the neighbours' out.
-            const double d = std::abs(st.y - row.s_at(st.x));
-            if (d > 0.25 * spacing || d > stem_trim_m) continue;
-            pts.emplace_back(st.x, st.y, o.stem_weight_cells);
-            t_min = std::min(t_min, st.x);
-            t_max = std::max(t_max, st.x);
-          }
-        }
-        ok = pts.size() >= 20 && fit_row(pts, bend, row);
-        if (ok && use_stems && run == 2 && pts.size() >= first_stem + 5) {
-          // The stems' offsets from the row just fitted to them: their median, scaled as a MAD
-          // to a sigma, sets the trim (at least 5 mm, half a cell either way: a median of
-          // fewer than 5 stems is no estimate).
-          std::vector<double> stem_offsets;
-          for (size_t q = first_stem; q < pts.size(); ++q) stem_offsets.push_back(std::abs(pts[q][1] - row.s_at(pts[q][0])));
-          std::nth_element(stem_offsets.begin(), stem_offsets.begin() + stem_offsets.size() / 2, stem_offsets.end());
-          stem_trim_m = std::max(0.005, o.stem_trim_mad * 1.4826 * stem_offsets[stem_offsets.size() / 2]);
-        }
-        // A bend is kept only when it is real: its sagitta over the seen length must reach 5 %
-        // of the spacing, or the quadratic term would mostly extrapolate noise to the camera.
-        if (ok && run == 1 && o.curved && t_max - t_min > 1.5) {
-          CropRow bent = row;
-          if (fit_row(pts, true, bent) && std::abs(bent.c) * (t_max - t_min) * (t_max - t_min) / 4 >= 0.05 * spacing) {
-            row = bent;
-            bend = true;
-          }
-        }
-      }
-      if (ok) {
-        fitted[q] = row;
-        fitted_points[q] = std::move(last_points);
-        fitted_ok[q] = 1;
-      }
-    }
+    for (int q = range.start; q < range.end; ++q)
+      fitted_ok[q] = teeth[q].support >= o.min_row_support * max_support && fit_tooth(teeth[q], fitted[q], fitted_points[q]);
   });
   for (size_t q = 0; q < teeth.size(); ++q)
     if (fitted_ok[q]) {
@@ -682,59 +676,42 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   // straddled); a row the mask misses beside the camera is placed from the others' comb.
   bool have_line = false;
   double nav_a = 0, nav_b = 0, nav_c = 0, nav_support = 0;
-  const bool pair_seen = out.left_row >= 0 && out.right_row >= 0;
-  const double gap = pair_seen ? out.rows[out.right_row].a - out.rows[out.left_row].a : 0.0;
-  if (o.nav == RowNavMode::Straddle) {
-    if (out.left_row < 0) {
-      out.reason = "no row found";
-    } else {
-      const CropRow& l = out.rows[out.left_row];
-      std::tie(nav_a, nav_b, nav_c, nav_support) = std::make_tuple(l.a, l.b, l.c, l.support);
-      have_line = true;
-    }
-  } else if (pair_seen && std::abs(gap - spacing) <= 0.35 * spacing) {
-    const CropRow &l = out.rows[out.left_row], &r = out.rows[out.right_row];
-    nav_a = comb_centre(out.rows, out.left_row, out.right_row, spacing);
+  const auto line_between = [&](const CropRow& l, const CropRow& r, double offset) {
+    nav_a = offset;
     nav_b = 0.5 * (l.b + r.b);
     nav_c = 0.5 * (l.c + r.c);
     nav_support = std::min(l.support, r.support);
     have_line = true;
+  };
+  const bool pair_seen = out.left_row >= 0 && out.right_row >= 0;
+  const double gap = pair_seen ? out.rows[out.right_row].a - out.rows[out.left_row].a : 0.0;
+  if (o.nav == RowNavMode::Straddle) {
+    if (out.left_row >= 0) line_between(out.rows[out.left_row], out.rows[out.left_row], out.rows[out.left_row].a);
+    else out.reason = "no row found";
+  } else if (pair_seen && std::abs(gap - spacing) <= 0.35 * spacing) {
+    line_between(out.rows[out.left_row], out.rows[out.right_row], comb_centre(out.rows, out.left_row, out.right_row, spacing));
+  } else if (!pair_seen) {
+    out.reason = "no row found on one side of the camera";
   } else {
-    // Seen rows either side, too far apart: the rows between them are not seen. With three or
+    // The rows seen either side are too far apart: those between are not seen. With three or
     // more rows on the comb and its pitch the spacing, the line goes between the teeth either
-    // side of the camera. Only between seen rows: beyond the last one may be the field's edge.
-    const Comb c = pair_seen ? fit_comb(out.rows, out.rows[out.left_row].a, spacing) : Comb{};
-    if (o.nav == RowNavMode::Between && o.fill_missing_rows && c.fitted && c.n >= 3 && gap > spacing &&
-        std::abs(c.d - spacing) <= 0.1 * spacing) {
-      const double base = out.rows[out.left_row].a, k = std::floor(-c.a0 / c.d);  // teeth k and k + 1 either side
-      nav_a = c.a0 + (k + 0.5) * c.d;
-      // Its slope and bend: the rows on the comb's (all rows share one slope by now); its support:
-      // that of the seen rows it was placed between.
-      nav_support = std::min(out.rows[out.left_row].support, out.rows[out.right_row].support);
-      const int seen_left = out.left_row, seen_right = out.right_row;
-      out.left_row = out.right_row = -1;
-      double n = 0;
+    // side of the camera, which must lie between the seen rows (beyond the last row seen on a
+    // side may be the field's edge).
+    const double base = out.rows[out.left_row].a;
+    const Comb c = fit_comb(out.rows, base, spacing);
+    const double k = c.fitted ? std::floor(-c.a0 / c.d) : 0.0;  // teeth k and k + 1 lie either side
+    const double offset = c.a0 + (k + 0.5) * c.d;
+    if (o.fill_missing_rows && gap > spacing && c.fitted && c.n >= 3 && std::abs(c.d - spacing) <= 0.1 * spacing &&
+        offset > out.rows[out.left_row].a && offset < out.rows[out.right_row].a) {
+      line_between(out.rows[out.left_row], out.rows[out.right_row], offset);
+      out.left_row = out.right_row = -1;  // the rows at those teeth, where seen
       for (int i = 0; i < static_cast<int>(out.rows.size()); ++i) {
-        const CropRow& row = out.rows[i];
-        const double kf = (row.a - base) / spacing, kr = std::round(kf);
+        const double kf = (out.rows[i].a - base) / spacing, kr = std::round(kf);
         if (std::abs(kf - kr) > 0.25) continue;
-        nav_b += row.b;
-        nav_c += row.c;
-        n += 1;
         if (kr == k) out.left_row = i;
         if (kr == k + 1) out.right_row = i;
       }
-      nav_b /= n;  // n >= 3: c.n rows passed the same test
-      nav_c /= n;
       out.filled_rows = (out.left_row < 0 ? 1 : 0) + (out.right_row < 0 ? 1 : 0);
-      // The teeth either side must lie between the seen rows (a tooth off by rounding is no fill).
-      have_line = out.filled_rows > 0 && nav_a > out.rows[seen_left].a && nav_a < out.rows[seen_right].a;
-      if (!have_line) {
-        out.filled_rows = 0;
-        out.reason = "the rows either side of the camera do not fit the comb of the others: a row is missing";
-      }
-    } else if (!pair_seen) {
-      out.reason = "no row found on one side of the camera";
     } else {
       out.reason = cv::format("the rows either side of the camera are %.2f m apart, not one spacing (%.2f m): a row is missing",
                               gap, spacing);

@@ -81,7 +81,7 @@ struct RowOptions {
   RowNavMode nav = RowNavMode::Between;
   bool fill_missing_rows = true;   // Between: a row the mask misses beside the camera (a gap in the
                                    // planting, a variety the factor does not see) is placed from the
-                                   // comb of at least two others, a fixed pitch apart
+                                   // comb of three or more others, between rows seen either side
 };
 
 // One row on the floor in the row frame: s across the rows (metres, + to the right), t along

@@ -144,7 +144,7 @@ std::optional<SceneSetup> read_scene_setup(const fs::path& truth_file) {
     // the viewer's own (pose_rejected says the file had one).
     if (!has_height || !has_tilt || !std::isfinite(s.camera_height_m) || s.camera_height_m <= 0 ||
         !std::isfinite(s.tilt_deg) || std::abs(s.tilt_deg) >= 89) {
-      s.pose_rejected = has_height || has_tilt || !f["camera_height_m"].empty() || !f["tilt_deg"].empty();
+      s.pose_rejected = !f["camera_height_m"].empty() || !f["tilt_deg"].empty();
       s.camera_height_m = s.tilt_deg = 0;
     }
     return s;

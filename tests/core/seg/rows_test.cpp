@@ -30,6 +30,13 @@ GroundCamera camera_of(const synth::FarmCamera& c) {
   return g;
 }
 
+// The mask every test here segments with: 2G-R-B, min-max, Otsu, the fast path.
+cv::Mat plant_mask(const cv::Mat& bgr) {
+  SegmentOptions so;
+  so.factor = parse_factor("2G-R-B");
+  return segment_fast(bgr, so).mask;
+}
+
 // The true row k in the image, near to far.
 std::vector<cv::Point2d> true_row_px(const synth::FarmCamera& cam, const synth::FarmPose& pose, int k, double spacing,
                                      double curvature) {
@@ -54,9 +61,7 @@ constexpr int kTruthRows = 8;
 void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, const synth::FarmPose& pose, double spacing,
                  double curvature, const RowOptions& options, Figures& f, double lateral_tol_m = 0.02,
                  RowsResult* result = nullptr, cv::Mat* mask_out = nullptr) {
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
-  const cv::Mat mask = segment_fast(img.image_bgr, so).mask;
+  const cv::Mat mask = plant_mask(img.image_bgr);
   const RowsResult r = detect_rows(mask, camera_of(cam), options);
   if (result) *result = r;
   if (mask_out) *mask_out = mask;
@@ -228,12 +233,10 @@ FieldErrors field_errors(uint64_t seed, int views) {
   o.camera.width = 320;
   o.camera.height = 180;
   const RowOptions ro;
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   FieldErrors out;
   for (const synth::FarmPose& p : synth::pair_poses({}, {}, views, seed, 4 * o.plant_spacing_m)) {
     const synth::FarmImage img = synth::render_rows(o, p, seed);
-    const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
+    const RowsResult r = detect_rows(plant_mask(img.image_bgr), camera_of(o.camera), ro);
     EXPECT_TRUE(r.found) << r.reason;
     if (!r.found) continue;
     const double leaf = leaf_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.active_floor().half_width_m);
@@ -290,14 +293,12 @@ TEST(Rows, DeepWideFloorSteadiesABiasedStretch) {
   synth::RowsOptions o;
   o.camera.width = 320;
   o.camera.height = 180;
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   RowOptions near;
   near.straight_floor = near.curved_floor;
   double worst_deep = 0, worst_near = 0;
   int lines = 0;
   for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 41, 4 * o.plant_spacing_m)) {
-    const cv::Mat mask = segment_fast(synth::render_rows(o, p, 41).image_bgr, so).mask;
+    const cv::Mat mask = plant_mask(synth::render_rows(o, p, 41).image_bgr);
     const RowsResult deep = detect_rows(mask, camera_of(o.camera), RowOptions{});
     const RowsResult shallow = detect_rows(mask, camera_of(o.camera), near);
     ASSERT_TRUE(deep.found && shallow.found) << deep.reason << " / " << shallow.reason;
@@ -321,13 +322,11 @@ TEST(Rows, ARowTheMaskMissesIsFilledInFromThePitch) {
   o.camera.width = 320;
   o.camera.height = 180;
   o.supersample = 1;
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   RowOptions strict;
   strict.fill_missing_rows = false;
   int filled = 0;
   for (const synth::FarmPose& p : synth::pair_poses({}, {}, 3, 112, 4 * o.plant_spacing_m)) {
-    const cv::Mat mask = segment_fast(synth::render_beds(o, p, 112).image_bgr, so).mask;
+    const cv::Mat mask = plant_mask(synth::render_beds(o, p, 112).image_bgr);
     const RowsResult r = detect_rows(mask, camera_of(o.camera), RowOptions{});
     ASSERT_TRUE(r.found) << r.reason;
     EXPECT_NEAR(r.spacing_m, o.row_spacing_m, 0.05 * o.row_spacing_m);
@@ -352,12 +351,10 @@ TEST(Rows, NoRowIsInventedBeyondTheLastOneSeen) {
   o.camera.width = 320;
   o.camera.height = 180;
   o.supersample = 1;
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   // Straight ahead on the centre line the rows right of the camera stay right of the image's
   // middle column, up to the vanishing point there: blank that half.
   const synth::FarmPose pose{0.0, 0.0, 0.0};
-  cv::Mat mask = segment_fast(synth::render_rows(o, pose, 7).image_bgr, so).mask;
+  cv::Mat mask = plant_mask(synth::render_rows(o, pose, 7).image_bgr);
   const RowsResult both = detect_rows(mask, camera_of(o.camera), RowOptions{});
   ASSERT_TRUE(both.found) << both.reason;
   mask.colRange(o.camera.width / 2, o.camera.width).setTo(0);
@@ -450,18 +447,16 @@ TEST(Rows, StemsOnACoarseFrameStillFindTheLine) {
   o.supersample = 1;
   const synth::FarmPose pose{0.06, 3.0, 0.4};
   const synth::FarmImage img = synth::render_rows(o, pose, 7);
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   RowOptions ro;
   ro.stems = RowStems::On;
-  const RowsResult r = detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro);
+  const RowsResult r = detect_rows(plant_mask(img.image_bgr), camera_of(o.camera), ro);
   ASSERT_TRUE(r.found) << r.reason;
   EXPECT_TRUE(r.used_stems);
   EXPECT_GE(r.rows.size(), 3u);
   EXPECT_NEAR(r.ground.lateral_m, pose.lateral_offset_m, 0.04);
   EXPECT_NEAR(r.ground.heading_deg, pose.heading_deg, 1.0);
   ro.stem_weight_cells = 0;
-  EXPECT_THROW(detect_rows(segment_fast(img.image_bgr, so).mask, camera_of(o.camera), ro), Error);
+  EXPECT_THROW(detect_rows(plant_mask(img.image_bgr), camera_of(o.camera), ro), Error);
 }
 
 // Auto takes the stems only where a pixel spans at most stem_max_pixel_m of floor across the view
@@ -509,10 +504,8 @@ TEST(Rows, AutoStemsTellBladesFromHeadsAt1280x720) {
   synth::RowsOptions maize;
   beds.supersample = maize.supersample = 1;
   const synth::FarmPose pose{0.04, 3.0, 0.5};
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
-  const cv::Mat bm = segment_fast(synth::render_beds(beds, pose, 8).image_bgr, so).mask;
-  const cv::Mat mm = segment_fast(synth::render_rows(maize, pose, 94).image_bgr, so).mask;
+  const cv::Mat bm = plant_mask(synth::render_beds(beds, pose, 8).image_bgr);
+  const cv::Mat mm = plant_mask(synth::render_rows(maize, pose, 94).image_bgr);
   const RowsResult b = detect_rows(bm, camera_of(beds.camera), RowOptions{});
   const RowsResult m = detect_rows(mm, camera_of(maize.camera), RowOptions{});
   EXPECT_LT(b.stem_pixel_m, 0.006);  // fine enough for the stems: only the thickness says no
@@ -602,8 +595,6 @@ TEST(Rows, DISABLED_FloorOverTwentyViewSets) {
   synth::RowsOptions o;
   o.camera.width = 320;
   o.camera.height = 180;
-  SegmentOptions so;
-  so.factor = parse_factor("2G-R-B");
   RowOptions near;
   near.straight_floor = near.curved_floor;
   struct Tally {
@@ -617,7 +608,7 @@ TEST(Rows, DISABLED_FloorOverTwentyViewSets) {
     double mean[2] = {0, 0}, worst[2] = {0, 0};
     int found[2] = {0, 0};
     for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, seed, 4 * o.plant_spacing_m)) {
-      const cv::Mat mask = segment_fast(synth::render_rows(o, p, seed).image_bgr, so).mask;
+      const cv::Mat mask = plant_mask(synth::render_rows(o, p, seed).image_bgr);
       for (int k = 0; k < 2; ++k) {
         const RowsResult r = detect_rows(mask, camera_of(o.camera), k == 0 ? near : RowOptions{});
         if (!r.found) continue;
@@ -693,8 +684,9 @@ TEST(Rows, RefusesNanOptions) {
 }
 
 TEST(Rows, CoarseImagesFitOverTheFloorTheirRowsResolve) {
-  // From 1 m at 25 degrees, one image row spans more than 22 cm of floor about 4.9 m ahead at
-  // 160 x 90 and about 7 m ahead at 320 x 180, so the 6 m deep grid is cut at 160 x 90 only.
+  // From 1 m at 25 degrees, one image row spans more than 1 m of floor about 11.7 m ahead at
+  // 160 x 90 and beyond 13 m at 320 x 180, so the straight rows' 12 m deep grid is cut at 160 x 90
+  // only (the curved rows' 22 cm limit: about 4.9 and 7 m).
   const RowOptions o;
   const RowsResult small = detect_rows(cv::Mat::zeros(90, 160, CV_8U), ground_camera_from_fov(160, 90, 78, 1.0, 25), o);
   const RowsResult large = detect_rows(cv::Mat::zeros(180, 320, CV_8U), ground_camera_from_fov(320, 180, 78, 1.0, 25), o);
