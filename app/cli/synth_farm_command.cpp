@@ -1,4 +1,5 @@
-// `furrow synth aisle|rows|beds --out DIR [--seed N] [--views N] --offset-m LIST --heading-deg LIST`:
+// `furrow synth aisle|rows|beds --out DIR [--seed N] [--views N] --offset-m LIST --heading-deg LIST
+// [--curvature-per-m K]`:
 // renders the farm scenes with their masks and truth.yaml (core/synth/farm_dataset.h).
 #include <iostream>
 #include <memory>
@@ -21,6 +22,7 @@ struct FarmArgs {
   int supersample = 2;
   double exposure = 1.0, colour_temperature_k = 6500, shadow_strength = 0;
   double along_m = 0;
+  double curvature_per_m = 0;
 };
 
 void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSceneKind kind) {
@@ -56,6 +58,11 @@ void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSc
   cmd->add_option("--along-m", a->along_m,
                   "Start the views this far along the aisle or rows, m (default 0): the same field (seed), other plants")
       ->check(CLI::Range(-1e4, 1e4));
+  if (!aisle)
+    cmd->add_option("--curvature-per-m", a->curvature_per_m,
+                    "Bend the rows: x = x_row + curvature/2 * y^2 (default 0, straight); truth.yaml then gives the "
+                    "pose from the centre line at the camera")
+        ->check(CLI::Range(-0.2, 0.2));
   cmd->callback([&context, a, kind, aisle, beds] {
     synth::FarmDatasetOptions o;
     o.kind = kind;
@@ -73,6 +80,7 @@ void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSc
     light.shadow_strength = a->shadow_strength;
     light.shadow_seed = a->seed + 99;
     o.aisle.light = o.rows.light = o.beds.light = light;
+    o.rows.curvature_per_m = o.beds.curvature_per_m = a->curvature_per_m;
     o.poses = synth::pair_poses(a->offsets_m, a->headings_deg, a->views, a->seed,
                                 aisle  ? o.aisle.lamp_spacing_m
                                 : beds ? 4 * o.beds.plant_spacing_m

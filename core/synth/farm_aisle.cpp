@@ -30,6 +30,26 @@ double crop_row_x_m(int k, double y_m, double row_spacing_m, double curvature_pe
   return (k + 0.5) * row_spacing_m + 0.5 * curvature_per_m * y_m * y_m;
 }
 
+FarmPose pose_from_centre_line(const FarmPose& pose, double curvature_per_m) {
+  const double k = curvature_per_m, x0 = pose.lateral_offset_m, y0 = pose.along_m;
+  if (k == 0 || !std::isfinite(k)) return pose;
+  // The foot y of the distance: a root of (y - y0) + (k y^2 / 2 - x0) k y, by Newton from y0 (the
+  // distance is convex there for any bend a camera between two rows can see).
+  double y = y0;
+  for (int i = 0; i < 50; ++i) {
+    const double f = (y - y0) + (0.5 * k * y * y - x0) * k * y, df = 1 + 1.5 * k * k * y * y - k * x0;
+    const double step = f / df;
+    y -= step;
+    if (std::abs(step) < 1e-12) break;
+  }
+  const double theta = std::atan(k * y);  // the tangent's angle from world y, + to the right
+  FarmPose out = pose;
+  out.lateral_offset_m = (x0 - 0.5 * k * y * y) * std::cos(theta) - (y0 - y) * std::sin(theta);
+  out.heading_deg = pose.heading_deg - theta * 180.0 / 3.14159265358979323846;
+  out.along_m = y;
+  return out;
+}
+
 namespace {
 
 struct AisleShader {

@@ -82,6 +82,8 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
     fs << "row_spacing_m" << options.rows.row_spacing_m << "plant_spacing_m" << options.rows.plant_spacing_m;
   fs << "exposure" << light.exposure << "colour_temperature_k" << light.colour_temperature_k << "shadow_strength"
      << light.shadow_strength;
+  const double curvature_per_m = aisle ? 0.0 : beds ? options.beds.curvature_per_m : options.rows.curvature_per_m;
+  if (curvature_per_m != 0) fs << "curvature_per_m" << curvature_per_m;
   fs << "sign_convention"
      << "lateral_offset_m > 0: camera right of the centre line; heading_deg > 0: camera turned right";
   fs << "images" << "[";
@@ -98,8 +100,21 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
     write_png(out_dir / "masks" / name, img.mask);
     fs << "{";
     fs << "file" << (std::string("images/") + name) << "mask" << (std::string("masks/") + name);
-    fs << "lateral_offset_m" << pose.lateral_offset_m << "heading_deg" << pose.heading_deg << "along_m" << pose.along_m;
-    fs << "nav_line_px" << std::vector<double>{img.nav_line_px[0], img.nav_line_px[1], img.nav_line_px[2], img.nav_line_px[3]};
+    // Bent rows: the truth is the pose from the centre line at the camera; the pose rendered too.
+    const FarmPose truth = pose_from_centre_line(pose, curvature_per_m);
+    fs << "lateral_offset_m" << truth.lateral_offset_m << "heading_deg" << truth.heading_deg << "along_m" << pose.along_m;
+    if (curvature_per_m != 0)
+      fs << "camera_x_m" << pose.lateral_offset_m << "camera_heading_deg" << pose.heading_deg;
+    cv::Vec4d nav = img.nav_line_px;
+    if (curvature_per_m != 0) {
+      // The bent centre line's points 1 m and 5 m farther along the rows than the camera.
+      cv::Point2d p1, p5;
+      const double y1 = pose.along_m + 1, y5 = pose.along_m + 5;
+      if (project_floor_point(cam, pose, 0.5 * curvature_per_m * y1 * y1, y1, p1) &&
+          project_floor_point(cam, pose, 0.5 * curvature_per_m * y5 * y5, y5, p5))
+        nav = {p1.x, p1.y, p5.x, p5.y};
+    }
+    fs << "nav_line_px" << std::vector<double>{nav[0], nav[1], nav[2], nav[3]};
     fs << "}";
     ++report.images_written;
     progress.report(static_cast<double>(i + 1) / static_cast<double>(options.poses.size()), "rendering");

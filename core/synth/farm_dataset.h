@@ -1,7 +1,10 @@
 // Writes a farm-scene dataset for `furrow synth aisle|rows|beds`: images/NNN.png, masks/NNN.png
 // (255 = road or plant) and truth.yaml (cv::FileStorage YAML) with camera_matrix,
 // distortion_coefficients, camera height and tilt, and per image its file, mask,
-// lateral_offset_m, heading_deg and the true navigation line in pixels.
+// lateral_offset_m, heading_deg and the true navigation line in pixels. Bent rows
+// (curvature_per_m != 0) add the curvature, and each image's pose is then taken from the centre
+// line at the camera (pose_from_centre_line), with the rendered pose as camera_x_m and
+// camera_heading_deg.
 #pragma once
 #include <cstdint>
 #include <filesystem>

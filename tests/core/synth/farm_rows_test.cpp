@@ -87,6 +87,38 @@ TEST(FarmRows, StemsAreThePlantsCentres) {
   EXPECT_THROW(rows_stems(o, 4, 0, 1, 1e7, 1e7 + 1), Error);  // a bend of 5e11 m: refused, not looped over
 }
 
+// The truth for bent rows: the camera's distance from the bent centre line and its heading from
+// the line's tangent there, checked against a dense search along the line.
+TEST(FarmRows, PoseFromTheBentCentreLineIsTheNearestPointsTangent) {
+  const FarmPose straight{0.07, 3.0, 2.5};
+  const FarmPose same = pose_from_centre_line(straight, 0.0);
+  EXPECT_EQ(same.lateral_offset_m, straight.lateral_offset_m);
+  EXPECT_EQ(same.heading_deg, straight.heading_deg);
+  for (const double k : {0.03, -0.03, 0.1}) {
+    for (const FarmPose& p : {FarmPose{0.12, 4.0, 0.0}, FarmPose{-0.2, -6.0, 0.9}, FarmPose{0.05, 1.0, -3.0}}) {
+      const FarmPose r = pose_from_centre_line(p, k);
+      // The nearest point of x = k/2 y^2 to the camera, by brute force over 20 m at 0.1 mm.
+      double best_d2 = 1e300, best_y = 0;
+      for (double y = p.along_m - 10; y <= p.along_m + 10; y += 1e-4) {
+        const double dx = p.lateral_offset_m - 0.5 * k * y * y, dy = p.along_m - y;
+        if (dx * dx + dy * dy < best_d2) {
+          best_d2 = dx * dx + dy * dy;
+          best_y = y;
+        }
+      }
+      EXPECT_NEAR(std::abs(r.lateral_offset_m), std::sqrt(best_d2), 1e-7) << k;
+      EXPECT_NEAR(r.along_m, best_y, 2e-4) << k;
+      // Right of the line (+) where the camera's x exceeds the line's there.
+      EXPECT_EQ(r.lateral_offset_m > 0, p.lateral_offset_m > 0.5 * k * best_y * best_y) << k;
+      EXPECT_NEAR(r.heading_deg, p.heading_deg - std::atan(k * best_y) * 180 / 3.14159265358979323846, 1e-3) << k;
+    }
+  }
+  // At along 0 the tangent is the world's y axis: the pose is the truth as it stands.
+  const FarmPose at0 = pose_from_centre_line(FarmPose{0.1, 5.0, 0.0}, 0.03);
+  EXPECT_NEAR(at0.lateral_offset_m, 0.1, 1e-12);
+  EXPECT_NEAR(at0.heading_deg, 5.0, 1e-12);
+}
+
 namespace {
 uint64_t fnv1a(const cv::Mat& m, uint64_t h) {
   for (int y = 0; y < m.rows; ++y) {
