@@ -82,7 +82,8 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
                   "Nor floor where one image row spans more than this, m " +
                       floor_default(straight.max_footprint_m, bent.max_footprint_m))
       ->check(CLI::PositiveNumber);
-  cmd->add_flag("--curved", a->curved, "Let rows bend (kept when the bend exceeds 5 % of the spacing)");
+  cmd->add_flag("--curved", a->curved,
+                "Let rows bend: one bend for all rows over the whole floor, kept when its sagitta exceeds 5 % of the spacing");
   cmd->add_flag("--straddle", a->straddle, "Navigate along the nearest row instead of between two rows");
   cmd->add_flag("--no-fill-rows", a->no_fill_rows,
                 "No line where a row beside the camera is not seen (default: placed from the pitch of three or more "
@@ -116,6 +117,9 @@ void add_rows_command(CLI::App& root, CommandContext& context) {
       std::cerr << "warning: " << a->calib
                 << " has camera_height_m and tilt_deg that are not a camera over the floor (both needed, height > 0, "
                    "|tilt| < 89 degrees); using --camera-height/--tilt-deg or 1 m and 25 degrees\n";
+    if (scene && scene->curvature_per_m != 0 && !a->curved)
+      std::cerr << "note: " << a->calib << " says its rows bend (curvature_per_m " << scene->curvature_per_m
+                << "); --curved fits the bend\n";
     const double camera_height_m = a->camera_height_m.value_or(scene_pose ? scene->camera_height_m : 1.0);
     const double tilt_deg = a->tilt_deg.value_or(scene_pose ? scene->tilt_deg : 25.0);
     if (!a->calib.empty()) calibrated = seg::read_ground_camera(a->calib, camera_height_m, tilt_deg);

@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "core/seg/row_curve.h"
 #include "core/seg/row_stems.h"
 #include "core/util/error.h"
 #include "core/util/timing.h"
@@ -44,8 +45,9 @@ struct Profile {
   std::vector<double> plant, cells;
 };
 
-// Every `stride`-th cell in x and in y the image sees (stride 2: the coarse heading search).
-Profile project(const Grid& g, int stride, double psi, double lo, double hi, double bin) {
+// Every `stride`-th cell in x and in y the image sees (stride 2: the coarse heading search), in
+// the grid's first `rows` rows.
+Profile project(const Grid& g, int rows, int stride, double psi, double lo, double hi, double bin) {
   Profile p;
   p.lo = lo;
   p.bin = bin;
@@ -53,7 +55,7 @@ Profile project(const Grid& g, int stride, double psi, double lo, double hi, dou
   p.plant.assign(n, 0);
   p.cells.assign(n, 0);
   const double c = std::cos(psi), s = std::sin(psi);
-  for (int i = 0; i < g.share.rows; i += stride) {
+  for (int i = 0; i < std::min(rows, g.share.rows); i += stride) {
     const float* w = g.share.ptr<float>(i);
     const uchar* seen = g.seen.ptr<uchar>(i);
     const double ys = g.y[i] * s;
@@ -208,6 +210,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(!mask_in.empty() && mask_in.type() == CV_8UC1, "crop rows need an 8-bit single-channel mask");
   const RowFloor& fl = o.active_floor();
   for (double v : {o.min_spacing_m, o.max_spacing_m, o.spacing_hint_m, fl.half_width_m, fl.depth_m, fl.max_range_m, o.cell_m,
+                   o.curved_seed_depth_m, o.curved_footprint_m,
                    o.max_heading_deg, o.min_row_support, o.min_row_length, fl.max_footprint_m, o.stem_depth_m,
                    o.stem_weight_cells, o.stem_trim_mad, o.stem_max_pixel_m, o.stem_max_thickness_m, camera.height_m, camera.tilt_deg})
     require(std::isfinite(v), "crop-row options and camera must be finite numbers (got NaN or infinity)");
@@ -216,6 +219,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(fl.half_width_m <= 20 && fl.max_range_m <= 100, "bird's-eye grid limited to +-20 m across and 100 m ahead");
   require(o.min_spacing_m > 0.05 && o.max_spacing_m > o.min_spacing_m, "row spacing range must be 0.05 m < min < max");
   require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
+  require(o.curved_seed_depth_m > 0 && o.curved_footprint_m > 0, "curved rows' seed depth and footprint must be positive");
   require(fl.half_width_m > 0 && fl.depth_m > 0 && fl.max_range_m > 0 && fl.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
   require(o.stem_depth_m > 0 && o.stem_depth_m <= 100 && o.stem_weight_cells > 0 && o.stem_weight_cells <= 1e6 &&
@@ -326,6 +330,11 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     return out;
   }
 
+  // Curved rows: heading, spacing and each row's own fit over the near floor only (a straight
+  // projection of bent rows blurs farther off); the common curve then uses all of it.
+  const double seed_far_m = o.curved ? out.near_m + o.curved_seed_depth_m : out.far_m;
+  const int seed_rows = std::min(ny, static_cast<int>(std::ceil((seed_far_m - out.near_m) / o.cell_m)));
+
   // 1. Heading: sharpest perpendicular projection, coarse then fine.
   const double reach = fl.half_width_m + out.far_m;
   const double max_psi = std::clamp(o.max_heading_deg, 0.0, 60.0) * kPi / 180.0;
@@ -337,7 +346,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     for (double psi = from; psi <= to + 1e-12; psi += step) angles.push_back(psi);
     std::vector<double> scores(angles.size());
     cv::parallel_for_(cv::Range(0, static_cast<int>(angles.size())), [&](const cv::Range& range) {
-      for (int a = range.start; a < range.end; ++a) scores[a] = sharpness(project(grid, 2, angles[a], -reach, reach, 0.02));
+      for (int a = range.start; a < range.end; ++a) scores[a] = sharpness(project(grid, seed_rows, 2, angles[a], -reach, reach, 0.02));
     });
     for (size_t a = 0; a < angles.size(); ++a)
       if (scores[a] > best_score) {
@@ -353,7 +362,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   stage.restart();
 
   // 2. Spacing from the autocorrelation of the plant density across the rows.
-  const Profile prof = project(grid, 1, best_psi, -reach, reach, o.cell_m);
+  const Profile prof = project(grid, seed_rows, 1, best_psi, -reach, reach, o.cell_m);
   const int nb = static_cast<int>(prof.plant.size());
   const double max_cells = *std::max_element(prof.cells.begin(), prof.cells.end());
   std::vector<double> density(nb, 0);
@@ -464,7 +473,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     teeth.push_back({prof.lo + (centroid + 0.5) * o.cell_m, sum / cnt});
     max_support = std::max(max_support, sum / cnt);
   }
-  const double c_psi = std::cos(best_psi), s_psi = std::sin(best_psi);
+  double c_psi = std::cos(best_psi), s_psi = std::sin(best_psi);  // turned again by the common curve
   // Stems: votes along the blades; cells beyond stem_depth_m weighted by them (relative to
   // their mean on the plants), so a row's far leaves count the more the nearer they lie to a stem.
   cv::Mat votes;
@@ -531,7 +540,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       pts.clear();
       double t_min = 1e300, t_max = -1e300;
       for (const PlantCell& k : plants) {
-        if (use_stems && k.y < o.stem_depth_m) continue;
+        if ((use_stems && k.y < o.stem_depth_m) || k.y > seed_far_m) continue;
         const double s = k.s, t = k.t;
         const double d = s - row.s_at(t);
         if (std::abs(d) > 0.4 * spacing) continue;
@@ -631,6 +640,52 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   std::sort(out.rows.begin(), out.rows.end(), [](const CropRow& p, const CropRow& q) { return p.a < q.a; });
   out.timings.push_back({"rows", stage.elapsed_ms()});
   stage.restart();
+
+  // Curved rows: one bend for all rows over the whole floor (row_curve.h), kept when it is real
+  // (its sagitta over the floor at least 5 % of the spacing, as for a single row); otherwise one
+  // slope, over the same floor. The common curve keeps the rows' order.
+  if (o.curved && out.rows.size() >= 2) {
+    // One image row's floor along the principal column, per grid row: a cell counts in proportion
+    // less where that exceeds curved_footprint_m.
+    std::vector<float> row_weight(ny, 1.0f);
+    for (int i = 0; i < ny; ++i) {
+      cv::Point2d p0, p1;
+      if (!to_image(0, grid.y[i] - 0.5 * o.cell_m, p0) || !to_image(0, grid.y[i] + 0.5 * o.cell_m, p1)) continue;
+      const double footprint_m = o.cell_m / std::max(1e-9, std::abs(p0.y - p1.y));
+      row_weight[i] = static_cast<float>(std::min(1.0, o.curved_footprint_m / footprint_m));
+    }
+    std::vector<FloorPlant> floor_plants;
+    floor_plants.reserve(plants.size());
+    for (const PlantCell& k : plants) {
+      const int i = std::clamp(static_cast<int>((k.y - out.near_m) / o.cell_m), 0, ny - 1);
+      floor_plants.push_back({k.x, k.y, k.w * row_weight[i]});
+    }
+    const auto on_floor = [&](double X, double Y) {
+      int i = 0, j = 0;
+      return std::isfinite(X) && std::isfinite(Y) && grid_index(X, Y, i, j) && in_image(i, j);
+    };
+    CommonCurveOptions co;
+    co.spacing_m = spacing;
+    co.near_m = out.near_m;
+    co.far_m = out.far_m;
+    co.check_step_m = o.cell_m;
+    CommonCurveResult curve = fit_common_curve(floor_plants, out.rows, best_psi, on_floor, co);
+    const double length = out.far_m - out.near_m;
+    if (curve.ok && std::abs(curve.rows[0].c) * length * length / 4 < 0.05 * spacing) {
+      co.bend = false;
+      const CommonCurveResult straight = fit_common_curve(floor_plants, curve.rows, curve.psi_rad, on_floor, co);
+      if (straight.ok) curve = straight;
+    }
+    if (curve.ok) {
+      out.rows = curve.rows;
+      best_psi = curve.psi_rad;
+      c_psi = std::cos(best_psi);
+      s_psi = std::sin(best_psi);
+      out.rows_heading_deg = best_psi * 180.0 / kPi;
+    }
+    out.timings.push_back({"common curve", stage.elapsed_ms()});
+    stage.restart();
+  }
 
   // Image polylines: the part of each row inside the grid and the image, near to far.
   const auto trace = [&](CropRow& row) {

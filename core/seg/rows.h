@@ -1,7 +1,7 @@
 // Crop rows from a vegetation mask, and the navigation line between them. The mask is mapped to
 // a bird's-eye grid on the floor with the calibrated camera (GroundCamera, as for the aisle), so
 // rows that converge in the image are parallel there (RowFloor: 12 m deep and +-1.75 m wide for
-// straight rows, nearer for curved ones); then:
+// straight rows, +-2.5 m for curved ones); then:
 //  1. heading: the angle whose perpendicular projection of the plant cells is sharpest
 //     (coarse 1 degree, then 0.1 degree);
 //  2. spacing: the first strong peak of the projection's autocorrelation within the search range;
@@ -10,6 +10,8 @@
 //     t along them), so gently curved rows follow the plants;
 //     With the stems (by default where the image resolves blades and the plants are blades), the
 //     last passes use the plants' stems near the camera instead of their leaves.
+//     Curved rows: steps 1-3 over the near floor only, then one bend for all rows over the whole
+//     floor, in the frame of their tangent at the camera (row_curve.h).
 //  4. navigation: the centre of the two rows either side of the camera, its offset from a comb
 //     through every row's offset (rows are sown a fixed pitch apart), or the row the robot
 //     straddles; with lateral offset and heading on the floor. A row beside the camera that the
@@ -52,19 +54,25 @@ struct RowOptions {
   double min_spacing_m = 0.25;     // search range of the row spacing
   double max_spacing_m = 1.2;
   double spacing_hint_m = 0;       // > 0: use this spacing instead of estimating it
-  // The floor the rows are fitted over (RowFloor, above): deep and wide for straight rows, because
-  // the lateral error at the camera is mostly the common slope's error carried back, and every
-  // plant seen farther off or in another row steadies that slope; near for curved rows, whose
-  // bend carries the outer rows out of a deep grid (docs/segmentation.md, "The floor").
+  // The floor the rows are fitted over (RowFloor, above): deep and wide, because the lateral error
+  // at the camera is mostly the common slope's (and bend's) error carried back, and every plant
+  // seen farther off or in another row steadies them (docs/segmentation.md, "The floor"). Curved
+  // rows' floor is wider: their bend carries the outer rows sideways.
   RowFloor straight_floor{1.75, 12.0, 14.0, 1.0};
-  RowFloor curved_floor{1.5, 6.0, 12.0, 0.22};
+  RowFloor curved_floor{2.5, 12.0, 14.0, 1.0};
+  double curved_seed_depth_m = 6.0;  // curved: heading, spacing and each row's own fit over this much
+                                     // of the floor (farther, a straight projection of bent rows
+                                     // blurs); then the common curve over all of it (row_curve.h)
+  double curved_footprint_m = 0.07;  // curved, common curve: a cell counts in proportion less where
+                                     // one image row spans more floor than this
   RowFloor& active_floor() { return curved ? curved_floor : straight_floor; }
   const RowFloor& active_floor() const { return curved ? curved_floor : straight_floor; }
   double cell_m = 0.01;            // bird's-eye cell side
   double max_heading_deg = 25.0;   // heading search range, either side
-  bool curved = false;             // also try s = a + b t + c t^2 per row, kept when the bend is
-                                   // real (sagitta >= 5 % of the spacing), over curved_floor; straight
-                                   // rows are measured better without it (docs/segmentation.md)
+  bool curved = false;             // rows may bend: s = a + b t + c t^2, one bend for all rows
+                                   // (row_curve.h), kept when it is real (sagitta >= 5 % of the
+                                   // spacing), over curved_floor; straight rows are measured better
+                                   // without it (docs/segmentation.md)
   double min_row_support = 0.35;   // a row's plant density must reach this share of the densest row
   double min_row_length = 0.3;     // share of the grid depth a row must be seen over
   RowStems stems = RowStems::Auto; // fit the rows to the plants' stems near the camera, found by votes
@@ -98,7 +106,8 @@ struct RowsResult {
   bool found = false;
   std::string reason;                   // why no navigation line (rows may still be listed)
   double spacing_m = 0;                 // estimated (or the hint)
-  double rows_heading_deg = 0;          // camera heading relative to the rows (same sign as GroundLine)
+  double rows_heading_deg = 0;          // camera heading relative to the rows (same sign as GroundLine);
+                                        // curved: to their tangent at the camera
   std::vector<CropRow> rows;            // left to right
   int left_row = -1, right_row = -1;    // the rows the navigation line runs between (equal: straddled;
                                         // -1 with a line found: that row was filled in)

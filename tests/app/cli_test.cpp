@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -276,6 +277,38 @@ TEST(Cli, RowsFloorFlagsAndRowFillingReachTheDetector) {
   ASSERT_EQ(n.exit_code, 0) << n.output;
   EXPECT_NE(n.output.find("navigation line in 0,"), std::string::npos) << n.output;
   EXPECT_NE(n.output.find("a row is missing"), std::string::npos) << n.output;
+}
+
+// Bent rows from the CLI: truth.yaml gives the curvature and each pose from the centre line at the
+// camera (the rendered pose beside it), and `rows --curved` measures the same.
+TEST(Cli, SynthBentRowsAndCurvedRowsAgreeOnTheTruth) {
+  const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_bent_rows";
+  fs::remove_all(dir);
+  const CliRun s = run_furrow("synth rows --out '" + dir.string() +
+                              "' --seed 5 --offset-m 0.1 --heading-deg 3 --along-m 2 --width 320 --height 180 "
+                              "--curvature-per-m 0.03");
+  ASSERT_EQ(s.exit_code, 0) << s.output;
+  cv::FileStorage truth((dir / "truth.yaml").string(), cv::FileStorage::READ);
+  EXPECT_DOUBLE_EQ(static_cast<double>(truth["curvature_per_m"]), 0.03);
+  const cv::FileNode img = truth["images"][0];
+  EXPECT_DOUBLE_EQ(static_cast<double>(img["camera_x_m"]), 0.1);
+  EXPECT_DOUBLE_EQ(static_cast<double>(img["camera_heading_deg"]), 3.0);
+  // Along the rows the centre line has moved right by k/2 along^2 and turned by atan(k along).
+  const double along = static_cast<double>(img["along_m"]);
+  const double lateral = static_cast<double>(img["lateral_offset_m"]), heading = static_cast<double>(img["heading_deg"]);
+  EXPECT_NEAR(lateral, (0.1 - 0.015 * along * along) * std::cos(std::atan(0.03 * along)), 0.002);
+  EXPECT_NEAR(heading, 3.0 - std::atan(0.03 * along) * 180 / 3.14159265358979323846, 0.05);
+  const CliRun r = run_furrow("rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" +
+                              (dir / "truth.yaml").string() + "' --curved --csv");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const size_t nav = r.output.find("\n000,nav,");
+  ASSERT_NE(nav, std::string::npos) << r.output;
+  double v[4], lat = 0, head = 0;
+  ASSERT_EQ(std::sscanf(r.output.c_str() + nav + 1, "000,nav,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &lat, &head), 6);
+  EXPECT_NEAR(lat, lateral, 0.02) << r.output;
+  EXPECT_NEAR(head, heading, 1.0) << r.output;
+  // The aisle has no rows to bend.
+  EXPECT_NE(run_furrow("synth aisle --out '" + (dir / "aisle").string() + "' --curvature-per-m 0.03").exit_code, 0);
 }
 
 TEST(Cli, SynthAlongMovesTheViewsAlongTheSameField) {

@@ -103,10 +103,12 @@ void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, cons
     if (share >= 0.9) ++f.rows_good;
     EXPECT_GE(share, 0.9) << "row " << best_k << " at pose " << pose.lateral_offset_m << " m, " << pose.heading_deg << " deg";
   }
-  // The rows either side of the camera are the true rows -1 and 0.
+  // The rows either side of the camera are the true rows -1 and 0; bent, the line is measured from
+  // its tangent at the camera.
   ASSERT_GE(r.left_row, 0);
-  const double lat_err = std::abs(r.ground.lateral_m - pose.lateral_offset_m);
-  const double head_err = std::abs(r.ground.heading_deg - pose.heading_deg);
+  const synth::FarmPose truth = synth::pose_from_centre_line(pose, curvature);
+  const double lat_err = std::abs(r.ground.lateral_m - truth.lateral_offset_m);
+  const double head_err = std::abs(r.ground.heading_deg - truth.heading_deg);
   f.max_lateral_err = std::max(f.max_lateral_err, lat_err);
   f.max_heading_err = std::max(f.max_heading_err, head_err);
   EXPECT_LE(lat_err, lateral_tol_m) << "pose " << pose.lateral_offset_m << " m, " << pose.heading_deg << " deg";
@@ -223,6 +225,75 @@ double stem_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, cons
   return comb_fit_lateral_error_m(std::move(rows), 4, pose);
 }
 
+// Bent rows: one bend for all rows in the world frame, x = a_k + b y + c y^2, fitted to the true
+// leaves on the floor the detector's grid covered inside the image, each leaf point given to its
+// true row (as detect_rows' common curve fits them, but with the truth's rows and no pixels); then
+// the comb through the offsets as above. Returns the lateral error at the camera of the centre line
+// between rows -1 and 0 against pose_from_centre_line's truth; NaN with fewer than two rows.
+double bent_leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose, double near_m,
+                                     double far_m, double half_width_m) {
+  struct Sums {
+    double n = 0, y = 0, y2 = 0, y3 = 0, y4 = 0, x = 0, xy = 0, xy2 = 0;
+  };
+  std::map<int64_t, Sums> rows;
+  const double k = o.curvature_per_m;
+  for (double Y = near_m + 0.005; Y < far_m; Y += 0.01)
+    for (double X = -half_width_m + 0.005; X < half_width_m; X += 0.01) {
+      double wx = 0, wy = 0;
+      if (!in_view(o, pose, near_m, far_m, half_width_m, X, Y, wx, wy) || !synth::rows_leaf_at(o, seed, wx, wy)) continue;
+      Sums& r = rows[static_cast<int64_t>(std::floor((wx - 0.5 * k * wy * wy) / o.row_spacing_m))];
+      r.n += 1;
+      r.y += wy;
+      r.y2 += wy * wy;
+      r.y3 += wy * wy * wy;
+      r.y4 += wy * wy * wy * wy;
+      r.x += wx;
+      r.xy += wx * wy;
+      r.xy2 += wx * wy * wy;
+    }
+  cv::Matx22d A = cv::Matx22d::zeros();
+  cv::Vec2d rhs(0, 0);
+  for (auto it = rows.begin(); it != rows.end();) {
+    const Sums& r = it->second;
+    if (r.n < 200) {
+      it = rows.erase(it);
+      continue;
+    }
+    A(0, 0) += r.y2 - r.y * r.y / r.n;
+    A(0, 1) += r.y3 - r.y * r.y2 / r.n;
+    A(1, 1) += r.y4 - r.y2 * r.y2 / r.n;
+    rhs[0] += r.xy - r.y * r.x / r.n;
+    rhs[1] += r.xy2 - r.y2 * r.x / r.n;
+    ++it;
+  }
+  A(1, 0) = A(0, 1);
+  cv::Vec2d bc;
+  if (rows.size() < 2 || !cv::solve(A, rhs, bc, cv::DECOMP_SVD)) return std::nan("");
+  double n = 0, sk = 0, skk = 0, sa = 0, ska = 0;
+  for (const auto& [row, r] : rows) {
+    const double a = (r.x - bc[0] * r.y - bc[1] * r.y2) / r.n;
+    n += 1;
+    sk += static_cast<double>(row);
+    skk += static_cast<double>(row * row);
+    sa += a;
+    ska += static_cast<double>(row) * a;
+  }
+  const double d = (n * ska - sk * sa) / (n * skk - sk * sk), a0 = (sa - d * sk) / n;
+  // The fitted centre line x = (a0 - d/2) + b y + c y^2: the camera's signed distance from it, by a
+  // search along it (0.1 mm steps over 4 m about the camera).
+  const double centre = a0 - 0.5 * d;
+  double best_d2 = 1e300, best_y = pose.along_m;
+  for (double y = pose.along_m - 2; y <= pose.along_m + 2; y += 1e-4) {
+    const double dx = pose.lateral_offset_m - (centre + bc[0] * y + bc[1] * y * y), dy = pose.along_m - y;
+    if (dx * dx + dy * dy < best_d2) {
+      best_d2 = dx * dx + dy * dy;
+      best_y = y;
+    }
+  }
+  const bool right = pose.lateral_offset_m > centre + bc[0] * best_y + bc[1] * best_y * best_y;
+  return (right ? 1 : -1) * std::sqrt(best_d2) - synth::pose_from_centre_line(pose, k).lateral_offset_m;
+}
+
 // Lateral error of the detector, the leaf fit and the stem fit on each view of one field at 320 x 180
 // (the views of `furrow synth rows --seed SEED --views N --width 320 --height 180`).
 struct FieldErrors {
@@ -286,15 +357,15 @@ TEST(Rows, MaizeAt320x180AlongOneStretchTwentyFrames) {
 
 // Field 41 at 320 x 180 (`furrow synth rows --seed 41 --views 20 --width 320 --height 180`): a
 // stretch whose leaf mass is biased, every frame the same way. The near floor the rows were once
-// fitted over (6 m deep, +-1.5 m, 22 cm footprint; curved_floor now) puts it 3.5 cm off; the
-// straight rows' deep, wide floor sees enough plants to keep it within 2 cm.
+// fitted over (6 m deep, +-1.5 m, 22 cm footprint) puts it 3.5 cm off; the straight rows' deep,
+// wide floor sees enough plants to keep it within 2 cm.
 TEST(Rows, DeepWideFloorSteadiesABiasedStretch) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
   synth::RowsOptions o;
   o.camera.width = 320;
   o.camera.height = 180;
   RowOptions near;
-  near.straight_floor = near.curved_floor;
+  near.straight_floor = RowFloor{1.5, 6.0, 12.0, 0.22};
   double worst_deep = 0, worst_near = 0;
   int lines = 0;
   for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 41, 4 * o.plant_spacing_m)) {
@@ -584,9 +655,60 @@ TEST(Rows, DISABLED_LeafFitAcrossFields) {
   EXPECT_EQ(det.size(), 270u);
 }
 
+// The curved-row figures of docs/segmentation.md: `furrow synth rows --seed S --views 5 --width 320
+// --height 180 --curvature-per-m K` for S = 300 ... 315 and K = +-0.03, the detector's lateral and
+// heading error from the centre line's tangent at the camera, beside a common curve fitted to the
+// true leaves (bent_leaf_fit_lateral_error_m). 160 renders, about two minutes.
+//   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
+//     --gtest_filter='Rows.DISABLED_CurvedRowsAcrossFields'  (one command line)
+TEST(Rows, DISABLED_CurvedRowsAcrossFields) {
+  RowOptions ro;
+  ro.curved = true;
+  for (const double k : {0.03, -0.03}) {
+    synth::RowsOptions o;
+    o.camera.width = 320;
+    o.camera.height = 180;
+    o.curvature_per_m = k;
+    std::vector<double> det, leaf, head;
+    for (uint64_t seed = 300; seed <= 315; ++seed)
+      for (const synth::FarmPose& p : synth::pair_poses({}, {}, 5, seed, 4 * o.plant_spacing_m)) {
+        const RowsResult r = detect_rows(plant_mask(synth::render_rows(o, p, seed).image_bgr), camera_of(o.camera), ro);
+        EXPECT_TRUE(r.found) << r.reason;
+        if (!r.found) continue;
+        const synth::FarmPose truth = synth::pose_from_centre_line(p, k);
+        det.push_back(r.ground.lateral_m - truth.lateral_offset_m);
+        head.push_back(std::abs(r.ground.heading_deg - truth.heading_deg));
+        leaf.push_back(bent_leaf_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.active_floor().half_width_m));
+      }
+    double sd = 0, sl = 0, sdd = 0, sll = 0, sdl = 0;
+    for (size_t i = 0; i < det.size(); ++i) {
+      sd += det[i];
+      sl += leaf[i];
+      sdd += det[i] * det[i];
+      sll += leaf[i] * leaf[i];
+      sdl += det[i] * leaf[i];
+    }
+    const double m = static_cast<double>(det.size());
+    const double corr = (sdl - sd * sl / m) / std::sqrt((sdd - sd * sd / m) * (sll - sl * sl / m));
+    std::vector<double> a = det;
+    for (double& x : a) x = std::abs(x);
+    std::sort(a.begin(), a.end());
+    std::vector<double> al = leaf;
+    for (double& x : al) x = std::abs(x);
+    std::sort(al.begin(), al.end());
+    std::printf("curvature %+.2f /m: %zu frames; detector |lateral| median %.2f p95 %.2f max %.2f cm, %ld over 2 cm, heading max "
+                "%.2f deg; leaf fit median %.2f p95 %.2f max %.2f cm, %ld over 2 cm; correlation %.2f\n",
+                k, a.size(), 100 * a[a.size() / 2], 100 * a[a.size() * 95 / 100], 100 * a.back(),
+                static_cast<long>(std::count_if(a.begin(), a.end(), [](double x) { return x > 0.02; })),
+                *std::max_element(head.begin(), head.end()), 100 * al[al.size() / 2], 100 * al[al.size() * 95 / 100],
+                100 * al.back(), static_cast<long>(std::count_if(al.begin(), al.end(), [](double x) { return x > 0.02; })), corr);
+    EXPECT_EQ(det.size(), 80u);
+  }
+}
+
 // The table of docs/segmentation.md, "The floor": the navigation line's lateral error over the
 // 20-view sets of `furrow synth rows --seed S --views 20 --width 320 --height 180` on the near floor
-// straight rows were once fitted over (curved_floor: 6 m deep, 12 m range, 22 cm footprint, +-1.5 m)
+// straight rows were once fitted over (6 m deep, 12 m range, 22 cm footprint, +-1.5 m)
 // and on today's straight_floor (12 m, 14 m, 1 m, +-1.75 m). Prints a line per set and per floor;
 // 640 renders, about four minutes.
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
@@ -596,7 +718,7 @@ TEST(Rows, DISABLED_FloorOverTwentyViewSets) {
   o.camera.width = 320;
   o.camera.height = 180;
   RowOptions near;
-  near.straight_floor = near.curved_floor;
+  near.straight_floor = RowFloor{1.5, 6.0, 12.0, 0.22};
   struct Tally {
     int sets_over = 0, frames_over = 0, lines = 0;
     double sum_of_means = 0, worst = 0, worst_heading_deg = 0;
@@ -669,6 +791,97 @@ TEST(Rows, GentlyCurvedRowsFollowThePlants) {
     check_frame(img, o.camera, p, o.row_spacing_m, o.curvature_per_m, ro, f, 0.03);
   }
   report("curved maize", f);
+}
+
+// `furrow synth rows --seed 5 --views 20 --width 320 --height 180 --curvature-per-m 0.03` (the
+// poses spread over 1 m along the rows, where the bend turns their tangent by up to 1.7 degrees):
+// all of the figures on a bent field, measured from the centre line's tangent at the camera.
+TEST(Rows, CurvedRowsAt320x180TwentyFrames) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  o.curvature_per_m = 0.03;
+  RowOptions ro;
+  ro.curved = true;
+  Figures f;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 5, 4 * o.plant_spacing_m)) {
+    RowsResult r;
+    check_frame(synth::render_rows(o, p, 5), o.camera, p, o.row_spacing_m, o.curvature_per_m, ro, f, 0.02, &r);
+    EXPECT_NEAR(r.rows.front().c, 0.5 * o.curvature_per_m, 0.2 * 0.5 * o.curvature_per_m);  // the bend was kept
+  }
+  report("curved maize 320x180 seed 5", f);
+  EXPECT_EQ(f.frames, 20);
+}
+
+// A mask of discs `radius_m` wide drawn on the floor at render_rows' stems: plants that mark their
+// rows exactly (each stem within 2 cm of its row), seen through the same camera.
+cv::Mat stem_disc_mask(const synth::RowsOptions& o, uint64_t seed, const synth::FarmPose& pose, double radius_m) {
+  const GroundCamera cam = camera_of(o.camera);
+  const double h = pose.heading_deg * 3.14159265358979323846 / 180;
+  std::map<std::pair<int64_t, int64_t>, std::vector<cv::Point2d>> cells;  // stems by 25 cm cell
+  for (const synth::RowsStem& st : synth::rows_stems(o, seed, pose.lateral_offset_m - 20, pose.lateral_offset_m + 20,
+                                                     pose.along_m - 1, pose.along_m + 40))
+    cells[{static_cast<int64_t>(std::floor(st.x_m / 0.25)), static_cast<int64_t>(std::floor(st.y_m / 0.25))}].push_back(
+        {st.x_m, st.y_m});
+  cv::Mat mask = cv::Mat::zeros(o.camera.height, o.camera.width, CV_8U);
+  for (int v = 0; v < mask.rows; ++v)
+    for (int u = 0; u < mask.cols; ++u) {
+      cv::Point2d g;
+      if (!pixel_to_ground(cam, {static_cast<double>(u), static_cast<double>(v)}, g)) continue;
+      const double x = pose.lateral_offset_m + g.x * std::cos(h) + g.y * std::sin(h);
+      const double y = pose.along_m - g.x * std::sin(h) + g.y * std::cos(h);
+      const auto cx = static_cast<int64_t>(std::floor(x / 0.25)), cy = static_cast<int64_t>(std::floor(y / 0.25));
+      for (int64_t i = cx - 1; i <= cx + 1 && !mask.at<uchar>(v, u); ++i)
+        for (int64_t j = cy - 1; j <= cy + 1; ++j) {
+          const auto it = cells.find({i, j});
+          if (it == cells.end()) continue;
+          for (const cv::Point2d& st : it->second)
+            if (std::hypot(st.x - x, st.y - y) < radius_m) mask.at<uchar>(v, u) = 255;
+        }
+    }
+  return mask;
+}
+
+// Where bent rows miss 2 cm it is the plants' leaves, carried back to the camera by the bend, not
+// the fit. On field 303 (`--seed 303 --views 5 --curvature-per-m 0.03` at 320 x 180) a common
+// curve fitted to the true leaves on the floor, with no camera and no pixels, is off the same way
+// as the detector (measured +1.22 cm and +2.03 cm on average; over 16 fields the two correlate
+// at 0.67, DISABLED_CurvedRowsAcrossFields); and given plants that mark their rows, discs drawn at
+// the stems, the detector puts every frame within 0.8 cm (measured at most 0.61 cm, 0.32 cm on
+// average).
+TEST(Rows, CurvedRowsErrorIsTheLeavesNotTheFit) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "5 renders at 320 x 180 and a floor sweep; the release suite runs it";
+  synth::RowsOptions o;
+  o.camera.width = 320;
+  o.camera.height = 180;
+  o.curvature_per_m = 0.03;
+  RowOptions ro;
+  ro.curved = true;
+  double mean_det = 0, mean_leaf = 0, worst_stems = 0;
+  int n = 0;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 5, 303, 4 * o.plant_spacing_m)) {
+    const double truth = synth::pose_from_centre_line(p, o.curvature_per_m).lateral_offset_m;
+    const RowsResult r = detect_rows(plant_mask(synth::render_rows(o, p, 303).image_bgr), camera_of(o.camera), ro);
+    const RowsResult s = detect_rows(stem_disc_mask(o, 303, p, 0.08), camera_of(o.camera), ro);
+    ASSERT_TRUE(r.found && s.found) << r.reason << " / " << s.reason;
+    const double leaf = bent_leaf_fit_lateral_error_m(o, 303, p, r.near_m, r.far_m, ro.active_floor().half_width_m);
+    ASSERT_TRUE(std::isfinite(leaf));
+    const double det = r.ground.lateral_m - truth, stems = s.ground.lateral_m - truth;
+    std::printf("frame %d: detector %+.2f cm, leaf fit %+.2f cm, detector on the stems %+.2f cm\n", n, 100 * det, 100 * leaf,
+                100 * stems);
+    mean_det += det / 5;
+    mean_leaf += leaf / 5;
+    worst_stems = std::max(worst_stems, std::abs(stems));
+    ++n;
+  }
+  std::printf("field 303 bent: mean error detector %+.2f cm, leaf fit %+.2f cm; on the stems at most %.2f cm\n",
+              100 * mean_det, 100 * mean_leaf, 100 * worst_stems);
+  EXPECT_EQ(n, 5);
+  EXPECT_GT(mean_leaf, 0.01);              // the leaves themselves lie off the sown line here
+  EXPECT_GT(mean_det, 0.01);               // and the detector is off the same way
+  EXPECT_LT(mean_det - mean_leaf, 0.012);  // by not much more
+  EXPECT_LT(worst_stems, 0.008);           // with plants that mark their rows, the fit holds
 }
 
 TEST(Rows, RefusesNanOptions) {
