@@ -4,7 +4,8 @@
 # full scale, ImageMagick's identify) or when a panel has no page docs/panels/<panel>.md.
 # Panels added by anyone get a screenshot on the next run.
 #
-# Also the extra views a panel's page shows on another dataset (segmentation-rows.png).
+# Also the extra views a panel's page shows on another dataset (segmentation-rows.png,
+# segmentation-curved-rows.png).
 #
 # The pictures show a docs workspace made here from the CLI (opencv-doc's chessboards, and
 # `furrow synth` mono, aisle, maize-row and VLP-16 sets), not the built-in demo: the demo simulates its data
@@ -34,6 +35,7 @@ mkdir -p "$ws"
 "$bin" synth aisle --out "$ws/sim-aisle" --seed 9 --views 6 >/dev/null
 "$bin" synth lidar --out "$ws/sim-lidar" --seed 10 --views 3 >/dev/null
 "$bin" synth rows --out "$ws/sim-maize" --seed 7 --views 8 --width 480 --height 270 >/dev/null
+"$bin" synth rows --out "$ws/sim-curved-maize" --seed 5 --views 8 --width 480 --height 270 --curvature-per-m 0.03 >/dev/null
 python3 - "$ws" "$opencv" <<'PY'
 import json, os, sys
 ws, cv = sys.argv[1], sys.argv[2]
@@ -54,6 +56,8 @@ manifest = {
          "meta": {"masks": "sim-aisle/masks", "truth": "sim-aisle/truth.yaml", "factor": "4B-3R-2G"}},
         {"name": "simulated maize rows", "kind": "image_set", "files": listed("sim-maize/images", "", ".png"),
          "meta": {"masks": "sim-maize/masks", "truth": "sim-maize/truth.yaml", "factor": "2G-R-B"}},
+        {"name": "simulated curved maize rows", "kind": "image_set", "files": listed("sim-curved-maize/images", "", ".png"),
+         "meta": {"masks": "sim-curved-maize/masks", "truth": "sim-curved-maize/truth.yaml", "factor": "2G-R-B"}},
         {"name": "simulated VLP-16 scans", "kind": "cloud_frames", "files": listed("sim-lidar", "cloud_", ".pcd"),
          "meta": {"truth": "sim-lidar/truth.yaml"}},
         {"name": "simulated camera + VLP-16", "kind": "image_set", "files": listed("sim-lidar", "image_", ".png"),
@@ -100,6 +104,7 @@ while IFS= read -r panel; do
 done < <("$bin" screenshot --list)
 # Views a panel's page shows besides its first dataset.
 shoot Segmentation "$out/segmentation-rows.png" "simulated maize rows"
+shoot Segmentation "$out/segmentation-curved-rows.png" "simulated curved maize rows"
 
 [ "$count" -gt 0 ] || { echo "render-screenshots: FAIL: furrow screenshot --list printed no panel" >&2; exit 1; }
 [ "$failed" -eq 0 ] || exit 1

@@ -136,7 +136,8 @@ std::string SegmentationPanel::settings_key() const {
          seg::to_string(so.morphology) + std::to_string(so.morph_kernel_px) + "|" + fmt("%.1f", so.flatten_light_sigma_px) +
          fmt("s%.2f", so.smooth_sigma_px) + "|" + std::to_string(int(options_.lines)) +
          "|" + fmt("%.4f", options_.camera_height_m) + fmt("%.3f", options_.tilt_deg) + "|" +
-         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav)) + seg::to_string(options_.row_stems);
+         seg::to_string(options_.navigation) + std::to_string(int(options_.row_nav)) + seg::to_string(options_.row_stems) +
+         (options_.curved_rows ? "c" : "");
 }
 
 seg::SequenceOptions SegmentationPanel::analysis_options() const {
@@ -146,6 +147,7 @@ seg::SequenceOptions SegmentationPanel::analysis_options() const {
   a.navigation = options_.navigation;
   a.rows.nav = options_.row_nav;
   a.rows.stems = options_.row_stems;
+  a.rows.curved = options_.curved_rows;
   a.camera_height_m = options_.camera_height_m;
   a.tilt_deg = options_.tilt_deg;
   a.max_width_px = std::min(options_.max_width_px, live_max_width_px_);
@@ -185,6 +187,7 @@ void SegmentationPanel::open_source(AppContext& context, const dataset::CaptureS
   // A simulated scene says what it is: crop rows or an aisle, and where its camera sits.
   if (const std::optional<seg::SceneSetup> scene = seg::read_scene_setup(spec.truth)) {
     options_.navigation = scene->navigation();
+    options_.curved_rows = scene->curvature_per_m != 0;
     if (scene->camera_height_m > 0) options_.camera_height_m = scene->camera_height_m, options_.tilt_deg = scene->tilt_deg;
   }
   reader_->open(spec);
@@ -1128,6 +1131,11 @@ void SegmentationPanel::draw_controls(AppContext& context) {
          "of floor 4.5 m ahead (about 1280 x 720 from the maize rig) and the plants are blades, not solid heads such as "
          "lettuce; the leaf mass otherwise, where the stems are worse. A preview reduced for speed switches to the leaf "
          "mass (docs/segmentation.md).");
+    row_label("Bend");
+    if (ImGui::Checkbox("curved rows##rowcurved", &options_.curved_rows)) changed = true;
+    help("Let the rows bend: one bend for all rows over a floor 12 m deep and 2.5 m either side, kept when it is real "
+         "(its sagitta at least 5 % of the spacing), and the line's heading taken from its tangent at the camera. Set "
+         "from a simulated dataset whose rows bend.");
   } else {
     row_label("Method");
     int lc = static_cast<int>(options_.lines);

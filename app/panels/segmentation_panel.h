@@ -34,6 +34,7 @@ struct SegPanelOptions {
   LineChoice lines = LineChoice::Triangle;          // Navigation::Aisle: which methods
   seg::RowNavMode row_nav = seg::RowNavMode::Between;  // Navigation::Rows: between two rows or along one
   seg::RowStems row_stems = seg::RowStems::Auto;  // Navigation::Rows: fit to the stems, the leaf mass, or by resolution
+  bool curved_rows = false;         // Navigation::Rows: the rows may bend (RowOptions::curved); set from a bent scene
   double camera_height_m = 0.45;    // optical centre above the floor
   double tilt_deg = 8.0;            // optical axis below the horizontal
   bool show_mask = true;            // mask overlay on the image

@@ -147,6 +147,10 @@ std::optional<SceneSetup> read_scene_setup(const fs::path& truth_file) {
       s.pose_rejected = !f["camera_height_m"].empty() || !f["tilt_deg"].empty();
       s.camera_height_m = s.tilt_deg = 0;
     }
+    if (number("curvature_per_m")) {
+      const double k = static_cast<double>(f["curvature_per_m"]);
+      if (std::isfinite(k) && std::abs(k) < 1) s.curvature_per_m = k;
+    }
     return s;
   } catch (const cv::Exception&) {
     return std::nullopt;  // not a synth truth file

@@ -125,6 +125,7 @@ struct SceneSetup {
   std::string scene;
   double camera_height_m = 0, tilt_deg = 0;  // 0, 0: no usable pose in the file
   bool pose_rejected = false;                 // the file gave a pose, but not a usable one
+  double curvature_per_m = 0;                 // the rows bend (synth --curvature-per-m); 0 straight or unreadable
   Navigation navigation() const { return scene == "rows" || scene == "beds" ? Navigation::Rows : Navigation::Aisle; }
 };
 std::optional<SceneSetup> read_scene_setup(const std::filesystem::path& truth_file);

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
@@ -13,6 +15,7 @@
 #include "app/shell/shell.h"
 #include "core/io/workspace.h"
 #include "core/synth/farm_dataset.h"
+#include "core/synth/farm_scene.h"
 
 namespace fs = std::filesystem;
 using furrow::app::HeadlessWorkbench;
@@ -169,6 +172,54 @@ TEST_F(SegmentationRowsPanelTest, StemsSwitchRefitsTheRows) {
   bench.render(3);
   ASSERT_TRUE(panel->analysis() && panel->analysis()->rows);
   EXPECT_EQ(panel->analysis()->rows->ground.lateral_m, leaf_lateral_m);
+}
+
+// A scene whose rows bend says so: the panel turns Bend on, fits one bend for all rows, and
+// measures the line from its tangent at the camera; Bend off fits straight rows to the same frame.
+TEST_F(SegmentationRowsPanelTest, ABentSceneTurnsOnCurvedRowsAndTheLineFollowsTheBend) {
+  furrow::synth::FarmDatasetOptions o;
+  o.kind = furrow::synth::FarmSceneKind::Rows;
+  o.rows.camera.width = 320;
+  o.rows.camera.height = 180;
+  o.rows.curvature_per_m = 0.03;
+  o.seed = 5;
+  const furrow::synth::FarmPose pose{0.06, -4.0, 1.5};
+  o.poses = {pose};
+  furrow::synth::write_farm_dataset(dir_ / "bent", o);
+  furrow::io::Workspace w = furrow::io::Workspace::create(dir_ / "bent");
+  furrow::io::Dataset d;
+  d.name = "bent maize";
+  d.kind = furrow::io::DatasetKind::ImageSet;
+  d.files = {"images/000.png"};
+  d.meta = {{"masks", "masks"}, {"truth", "truth.yaml"}, {"factor", "2G-R-B"}};
+  w.add_dataset(d);
+  w.save();
+
+  HeadlessWorkbench bench(1400, 900, settings_);
+  ASSERT_TRUE(bench.shell().open_workspace(dir_ / "bent"));
+  bench.shell().focus("Segmentation");
+  bench.render(4);
+  auto* panel = dynamic_cast<SegmentationPanel*>(bench.shell().find_panel("Segmentation"));
+  ASSERT_NE(panel, nullptr);
+  EXPECT_TRUE(panel->options().curved_rows);
+  ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
+  const furrow::seg::RowsResult bent = *panel->analysis()->rows;
+  save_png("segpanel_bent_rows.png", bench.render(2));
+  const furrow::synth::FarmPose truth = furrow::synth::pose_from_centre_line(pose, 0.03);
+  EXPECT_NEAR(bent.rows.front().c, 0.015, 0.003);  // the bend kept, near the sown kappa / 2
+  EXPECT_NEAR(bent.ground.lateral_m, truth.lateral_offset_m, 0.02);
+  EXPECT_NEAR(bent.ground.heading_deg, truth.heading_deg, 1.0);
+
+  auto opts = panel->options();
+  opts.curved_rows = false;
+  panel->set_options(opts);
+  bench.render(3);
+  ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
+  const furrow::seg::RowsResult straight = *panel->analysis()->rows;
+  EXPECT_EQ(straight.rows.front().c, 0.0);
+  std::printf("bent frame: heading error %.2f deg with Bend, %.2f deg without\n", bent.ground.heading_deg - truth.heading_deg,
+              straight.ground.heading_deg - truth.heading_deg);
+  EXPECT_GT(std::abs(straight.ground.heading_deg - truth.heading_deg), 2.0);  // a straight fit averages the bend
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <fstream>
 
 #include "core/dataset/image_sets.h"
 #include "core/synth/farm_dataset.h"
@@ -65,6 +66,31 @@ TEST(Sequence, FollowsTheTrueOffsetOfARenderedAisle) {
   fs::remove_all(d);
 }
 
+// A bent scene says so (the panel then fits curved rows); a curvature that is no number is none.
+TEST(Sequence, ABentSceneSaysItsRowsBend) {
+  const fs::path d = fs::temp_directory_path() / ("furrow-sequence-bent-" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  synth::FarmDatasetOptions o;
+  o.kind = synth::FarmSceneKind::Beds;
+  o.beds.camera.width = 32;
+  o.beds.camera.height = 24;
+  o.beds.supersample = 1;
+  o.beds.curvature_per_m = -0.02;
+  o.poses = {synth::FarmPose{0.05, 2.0, 1.5}};
+  const synth::FarmDatasetReport rep = synth::write_farm_dataset(d, o);
+  const std::optional<SceneSetup> setup = read_scene_setup(rep.truth_path);
+  ASSERT_TRUE(setup.has_value());
+  EXPECT_EQ(setup->navigation(), Navigation::Rows);
+  EXPECT_DOUBLE_EQ(setup->curvature_per_m, -0.02);
+  for (const char* bad : {".nan", ".inf", "3.0"}) {
+    std::ofstream(d / "bad.yaml") << "%YAML:1.0\n---\nscene: beds\ncurvature_per_m: " << bad << "\n";
+    const std::optional<SceneSetup> b = read_scene_setup(d / "bad.yaml");
+    ASSERT_TRUE(b.has_value()) << bad;
+    EXPECT_EQ(b->curvature_per_m, 0.0) << bad;
+  }
+  fs::remove_all(d);
+}
+
 TEST(Sequence, CropRowNavigationFollowsTheTruePoseOfRenderedMaize) {
   const fs::path d = fs::temp_directory_path() / ("furrow-sequence-rows-" + std::to_string(::getpid()));
   fs::remove_all(d);
@@ -82,6 +108,7 @@ TEST(Sequence, CropRowNavigationFollowsTheTruePoseOfRenderedMaize) {
   EXPECT_EQ(setup->navigation(), Navigation::Rows);
   EXPECT_DOUBLE_EQ(setup->camera_height_m, o.rows.camera.height_m);
   EXPECT_DOUBLE_EQ(setup->tilt_deg, o.rows.camera.tilt_deg);
+  EXPECT_EQ(setup->curvature_per_m, 0.0);  // straight rows write no curvature
   EXPECT_FALSE(read_scene_setup({}).has_value());
 
   dataset::ImageMaskSet set = dataset::ImageMaskSet::from_folders(d / "images", d / "masks");
