@@ -506,6 +506,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
            (1 - a) * b * votes.at<float>(i0 + 1, j0) + a * b * votes.at<float>(i0 + 1, j0 + 1);
   };
   std::vector<std::vector<cv::Vec3d>> row_points;  // (t, s, w) of the cells each row was fitted to
+  std::vector<cv::Vec2d> stems_found;              // (t, s) of the stems the rows were fitted to
   // The plant cells in the row frame, once: each row's passes look only at these.
   struct PlantCell {
     double s, t;
@@ -522,8 +523,10 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       plants.push_back({x * c_psi + y * s_psi, -x * s_psi + y * c_psi, x, y, b[j]});
     }
   }
-  // One tooth's row: its curve into `row`, the (t, s, w) it was last fitted to into `last_points`.
-  const auto fit_tooth = [&](const Tooth& tooth, CropRow& row, std::vector<cv::Vec3d>& last_points) {
+  // One tooth's row: its curve into `row`, the (t, s, w) it was last fitted to into `last_points`,
+  // the (t, s) of the stems among them (with the stems) into `last_stems`.
+  const auto fit_tooth = [&](const Tooth& tooth, CropRow& row, std::vector<cv::Vec3d>& last_points,
+                             std::vector<cv::Vec2d>& last_stems) {
     row.a = tooth.s;
     row.support = tooth.support;
     // Three passes over the cells within 0.4 spacing of the current curve, weighted by their
@@ -532,6 +535,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     // With stems the last pass runs twice: the second drops the stems the first left far off.
     bool ok = true, bend = false;
     double stem_trim_m = 1e300;
+    size_t first_stem = 0;  // the stems follow the cells in the points
     const int passes = out.used_stems ? 4 : 3;
     for (int run = 0; run < passes && ok; ++run) {
       const int pass = std::min(run, 2);
@@ -555,7 +559,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
         t_min = std::min(t_min, t);
         t_max = std::max(t_max, t);
       }
-      const size_t first_stem = pts.size();  // the stems follow the cells in pts
+      first_stem = pts.size();
       if (use_stems) {
         StemPeakOptions peak;
         peak.band_m = 0.15 * spacing;
@@ -590,20 +594,25 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
         }
       }
     }
+    last_stems.clear();
+    if (out.used_stems)
+      for (size_t q = first_stem; q < last_points.size(); ++q) last_stems.emplace_back(last_points[q][0], last_points[q][1]);
     return ok;
   };
   // Each tooth's row is fitted on its own (in parallel), then kept in the teeth's order.
   std::vector<CropRow> fitted(teeth.size());
   std::vector<std::vector<cv::Vec3d>> fitted_points(teeth.size());
+  std::vector<std::vector<cv::Vec2d>> fitted_stems(teeth.size());
   std::vector<char> fitted_ok(teeth.size(), 0);
   cv::parallel_for_(cv::Range(0, static_cast<int>(teeth.size())), [&](const cv::Range& range) {
     for (int q = range.start; q < range.end; ++q)
-      fitted_ok[q] = teeth[q].support >= o.min_row_support * max_support && fit_tooth(teeth[q], fitted[q], fitted_points[q]);
+      fitted_ok[q] = teeth[q].support >= o.min_row_support * max_support && fit_tooth(teeth[q], fitted[q], fitted_points[q], fitted_stems[q]);
   });
   for (size_t q = 0; q < teeth.size(); ++q)
     if (fitted_ok[q]) {
       out.rows.push_back(fitted[q]);
       row_points.push_back(std::move(fitted_points[q]));
+      stems_found.insert(stems_found.end(), fitted_stems[q].begin(), fitted_stems[q].end());
     }
   // Rows are parallel on the floor: one slope (and, when most rows bend, one bend) for all of
   // them with each row's own offset, so every row's plants set the direction the navigation
@@ -654,11 +663,23 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       const double footprint_m = o.cell_m / std::max(1e-9, std::abs(p0.y - p1.y));
       row_weight[i] = static_cast<float>(std::min(1.0, o.curved_footprint_m / footprint_m));
     }
+    // With the stems, as each row's own fit: the stems it found up to stem_depth_m, and beyond,
+    // the cells weighted by their votes.
     std::vector<FloorPlant> floor_plants;
-    floor_plants.reserve(plants.size());
+    floor_plants.reserve(plants.size() + stems_found.size());
+    for (const cv::Vec2d& st : stems_found)
+      floor_plants.push_back({static_cast<float>(st[1] * c_psi - st[0] * s_psi), static_cast<float>(st[1] * s_psi + st[0] * c_psi),
+                              static_cast<float>(o.stem_weight_cells)});
     for (const PlantCell& k : plants) {
+      if (out.used_stems && k.y < o.stem_depth_m) continue;
       const int i = std::clamp(static_cast<int>((k.y - out.near_m) / o.cell_m), 0, ny - 1);
-      floor_plants.push_back({k.x, k.y, k.w * row_weight[i]});
+      float w = k.w * row_weight[i];
+      if (out.used_stems) {
+        int gi = 0, gj = 0;
+        w *= grid_index(k.x, k.y, gi, gj) ? static_cast<float>(votes.at<float>(gi, gj) / mean_vote) : 0.0f;
+        if (w <= 0) continue;
+      }
+      floor_plants.push_back({k.x, k.y, w});
     }
     const auto on_floor = [&](double X, double Y) {
       int i = 0, j = 0;

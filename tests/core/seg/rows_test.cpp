@@ -884,6 +884,38 @@ TEST(Rows, CurvedRowsErrorIsTheLeavesNotTheFit) {
   EXPECT_LT(worst_stems, 0.008);           // with plants that mark their rows, the fit holds
 }
 
+// At 1280 x 720 the stems resolve what the leaf mass blurs, for bent rows too: the common curve
+// is fitted to the stems each row found up to 4.5 m and to the vote-weighted cells beyond. Field
+// 303 (`--seed 303 --views 3 --curvature-per-m 0.03`, one ray a pixel here): the leaf mass leaves
+// the line 1.4 cm off on average, the stems 0.4 cm (measured 1.15 and 0.34 cm with the CLI's
+// 2 x 2 rays; over 16 fields and 36 frames the stems took the worst frame from 2.08 to 1.92 cm).
+TEST(Rows, CurvedRowsAt1280x720FitTheStems) {
+  if (test::kUnderSanitizer) GTEST_SKIP() << "3 renders at 1280 x 720; the release suite runs it";
+  synth::RowsOptions o;  // 1280 x 720
+  o.supersample = 1;
+  o.curvature_per_m = 0.03;
+  RowOptions stems, leaves;
+  stems.curved = leaves.curved = true;
+  leaves.stems = RowStems::Off;
+  double mean_stems = 0, mean_leaves = 0;
+  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 3, 303, 4 * o.plant_spacing_m)) {
+    const cv::Mat mask = plant_mask(synth::render_rows(o, p, 303).image_bgr);
+    const RowsResult s = detect_rows(mask, camera_of(o.camera), stems), l = detect_rows(mask, camera_of(o.camera), leaves);
+    ASSERT_TRUE(s.found && l.found) << s.reason << " / " << l.reason;
+    EXPECT_TRUE(s.used_stems && !l.used_stems);
+    const synth::FarmPose truth = synth::pose_from_centre_line(p, o.curvature_per_m);
+    const double es = std::abs(s.ground.lateral_m - truth.lateral_offset_m), el = std::abs(l.ground.lateral_m - truth.lateral_offset_m);
+    std::printf("field 303 at 1280 x 720: stems %.2f cm, leaf mass %.2f cm\n", 100 * es, 100 * el);
+    EXPECT_LE(es, 0.02);
+    EXPECT_LE(std::abs(s.ground.heading_deg - truth.heading_deg), 1.0);
+    mean_stems += es / 3;
+    mean_leaves += el / 3;
+  }
+  EXPECT_LT(mean_stems, 0.006);
+  EXPECT_GT(mean_leaves, 0.008);
+  EXPECT_LT(mean_stems, 0.6 * mean_leaves);
+}
+
 TEST(Rows, RefusesNanOptions) {
   const GroundCamera cam = ground_camera_from_fov(160, 90, 78, 1.0, 25);
   RowOptions o;
