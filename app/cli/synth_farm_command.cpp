@@ -60,8 +60,8 @@ void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSc
       ->check(CLI::Range(-1e4, 1e4));
   if (!aisle)
     cmd->add_option("--curvature-per-m", a->curvature_per_m,
-                    "Bend the rows: x = x_row + curvature/2 * y^2 (default 0, straight); truth.yaml then gives the "
-                    "pose from the centre line at the camera")
+                    "Bend the rows: x = x_row + curvature/2 * y^2 (default 0, straight); the offsets and headings are then "
+                    "from the bent centre line at each view's place along it, as truth.yaml gives them")
         ->check(CLI::Range(-0.2, 0.2));
   cmd->callback([&context, a, kind, aisle, beds] {
     synth::FarmDatasetOptions o;
@@ -85,7 +85,10 @@ void add_farm_subcommand(CLI::App& group, CommandContext& context, synth::FarmSc
                                 aisle  ? o.aisle.lamp_spacing_m
                                 : beds ? 4 * o.beds.plant_spacing_m
                                        : 4 * o.rows.plant_spacing_m);
-    for (synth::FarmPose& p : o.poses) p.along_m += a->along_m;
+    for (synth::FarmPose& p : o.poses) {
+      p.along_m += a->along_m;
+      p = synth::pose_along_centre_line(p, a->curvature_per_m);  // bent rows: from the line where the view is
+    }
     const synth::FarmDatasetReport r = synth::write_farm_dataset(a->out, o);
     std::cout << "wrote " << r.images_written << " images, masks and " << r.truth_path.string() << " in "
               << static_cast<int>(r.ms) << " ms\n";

@@ -82,11 +82,19 @@ CommonCurveResult fit_common_curve(const std::vector<FloorPlant>& plants, const 
   out.psi_rad = psi_rad;
   out.rows = rows_in;
   const size_t R = rows_in.size();
-  if (R < 2 || plants.empty() || !(o.spacing_m > 0) || !(o.check_step_m > 0) || !(o.far_m > o.near_m)) return out;
+  const auto positive = [](double v) { return std::isfinite(v) && v > 0; };
+  if (R < 2 || plants.empty() || !positive(o.spacing_m) || !positive(o.check_step_m) || !positive(o.window) ||
+      !positive(o.kernel) || !std::isfinite(o.near_m) || !std::isfinite(o.far_m) || !(o.far_m > o.near_m))
+    return out;
   const double window_m = o.window * o.spacing_m, kernel_m = o.kernel * o.spacing_m;
   // Rows' t spans the floor ahead, widened by the farthest cell across (the frame is turned).
+  // Cells that are no numbers, or weigh nothing or less, take no part.
+  std::vector<FloorPlant> cells;
+  cells.reserve(plants.size());
+  for (const FloorPlant& p : plants)
+    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.w) && p.w > 0) cells.push_back(p);
   double reach = 0;
-  for (const FloorPlant& p : plants) reach = std::max(reach, static_cast<double>(std::abs(p.x)));
+  for (const FloorPlant& p : cells) reach = std::max(reach, static_cast<double>(std::abs(p.x)));
   const double t_lo = o.near_m - reach - 1, t_hi = o.far_m + reach + 1;
   // Nothing allocated blindly: a window check of more than a million steps (1 cm over 10 km) is
   // not a floor in view.
@@ -95,6 +103,7 @@ CommonCurveResult fit_common_curve(const std::vector<FloorPlant>& plants, const 
   const int nt = static_cast<int>(steps);
   constexpr int kChunks = 16;  // fixed, and summed in order: the same result on any thread count
 
+  if (cells.empty()) return out;
   std::vector<CropRow> rows = rows_in;
   double psi = psi_rad;
   for (int pass = 0; pass < o.max_passes; ++pass) {
@@ -124,13 +133,14 @@ CommonCurveResult fit_common_curve(const std::vector<FloorPlant>& plants, const 
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int p, int q) { return rows[p].a < rows[q].a; });
     std::vector<Moments> chunk_moments(kChunks * R);
-    const size_t N = plants.size();
+    const size_t N = cells.size();
     cv::parallel_for_(cv::Range(0, kChunks), [&](const cv::Range& range) {
       for (int ch = range.start; ch < range.end; ++ch) {
         Moments* m = &chunk_moments[ch * R];
         for (size_t i = N * ch / kChunks; i < N * (ch + 1) / kChunks; ++i) {
-          const FloorPlant& p = plants[i];
+          const FloorPlant& p = cells[i];
           const double s = p.x * cp + p.y * sp, t = -p.x * sp + p.y * cp;
+          if (!(t >= t_lo && t <= t_hi)) continue;  // before rounding to an index
           const int q = static_cast<int>(std::lround((t - t_lo) / o.check_step_m));
           if (q < 0 || q >= nt) continue;
           const auto above = std::lower_bound(order.begin(), order.end(), s,

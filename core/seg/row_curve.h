@@ -5,8 +5,8 @@
 // field, and at the camera the line was off by up to 6.5 cm (docs/segmentation.md, "Curved rows").
 //
 // Three things keep the common fit unbiased:
-//  - the frame is turned, every pass, to the rows' tangent at the camera's floor point (t = 0),
-//    where a bend seen from a turned camera is a parabola and not a tilted one;
+//  - from the second pass on, the frame is turned to the rows' tangent at the camera's floor point
+//    (t = 0), where a bend seen from a turned camera is a parabola and not a tilted one;
 //  - a row counts its cells only where its whole window lies on the floor the image sees, so a
 //    row that leaves the image or the grid is not pulled back inside it;
 //  - a cell counts less where one image row spans more floor than a plant (far away), in

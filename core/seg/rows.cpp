@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
@@ -219,7 +220,8 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
   require(fl.half_width_m <= 20 && fl.max_range_m <= 100, "bird's-eye grid limited to +-20 m across and 100 m ahead");
   require(o.min_spacing_m > 0.05 && o.max_spacing_m > o.min_spacing_m, "row spacing range must be 0.05 m < min < max");
   require(o.cell_m >= 0.002 && o.cell_m <= 0.1, "bird's-eye cell must be 2 mm to 10 cm");
-  require(o.curved_seed_depth_m > 0 && o.curved_footprint_m > 0, "curved rows' seed depth and footprint must be positive");
+  require(o.curved_seed_depth_m > 0 && o.curved_seed_depth_m <= 100 && o.curved_footprint_m > 0,
+          "curved rows' seed depth must be in (0, 100] m and their footprint positive");
   require(fl.half_width_m > 0 && fl.depth_m > 0 && fl.max_range_m > 0 && fl.max_footprint_m > 0, "bird's-eye extent must be positive");
   require(camera.height_m > 0, "camera height must be positive (metres above the floor)");
   require(o.stem_depth_m > 0 && o.stem_depth_m <= 100 && o.stem_weight_cells > 0 && o.stem_weight_cells <= 1e6 &&
@@ -332,8 +334,8 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
 
   // Curved rows: heading, spacing and each row's own fit over the near floor only (a straight
   // projection of bent rows blurs farther off); the common curve then uses all of it.
-  const double seed_far_m = o.curved ? out.near_m + o.curved_seed_depth_m : out.far_m;
-  const int seed_rows = std::min(ny, static_cast<int>(std::ceil((seed_far_m - out.near_m) / o.cell_m)));
+  const double seed_far_m = o.curved ? out.near_m + o.curved_seed_depth_m : std::numeric_limits<double>::infinity();
+  const int seed_rows = o.curved ? static_cast<int>(std::min<double>(ny, std::ceil(o.curved_seed_depth_m / o.cell_m))) : ny;
 
   // 1. Heading: sharpest perpendicular projection, coarse then fine.
   const double reach = fl.half_width_m + out.far_m;
@@ -682,8 +684,9 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       floor_plants.push_back({k.x, k.y, w});
     }
     const auto on_floor = [&](double X, double Y) {
-      int i = 0, j = 0;
-      return std::isfinite(X) && std::isfinite(Y) && grid_index(X, Y, i, j) && in_image(i, j);
+      int i = 0, j = 0;  // bounded first: grid_index rounds to int
+      return std::abs(X) <= fl.half_width_m + 1 && Y >= out.near_m - 1 && Y <= out.far_m + 1 && grid_index(X, Y, i, j) &&
+             in_image(i, j);
     };
     CommonCurveOptions co;
     co.spacing_m = spacing;
@@ -693,12 +696,13 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     CommonCurveResult curve = fit_common_curve(floor_plants, out.rows, best_psi, on_floor, co);
     const double length = out.far_m - out.near_m;
     if (curve.ok && std::abs(curve.rows[0].c) * length * length / 4 < 0.05 * spacing) {
-      co.bend = false;
-      const CommonCurveResult straight = fit_common_curve(floor_plants, curve.rows, curve.psi_rad, on_floor, co);
-      if (straight.ok) curve = straight;
+      co.bend = false;  // no bend to keep: one slope, or (if that fails) the rows as they came
+      curve = fit_common_curve(floor_plants, curve.rows, curve.psi_rad, on_floor, co);
     }
     if (curve.ok) {
       out.rows = curve.rows;
+      // A row the common curve left where it was (too few cells) may now sit out of order.
+      std::sort(out.rows.begin(), out.rows.end(), [](const CropRow& p, const CropRow& q) { return p.a < q.a; });
       best_psi = curve.psi_rad;
       c_psi = std::cos(best_psi);
       s_psi = std::sin(best_psi);

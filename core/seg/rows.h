@@ -107,7 +107,8 @@ struct RowsResult {
   std::string reason;                   // why no navigation line (rows may still be listed)
   double spacing_m = 0;                 // estimated (or the hint)
   double rows_heading_deg = 0;          // camera heading relative to the rows (same sign as GroundLine);
-                                        // curved: to their tangent at the camera
+                                        // curved: to their tangent at the camera (to within
+                                        // the common curve's last turn)
   std::vector<CropRow> rows;            // left to right
   int left_row = -1, right_row = -1;    // the rows the navigation line runs between (equal: straddled;
                                         // -1 with a line found: that row was filled in)

@@ -92,7 +92,8 @@ struct BedsShader {
 
 FarmImage render_beds(const BedsOptions& options, const FarmPose& pose, uint64_t seed) {
   require(options.row_spacing_m > 0.2 && options.plant_spacing_m > 0.1, "bed row spacing must exceed 0.2 m, plant spacing 0.1 m");
-  return farm::render_between_rows("beds", options.camera, options.row_spacing_m, pose, options.light, options.supersample,
+  return farm::render_between_rows("beds", options.camera, options.row_spacing_m, options.curvature_per_m, pose, options.light,
+                                   options.supersample,
                                    options.noise_sigma, seed + 7, BedsShader{options, seed});
 }
 

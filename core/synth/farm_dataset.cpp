@@ -1,6 +1,7 @@
 // Farm dataset writer: renders each pose and writes images, masks and truth.yaml atomically.
 #include "core/synth/farm_dataset.h"
 
+#include <cmath>
 #include <cstdio>
 #include <vector>
 
@@ -83,6 +84,7 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
   fs << "exposure" << light.exposure << "colour_temperature_k" << light.colour_temperature_k << "shadow_strength"
      << light.shadow_strength;
   const double curvature_per_m = aisle ? 0.0 : beds ? options.beds.curvature_per_m : options.rows.curvature_per_m;
+  const double row_spacing_m = beds ? options.beds.row_spacing_m : options.rows.row_spacing_m;
   if (curvature_per_m != 0) fs << "curvature_per_m" << curvature_per_m;
   fs << "sign_convention"
      << "lateral_offset_m > 0: camera right of the centre line; heading_deg > 0: camera turned right";
@@ -101,17 +103,19 @@ FarmDatasetReport write_farm_dataset(const std::filesystem::path& out_dir, const
     fs << "{";
     fs << "file" << (std::string("images/") + name) << "mask" << (std::string("masks/") + name);
     // Bent rows: the truth is the pose from the centre line at the camera; the pose rendered too.
-    const FarmPose truth = pose_from_centre_line(pose, curvature_per_m);
+    const FarmPose truth = pose_from_centre_line(pose, curvature_per_m, row_spacing_m);
     fs << "lateral_offset_m" << truth.lateral_offset_m << "heading_deg" << truth.heading_deg << "along_m" << pose.along_m;
     if (curvature_per_m != 0)
       fs << "camera_x_m" << pose.lateral_offset_m << "camera_heading_deg" << pose.heading_deg;
     cv::Vec4d nav = img.nav_line_px;
     if (curvature_per_m != 0) {
-      // The bent centre line's points 1 m and 5 m farther along the rows than the camera.
+      // The points of the bent centre line the camera stands between (x = m spacing + k/2 y^2)
+      // 1 m and 5 m farther along the rows than the camera.
       cv::Point2d p1, p5;
-      const double y1 = pose.along_m + 1, y5 = pose.along_m + 5;
-      if (project_floor_point(cam, pose, 0.5 * curvature_per_m * y1 * y1, y1, p1) &&
-          project_floor_point(cam, pose, 0.5 * curvature_per_m * y5 * y5, y5, p5))
+      const double y1 = pose.along_m + 1, y5 = pose.along_m + 5, k = curvature_per_m;
+      const double m = std::round((pose.lateral_offset_m - 0.5 * k * pose.along_m * pose.along_m) / row_spacing_m);
+      if (project_floor_point(cam, pose, m * row_spacing_m + 0.5 * k * y1 * y1, y1, p1) &&
+          project_floor_point(cam, pose, m * row_spacing_m + 0.5 * k * y5 * y5, y5, p5))
         nav = {p1.x, p1.y, p5.x, p5.y};
     }
     fs << "nav_line_px" << std::vector<double>{nav[0], nav[1], nav[2], nav[3]};

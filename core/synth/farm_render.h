@@ -159,15 +159,17 @@ FarmImage render(const FarmCamera& cam, const FarmPose& pose, const FarmLight& l
 }
 
 // The crop scenes (maize rows, vegetable beds): the camera stands between two rows, so the pose
-// must keep it there; then the shared render. `scene` names the scene in the messages.
+// must keep it there (bent rows: the two beside it, its heading from their tangent); then the
+// shared render. `scene` names the scene in the messages.
 template <typename ShadeFn>
-FarmImage render_between_rows(const std::string& scene, const FarmCamera& camera, double row_spacing_m, const FarmPose& pose,
-                              const FarmLight& light, int supersample, double noise_sigma, uint64_t noise_seed,
-                              ShadeFn&& shade) {
+FarmImage render_between_rows(const std::string& scene, const FarmCamera& camera, double row_spacing_m, double curvature_per_m,
+                              const FarmPose& pose, const FarmLight& light, int supersample, double noise_sigma,
+                              uint64_t noise_seed, ShadeFn&& shade) {
   require(camera.width >= 16 && camera.height >= 16, scene + " image must be at least 16x16 pixels");
-  require(std::abs(pose.lateral_offset_m) < 0.5 * row_spacing_m,
+  const FarmPose rows = pose_from_centre_line(pose, curvature_per_m, row_spacing_m);
+  require(std::abs(rows.lateral_offset_m) < 0.5 * row_spacing_m,
           "lateral offset must keep the camera between the two rows (|offset| < half the row spacing)");
-  require(std::abs(pose.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
+  require(std::abs(rows.heading_deg) < 45, "heading must be within +-45 degrees of the rows");
   return render(camera, pose, light, supersample, noise_sigma, view_noise_seed(noise_seed, pose), shade);
 }
 

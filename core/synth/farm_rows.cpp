@@ -154,7 +154,8 @@ std::vector<RowsStem> rows_stems(const RowsOptions& options, uint64_t seed, doub
 
 FarmImage render_rows(const RowsOptions& options, const FarmPose& pose, uint64_t seed) {
   check_spacing(options);
-  return farm::render_between_rows("rows", options.camera, options.row_spacing_m, pose, options.light, options.supersample,
+  return farm::render_between_rows("rows", options.camera, options.row_spacing_m, options.curvature_per_m, pose, options.light,
+                                   options.supersample,
                                    options.noise_sigma, seed, RowsShader{options, seed});
 }
 

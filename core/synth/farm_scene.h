@@ -111,11 +111,18 @@ std::vector<RowsStem> rows_stems(const RowsOptions& options, uint64_t seed, doub
 // so the camera at x = 0 stands between rows -1 and 0.
 double crop_row_x_m(int k, double y_m, double row_spacing_m, double curvature_per_m);
 
-// The camera's pose from the centre line of bent rows, x = curvature/2 * y^2 (between rows -1
-// and 0): lateral_offset_m its signed distance from the line (+ right), heading_deg its heading from
-// the line's tangent at the foot of that distance (+ turned right), along_m that foot's y. What a
-// navigation line at the camera measures; with no bend, the pose itself.
-FarmPose pose_from_centre_line(const FarmPose& pose, double curvature_per_m);
+// The camera's pose from the centre line of bent rows it stands between, x = m * spacing +
+// curvature/2 * y^2 (m = 0 between rows -1 and 0; far along a bend the camera's world x lies
+// between other rows): lateral_offset_m its signed distance from the line (+ right), heading_deg its
+// heading from the line's tangent at the foot of that distance (+ turned right), along_m that
+// foot's y. What a navigation line at the camera measures; with no bend, the pose itself. Throws
+// furrow::Error for input that is no number or a bend whose radius is under one row spacing.
+FarmPose pose_from_centre_line(const FarmPose& pose, double curvature_per_m, double row_spacing_m);
+
+// The inverse, on the centre line between rows -1 and 0: the world pose of a camera
+// `from_line.lateral_offset_m` right of x = curvature/2 * y^2 at y = from_line.along_m, turned
+// `from_line.heading_deg` from its tangent there. With no bend, the pose itself.
+FarmPose pose_along_centre_line(const FarmPose& from_line, double curvature_per_m);
 
 // Pixel where the floor point (x_m, y_m) (world frame) appears; false when it is behind the camera.
 bool project_floor_point(const FarmCamera& camera, const FarmPose& pose, double x_m, double y_m, cv::Point2d& pixel);

@@ -279,25 +279,30 @@ TEST(Cli, RowsFloorFlagsAndRowFillingReachTheDetector) {
   EXPECT_NE(n.output.find("a row is missing"), std::string::npos) << n.output;
 }
 
-// Bent rows from the CLI: truth.yaml gives the curvature and each pose from the centre line at the
-// camera (the rendered pose beside it), and `rows --curved` measures the same.
+// Bent rows from the CLI: the offset and heading asked for are from the bent centre line where the
+// view is, 20 m along a 0.03 /m bend (the rows there have moved 6 m and turned 31 degrees);
+// truth.yaml gives them back with the rendered world pose beside them, and `rows --curved`
+// measures the same.
 TEST(Cli, SynthBentRowsAndCurvedRowsAgreeOnTheTruth) {
   const fs::path dir = fs::path(FURROW_TEST_OUTPUT_DIR) / "cli_bent_rows";
   fs::remove_all(dir);
   const CliRun s = run_furrow("synth rows --out '" + dir.string() +
-                              "' --seed 5 --offset-m 0.1 --heading-deg 3 --along-m 2 --width 320 --height 180 "
+                              "' --seed 5 --offset-m 0.1 --heading-deg 3 --along-m 20 --width 320 --height 180 "
                               "--curvature-per-m 0.03");
   ASSERT_EQ(s.exit_code, 0) << s.output;
   cv::FileStorage truth((dir / "truth.yaml").string(), cv::FileStorage::READ);
   EXPECT_DOUBLE_EQ(static_cast<double>(truth["curvature_per_m"]), 0.03);
   const cv::FileNode img = truth["images"][0];
-  EXPECT_DOUBLE_EQ(static_cast<double>(img["camera_x_m"]), 0.1);
-  EXPECT_DOUBLE_EQ(static_cast<double>(img["camera_heading_deg"]), 3.0);
-  // Along the rows the centre line has moved right by k/2 along^2 and turned by atan(k along).
-  const double along = static_cast<double>(img["along_m"]);
   const double lateral = static_cast<double>(img["lateral_offset_m"]), heading = static_cast<double>(img["heading_deg"]);
-  EXPECT_NEAR(lateral, (0.1 - 0.015 * along * along) * std::cos(std::atan(0.03 * along)), 0.002);
-  EXPECT_NEAR(heading, 3.0 - std::atan(0.03 * along) * 180 / 3.14159265358979323846, 0.05);
+  EXPECT_NEAR(lateral, 0.1, 1e-6);
+  EXPECT_NEAR(heading, 3.0, 1e-5);
+  // The camera stands 0.1 m off the line along its normal: from the line's point at y_line, at
+  // world y = y_line - 0.1 sin(theta) (along_m), x = 0.015 y_line^2 + 0.1 cos(theta).
+  const double along = static_cast<double>(img["along_m"]);
+  EXPECT_GT(along, 19.9);
+  const double y_line = along + 0.1 * std::sin(std::atan(0.03 * along)), theta = std::atan(0.03 * y_line);
+  EXPECT_NEAR(static_cast<double>(img["camera_x_m"]), 0.015 * y_line * y_line + 0.1 * std::cos(theta), 0.002);
+  EXPECT_NEAR(static_cast<double>(img["camera_heading_deg"]), 3.0 + theta * 180 / 3.14159265358979323846, 0.01);
   const CliRun r = run_furrow("rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" +
                               (dir / "truth.yaml").string() + "' --curved --csv");
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -307,6 +312,10 @@ TEST(Cli, SynthBentRowsAndCurvedRowsAgreeOnTheTruth) {
   ASSERT_EQ(std::sscanf(r.output.c_str() + nav + 1, "000,nav,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &lat, &head), 6);
   EXPECT_NEAR(lat, lateral, 0.02) << r.output;
   EXPECT_NEAR(head, heading, 1.0) << r.output;
+  // Without --curved the file's bend is pointed out.
+  const CliRun straight = run_furrow("rows --input '" + (dir / "images").string() + "' --factor 2G-R-B --calib '" +
+                                     (dir / "truth.yaml").string() + "'");
+  EXPECT_NE(straight.output.find("--curved fits the bend"), std::string::npos) << straight.output;
   // The aisle has no rows to bend.
   EXPECT_NE(run_furrow("synth aisle --out '" + (dir / "aisle").string() + "' --curvature-per-m 0.03").exit_code, 0);
 }

@@ -205,7 +205,7 @@ TEST_F(SegmentationRowsPanelTest, ABentSceneTurnsOnCurvedRowsAndTheLineFollowsTh
   ASSERT_TRUE(panel->analysis() && panel->analysis()->rows && panel->analysis()->rows->found);
   const furrow::seg::RowsResult bent = *panel->analysis()->rows;
   save_png("segpanel_bent_rows.png", bench.render(2));
-  const furrow::synth::FarmPose truth = furrow::synth::pose_from_centre_line(pose, 0.03);
+  const furrow::synth::FarmPose truth = furrow::synth::pose_from_centre_line(pose, 0.03, o.rows.row_spacing_m);
   EXPECT_NEAR(bent.rows.front().c, 0.015, 0.003);  // the bend kept, near the sown kappa / 2
   EXPECT_NEAR(bent.ground.lateral_m, truth.lateral_offset_m, 0.02);
   EXPECT_NEAR(bent.ground.heading_deg, truth.heading_deg, 1.0);

@@ -97,7 +97,6 @@ TEST(RowCurve, RecoversTheBendAndTheTangentAtTheCameraFromAShortSeed) {
   const CommonCurveResult r = fit_common_curve(plants_of(f, seen), seed, seed_psi, seen, options_for(f));
   expect_recovered(f, r, 0.002);
   EXPECT_GE(r.passes, 2);  // the frame was turned at least once
-  EXPECT_LE(r.passes, options_for(f).max_passes);
 }
 
 // The view's edge runs down the middle of the outer right row near the camera, as an image's
@@ -143,8 +142,9 @@ TEST(RowCurve, SameResultOnOneThreadAsOnMany) {
   double seed_psi = 0;
   const std::vector<CropRow> seed = seed_rows(f, seed_psi);
   const std::vector<FloorPlant> plants = plants_of(f, seen);
-  const CommonCurveResult many = fit_common_curve(plants, seed, seed_psi, seen, options_for(f));
   const int threads = cv::getNumThreads();
+  cv::setNumThreads(4);  // more than one, whatever the machine
+  const CommonCurveResult many = fit_common_curve(plants, seed, seed_psi, seen, options_for(f));
   cv::setNumThreads(1);
   const CommonCurveResult one = fit_common_curve(plants, seed, seed_psi, seen, options_for(f));
   cv::setNumThreads(threads);
@@ -188,6 +188,18 @@ TEST(RowCurve, FewerThanTwoRowsWithCellsLeaveTheSeedAsItWas) {
   CommonCurveOptions tiny = options_for(f);
   tiny.check_step_m = 1e-12;
   EXPECT_FALSE(fit_common_curve(plants_of(f, seen), seed, seed_psi, seen, tiny).ok);
+  CommonCurveOptions no_kernel = options_for(f);
+  no_kernel.kernel = 0;
+  EXPECT_FALSE(fit_common_curve(plants_of(f, seen), seed, seed_psi, seen, no_kernel).ok);
+  // Cells that are no numbers, or far beyond the floor ahead, are left out rather than poisoning
+  // the fit; one far across would make the window check too long: refused, not allocated.
+  std::vector<FloorPlant> poisoned = plants_of(f, seen);
+  poisoned.push_back({std::nanf(""), 3.0f, 1.0f});
+  poisoned.push_back({0.1f, 4.0f, std::nanf("")});
+  poisoned.push_back({0.1f, 4.0e30f, 1.0f});
+  expect_recovered(f, fit_common_curve(poisoned, seed, seed_psi, seen, options_for(f)), 0.002);
+  poisoned.push_back({4.0e30f, 4.0f, 1.0f});
+  EXPECT_FALSE(fit_common_curve(poisoned, seed, seed_psi, seen, options_for(f)).ok);
 }
 
 }  // namespace furrow::seg

@@ -106,7 +106,7 @@ void check_frame(const synth::FarmImage& img, const synth::FarmCamera& cam, cons
   // The rows either side of the camera are the true rows -1 and 0; bent, the line is measured from
   // its tangent at the camera.
   ASSERT_GE(r.left_row, 0);
-  const synth::FarmPose truth = synth::pose_from_centre_line(pose, curvature);
+  const synth::FarmPose truth = synth::pose_from_centre_line(pose, curvature, spacing);
   const double lat_err = std::abs(r.ground.lateral_m - truth.lateral_offset_m);
   const double head_err = std::abs(r.ground.heading_deg - truth.heading_deg);
   f.max_lateral_err = std::max(f.max_lateral_err, lat_err);
@@ -291,7 +291,15 @@ double bent_leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed,
     }
   }
   const bool right = pose.lateral_offset_m > centre + bc[0] * best_y + bc[1] * best_y * best_y;
-  return (right ? 1 : -1) * std::sqrt(best_d2) - synth::pose_from_centre_line(pose, k).lateral_offset_m;
+  return (right ? 1 : -1) * std::sqrt(best_d2) - synth::pose_from_centre_line(pose, k, o.row_spacing_m).lateral_offset_m;
+}
+
+// The views of `furrow synth rows --seed SEED --views N --curvature-per-m K`: pair_poses' draws,
+// each placed from the bent centre line where it is, as the CLI places them.
+std::vector<synth::FarmPose> bent_views(int views, uint64_t seed, double plant_spacing_m, double curvature_per_m) {
+  std::vector<synth::FarmPose> out = synth::pair_poses({}, {}, views, seed, 4 * plant_spacing_m);
+  for (synth::FarmPose& p : out) p = synth::pose_along_centre_line(p, curvature_per_m);
+  return out;
 }
 
 // Lateral error of the detector, the leaf fit and the stem fit on each view of one field at 320 x 180
@@ -671,11 +679,11 @@ TEST(Rows, DISABLED_CurvedRowsAcrossFields) {
     o.curvature_per_m = k;
     std::vector<double> det, leaf, head;
     for (uint64_t seed = 300; seed <= 315; ++seed)
-      for (const synth::FarmPose& p : synth::pair_poses({}, {}, 5, seed, 4 * o.plant_spacing_m)) {
+      for (const synth::FarmPose& p : bent_views(5, seed, o.plant_spacing_m, k)) {
         const RowsResult r = detect_rows(plant_mask(synth::render_rows(o, p, seed).image_bgr), camera_of(o.camera), ro);
         EXPECT_TRUE(r.found) << r.reason;
         if (!r.found) continue;
-        const synth::FarmPose truth = synth::pose_from_centre_line(p, k);
+        const synth::FarmPose truth = synth::pose_from_centre_line(p, k, o.row_spacing_m);
         det.push_back(r.ground.lateral_m - truth.lateral_offset_m);
         head.push_back(std::abs(r.ground.heading_deg - truth.heading_deg));
         leaf.push_back(bent_leaf_fit_lateral_error_m(o, seed, p, r.near_m, r.far_m, ro.active_floor().half_width_m));
@@ -794,8 +802,9 @@ TEST(Rows, GentlyCurvedRowsFollowThePlants) {
 }
 
 // `furrow synth rows --seed 5 --views 20 --width 320 --height 180 --curvature-per-m 0.03` (the
-// poses spread over 1 m along the rows, where the bend turns their tangent by up to 1.7 degrees):
-// all of the figures on a bent field, measured from the centre line's tangent at the camera.
+// poses spread over 1 m along the rows, each from the bent line where it is): all of the issue's
+// figures on a bent field, measured from the centre line's tangent at the camera (measured
+// 144/144 rows, at most 0.95 cm and 0.28 degrees).
 TEST(Rows, CurvedRowsAt320x180TwentyFrames) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
   synth::RowsOptions o;
@@ -805,9 +814,10 @@ TEST(Rows, CurvedRowsAt320x180TwentyFrames) {
   RowOptions ro;
   ro.curved = true;
   Figures f;
-  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 20, 5, 4 * o.plant_spacing_m)) {
+  for (const synth::FarmPose& p : bent_views(20, 5, o.plant_spacing_m, o.curvature_per_m)) {
     RowsResult r;
     check_frame(synth::render_rows(o, p, 5), o.camera, p, o.row_spacing_m, o.curvature_per_m, ro, f, 0.02, &r);
+    ASSERT_FALSE(r.rows.empty());
     EXPECT_NEAR(r.rows.front().c, 0.5 * o.curvature_per_m, 0.2 * 0.5 * o.curvature_per_m);  // the bend was kept
   }
   report("curved maize 320x180 seed 5", f);
@@ -846,9 +856,9 @@ cv::Mat stem_disc_mask(const synth::RowsOptions& o, uint64_t seed, const synth::
 // Where bent rows miss 2 cm it is the plants' leaves, carried back to the camera by the bend, not
 // the fit. On field 303 (`--seed 303 --views 5 --curvature-per-m 0.03` at 320 x 180) a common
 // curve fitted to the true leaves on the floor, with no camera and no pixels, is off the same way
-// as the detector (measured +1.22 cm and +2.03 cm on average; over 16 fields the two correlate
-// at 0.67, DISABLED_CurvedRowsAcrossFields); and given plants that mark their rows, discs drawn at
-// the stems, the detector puts every frame within 0.8 cm (measured at most 0.61 cm, 0.32 cm on
+// as the detector (measured +1.48 cm and +2.37 cm on average; over 16 fields the two correlate,
+// DISABLED_CurvedRowsAcrossFields); and given plants that mark their rows, discs drawn at the
+// stems, the detector puts every frame within 0.8 cm (measured at most 0.65 cm, 0.37 cm on
 // average).
 TEST(Rows, CurvedRowsErrorIsTheLeavesNotTheFit) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "5 renders at 320 x 180 and a floor sweep; the release suite runs it";
@@ -860,8 +870,8 @@ TEST(Rows, CurvedRowsErrorIsTheLeavesNotTheFit) {
   ro.curved = true;
   double mean_det = 0, mean_leaf = 0, worst_stems = 0;
   int n = 0;
-  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 5, 303, 4 * o.plant_spacing_m)) {
-    const double truth = synth::pose_from_centre_line(p, o.curvature_per_m).lateral_offset_m;
+  for (const synth::FarmPose& p : bent_views(5, 303, o.plant_spacing_m, o.curvature_per_m)) {
+    const double truth = synth::pose_from_centre_line(p, o.curvature_per_m, o.row_spacing_m).lateral_offset_m;
     const RowsResult r = detect_rows(plant_mask(synth::render_rows(o, p, 303).image_bgr), camera_of(o.camera), ro);
     const RowsResult s = detect_rows(stem_disc_mask(o, 303, p, 0.08), camera_of(o.camera), ro);
     ASSERT_TRUE(r.found && s.found) << r.reason << " / " << s.reason;
@@ -879,16 +889,16 @@ TEST(Rows, CurvedRowsErrorIsTheLeavesNotTheFit) {
               100 * mean_det, 100 * mean_leaf, 100 * worst_stems);
   EXPECT_EQ(n, 5);
   EXPECT_GT(mean_leaf, 0.01);              // the leaves themselves lie off the sown line here
-  EXPECT_GT(mean_det, 0.01);               // and the detector is off the same way
-  EXPECT_LT(mean_det - mean_leaf, 0.012);  // by not much more
+  EXPECT_GT(mean_det, 0.01);                 // and the detector is off the same way
+  EXPECT_NEAR(mean_det, mean_leaf, 0.012);   // by about as much
   EXPECT_LT(worst_stems, 0.008);           // with plants that mark their rows, the fit holds
 }
 
 // At 1280 x 720 the stems resolve what the leaf mass blurs, for bent rows too: the common curve
 // is fitted to the stems each row found up to 4.5 m and to the vote-weighted cells beyond. Field
 // 303 (`--seed 303 --views 3 --curvature-per-m 0.03`, one ray a pixel here): the leaf mass leaves
-// the line 1.4 cm off on average, the stems 0.4 cm (measured 1.15 and 0.34 cm with the CLI's
-// 2 x 2 rays; over 16 fields and 36 frames the stems took the worst frame from 2.08 to 1.92 cm).
+// the line 1.34 cm off on average, the stems 0.28 cm (docs/segmentation.md has the CLI's figures,
+// 2 x 2 rays, over 16 fields).
 TEST(Rows, CurvedRowsAt1280x720FitTheStems) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "3 renders at 1280 x 720; the release suite runs it";
   synth::RowsOptions o;  // 1280 x 720
@@ -898,12 +908,16 @@ TEST(Rows, CurvedRowsAt1280x720FitTheStems) {
   stems.curved = leaves.curved = true;
   leaves.stems = RowStems::Off;
   double mean_stems = 0, mean_leaves = 0;
-  for (const synth::FarmPose& p : synth::pair_poses({}, {}, 3, 303, 4 * o.plant_spacing_m)) {
-    const cv::Mat mask = plant_mask(synth::render_rows(o, p, 303).image_bgr);
-    const RowsResult s = detect_rows(mask, camera_of(o.camera), stems), l = detect_rows(mask, camera_of(o.camera), leaves);
+  Figures f;
+  for (const synth::FarmPose& p : bent_views(3, 303, o.plant_spacing_m, o.curvature_per_m)) {
+    // The stems' frame is held to all of the figures, every row included.
+    RowsResult s;
+    cv::Mat mask;
+    check_frame(synth::render_rows(o, p, 303), o.camera, p, o.row_spacing_m, o.curvature_per_m, stems, f, 0.02, &s, &mask);
+    const RowsResult l = detect_rows(mask, camera_of(o.camera), leaves);
     ASSERT_TRUE(s.found && l.found) << s.reason << " / " << l.reason;
     EXPECT_TRUE(s.used_stems && !l.used_stems);
-    const synth::FarmPose truth = synth::pose_from_centre_line(p, o.curvature_per_m);
+    const synth::FarmPose truth = synth::pose_from_centre_line(p, o.curvature_per_m, o.row_spacing_m);
     const double es = std::abs(s.ground.lateral_m - truth.lateral_offset_m), el = std::abs(l.ground.lateral_m - truth.lateral_offset_m);
     std::printf("field 303 at 1280 x 720: stems %.2f cm, leaf mass %.2f cm\n", 100 * es, 100 * el);
     EXPECT_LE(es, 0.02);
@@ -911,6 +925,8 @@ TEST(Rows, CurvedRowsAt1280x720FitTheStems) {
     mean_stems += es / 3;
     mean_leaves += el / 3;
   }
+  report("curved maize 1280x720 field 303, stems", f);
+  EXPECT_EQ(f.frames, 3);
   EXPECT_LT(mean_stems, 0.006);
   EXPECT_GT(mean_leaves, 0.008);
   EXPECT_LT(mean_stems, 0.6 * mean_leaves);

@@ -91,32 +91,56 @@ TEST(FarmRows, StemsAreThePlantsCentres) {
 // the line's tangent there, checked against a dense search along the line.
 TEST(FarmRows, PoseFromTheBentCentreLineIsTheNearestPointsTangent) {
   const FarmPose straight{0.07, 3.0, 2.5};
-  const FarmPose same = pose_from_centre_line(straight, 0.0);
+  const FarmPose same = pose_from_centre_line(straight, 0.0, 0.65);
   EXPECT_EQ(same.lateral_offset_m, straight.lateral_offset_m);
   EXPECT_EQ(same.heading_deg, straight.heading_deg);
   for (const double k : {0.03, -0.03, 0.1}) {
     for (const FarmPose& p : {FarmPose{0.12, 4.0, 0.0}, FarmPose{-0.2, -6.0, 0.9}, FarmPose{0.05, 1.0, -3.0}}) {
-      const FarmPose r = pose_from_centre_line(p, k);
-      // The nearest point of x = k/2 y^2 to the camera, by brute force over 20 m at 0.1 mm.
-      double best_d2 = 1e300, best_y = 0;
-      for (double y = p.along_m - 10; y <= p.along_m + 10; y += 1e-4) {
-        const double dx = p.lateral_offset_m - 0.5 * k * y * y, dy = p.along_m - y;
-        if (dx * dx + dy * dy < best_d2) {
-          best_d2 = dx * dx + dy * dy;
-          best_y = y;
+      const FarmPose r = pose_from_centre_line(p, k, 0.65);
+      // The nearest point of the centre lines x = m 0.65 + k/2 y^2 (every m from -3 to 3) to the
+      // camera, by brute force over 20 m at 0.1 mm.
+      double best_d2 = 1e300, best_y = 0, best_x = 0;
+      for (int m = -3; m <= 3; ++m)
+        for (double y = p.along_m - 10; y <= p.along_m + 10; y += 1e-4) {
+          const double x = m * 0.65 + 0.5 * k * y * y, dx = p.lateral_offset_m - x, dy = p.along_m - y;
+          if (dx * dx + dy * dy < best_d2) {
+            best_d2 = dx * dx + dy * dy;
+            best_y = y;
+            best_x = x;
+          }
         }
-      }
       EXPECT_NEAR(std::abs(r.lateral_offset_m), std::sqrt(best_d2), 1e-7) << k;
       EXPECT_NEAR(r.along_m, best_y, 2e-4) << k;
+      EXPECT_LT(std::abs(r.lateral_offset_m), 0.325) << k;  // always between the two rows beside it
       // Right of the line (+) where the camera's x exceeds the line's there.
-      EXPECT_EQ(r.lateral_offset_m > 0, p.lateral_offset_m > 0.5 * k * best_y * best_y) << k;
+      EXPECT_EQ(r.lateral_offset_m > 0, p.lateral_offset_m > best_x) << k;
       EXPECT_NEAR(r.heading_deg, p.heading_deg - std::atan(k * best_y) * 180 / 3.14159265358979323846, 1e-3) << k;
     }
   }
   // At along 0 the tangent is the world's y axis: the pose is the truth as it stands.
-  const FarmPose at0 = pose_from_centre_line(FarmPose{0.1, 5.0, 0.0}, 0.03);
+  const FarmPose at0 = pose_from_centre_line(FarmPose{0.1, 5.0, 0.0}, 0.03, 0.65);
   EXPECT_NEAR(at0.lateral_offset_m, 0.1, 1e-12);
   EXPECT_NEAR(at0.heading_deg, 5.0, 1e-12);
+  // 20 m along a 0.03 /m bend the rows have moved 6 m right: the camera at world x 0.1 stands
+  // 0.1 - 6 + 9 * 0.65 = -0.05 m from the centre line nearest it (m = -9), not 5.9 m.
+  const FarmPose far = pose_from_centre_line(FarmPose{0.1, 0.0, 20.0}, 0.03, 0.65);
+  EXPECT_NEAR(far.lateral_offset_m, -0.05 * std::cos(std::atan(0.6)), 2e-3);
+  EXPECT_NEAR(far.heading_deg, -std::atan(0.6) * 180 / 3.14159265358979323846, 0.2);
+  // A pose given from the bent line (pose_along_centre_line, what `synth --curvature-per-m` renders)
+  // comes back as given, wherever along the bend.
+  for (const double k : {0.03, -0.05})
+    for (const FarmPose& rel : {FarmPose{0.1, 3.0, 0.0}, FarmPose{-0.2, -7.0, 20.0}, FarmPose{0.0, 0.0, -12.0}}) {
+      const FarmPose world = pose_along_centre_line(rel, k);
+      const FarmPose back = pose_from_centre_line(world, k, 0.65);
+      EXPECT_NEAR(back.lateral_offset_m, rel.lateral_offset_m, 1e-9) << k << " " << rel.along_m;
+      EXPECT_NEAR(back.heading_deg, rel.heading_deg, 1e-7) << k << " " << rel.along_m;
+      EXPECT_NEAR(back.along_m, rel.along_m, 1e-9) << k << " " << rel.along_m;
+    }
+  EXPECT_EQ(pose_along_centre_line(FarmPose{0.1, 3.0, 5.0}, 0.0).lateral_offset_m, 0.1);
+  // Hostile input: no numbers, no spacing, or a bend too tight for the camera's place.
+  EXPECT_THROW(pose_from_centre_line(FarmPose{std::nan(""), 0.0, 0.0}, 0.03, 0.65), Error);
+  EXPECT_THROW(pose_from_centre_line(FarmPose{0.1, 0.0, 0.0}, 0.03, 0.0), Error);
+  EXPECT_THROW(pose_from_centre_line(FarmPose{0.3, 0.0, 0.0}, 3.0, 0.65), Error);
 }
 
 namespace {
