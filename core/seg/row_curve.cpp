@@ -8,6 +8,36 @@
 #include <opencv2/core.hpp>
 
 namespace furrow::seg {
+
+// See row_curve.h; t is scaled by its weighted mean magnitude.
+bool fit_row(const std::vector<cv::Vec3d>& pts, bool quadratic, CropRow& row) {
+  const int n = quadratic ? 3 : 2;
+  cv::Matx33d A = cv::Matx33d::zeros();
+  cv::Vec3d rhs(0, 0, 0);
+  double t_scale = 0, wsum = 0;
+  for (const cv::Vec3d& p : pts) {
+    t_scale += p[2] * std::abs(p[0]);
+    wsum += p[2];
+  }
+  if (wsum <= 0) return false;
+  t_scale = std::max(1e-3, t_scale / wsum);
+  for (const cv::Vec3d& p : pts) {
+    const double t = p[0] / t_scale;
+    const double f[3] = {1, t, t * t};
+    for (int i = 0; i < n; ++i) {
+      rhs[i] += p[2] * f[i] * p[1];
+      for (int j = 0; j < n; ++j) A(i, j) += p[2] * f[i] * f[j];
+    }
+  }
+  if (!quadratic) A(2, 2) = 1;
+  cv::Vec3d x;
+  if (!cv::solve(A, rhs, x, cv::DECOMP_CHOLESKY) && !cv::solve(A, rhs, x, cv::DECOMP_SVD)) return false;
+  row.a = x[0];
+  row.b = x[1] / t_scale;
+  row.c = quadratic ? x[2] / (t_scale * t_scale) : 0.0;
+  return std::isfinite(row.a) && std::isfinite(row.b) && std::isfinite(row.c);
+}
+
 namespace {
 
 // Weighted raw moments of one row's cells: all the common fit and the row's offset need.
@@ -45,33 +75,13 @@ struct Moments {
 CropRow turned(const CropRow& row, double delta, double near_m, double far_m, bool bend) {
   const double c = std::cos(delta), s = std::sin(delta);
   constexpr int kSamples = 41;
-  double A[3][3] = {}, rhs[3] = {};
-  const int n = bend ? 3 : 2;
-  const double mid = 0.5 * (near_m + far_m), half = std::max(1e-3, 0.5 * (far_m - near_m));
+  std::vector<cv::Vec3d> samples;
   for (int q = 0; q < kSamples; ++q) {
     const double t0 = near_m + (far_m - near_m) * q / (kSamples - 1), s0 = row.s_at(t0);
-    const double t1 = -s0 * s + t0 * c, s1 = s0 * c + t0 * s;
-    const double u = (t1 - mid) / half;  // conditioned
-    const double f[3] = {1, u, u * u};
-    for (int i = 0; i < n; ++i) {
-      rhs[i] += f[i] * s1;
-      for (int j = 0; j < n; ++j) A[i][j] += f[i] * f[j];
-    }
-  }
-  cv::Matx33d M = cv::Matx33d::eye();
-  cv::Vec3d r(0, 0, 0), x;
-  for (int i = 0; i < n; ++i) {
-    r[i] = rhs[i];
-    for (int j = 0; j < n; ++j) M(i, j) = A[i][j];
+    samples.emplace_back(-s0 * s + t0 * c, s0 * c + t0 * s, 1.0);
   }
   CropRow out = row;
-  if (!cv::solve(M, r, x, cv::DECOMP_SVD)) return out;
-  // s = x0 + x1 u + x2 u^2 with u = (t - mid) / half.
-  const double k1 = x[1] / half, k2 = bend ? x[2] / (half * half) : 0.0;
-  out.c = k2;
-  out.b = k1 - 2 * k2 * mid;
-  out.a = x[0] - k1 * mid + k2 * mid * mid;
-  return out;
+  return fit_row(samples, bend, out) ? out : row;
 }
 
 }  // namespace
@@ -87,14 +97,17 @@ CommonCurveResult fit_common_curve(const std::vector<FloorPlant>& plants, const 
       !positive(o.kernel) || !std::isfinite(o.near_m) || !std::isfinite(o.far_m) || !(o.far_m > o.near_m))
     return out;
   const double window_m = o.window * o.spacing_m, kernel_m = o.kernel * o.spacing_m;
+  // Cells that are no numbers, or weigh nothing or less, take no part (checked in place: a deep
+  // floor holds some 200 000 cells, not worth a second copy each frame).
+  const auto usable = [](const FloorPlant& p) { return std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.w) && p.w > 0; };
   // Rows' t spans the floor ahead, widened by the farthest cell across (the frame is turned).
-  // Cells that are no numbers, or weigh nothing or less, take no part.
-  std::vector<FloorPlant> cells;
-  cells.reserve(plants.size());
-  for (const FloorPlant& p : plants)
-    if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.w) && p.w > 0) cells.push_back(p);
   double reach = 0;
-  for (const FloorPlant& p : cells) reach = std::max(reach, static_cast<double>(std::abs(p.x)));
+  size_t n_usable = 0;
+  for (const FloorPlant& p : plants)
+    if (usable(p)) {
+      reach = std::max(reach, static_cast<double>(std::abs(p.x)));
+      ++n_usable;
+    }
   const double t_lo = o.near_m - reach - 1, t_hi = o.far_m + reach + 1;
   // Nothing allocated blindly: a window check of more than a million steps (1 cm over 10 km) is
   // not a floor in view.
@@ -103,7 +116,7 @@ CommonCurveResult fit_common_curve(const std::vector<FloorPlant>& plants, const 
   const int nt = static_cast<int>(steps);
   constexpr int kChunks = 16;  // fixed, and summed in order: the same result on any thread count
 
-  if (cells.empty()) return out;
+  if (n_usable == 0) return out;
   std::vector<CropRow> rows = rows_in;
   double psi = psi_rad;
   for (int pass = 0; pass < o.max_passes; ++pass) {
@@ -133,12 +146,13 @@ CommonCurveResult fit_common_curve(const std::vector<FloorPlant>& plants, const 
     std::iota(order.begin(), order.end(), 0);
     std::sort(order.begin(), order.end(), [&](int p, int q) { return rows[p].a < rows[q].a; });
     std::vector<Moments> chunk_moments(kChunks * R);
-    const size_t N = cells.size();
+    const size_t N = plants.size();
     cv::parallel_for_(cv::Range(0, kChunks), [&](const cv::Range& range) {
       for (int ch = range.start; ch < range.end; ++ch) {
         Moments* m = &chunk_moments[ch * R];
         for (size_t i = N * ch / kChunks; i < N * (ch + 1) / kChunks; ++i) {
-          const FloorPlant& p = cells[i];
+          const FloorPlant& p = plants[i];
+          if (!usable(p)) continue;
           const double s = p.x * cp + p.y * sp, t = -p.x * sp + p.y * cp;
           if (!(t >= t_lo && t <= t_hi)) continue;  // before rounding to an index
           const int q = static_cast<int>(std::lround((t - t_lo) / o.check_step_m));

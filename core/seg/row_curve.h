@@ -43,6 +43,11 @@ struct CommonCurveResult {
   int passes = 0;
 };
 
+// Weighted least squares s = a + b t (+ c t^2 when `bend`) over points (t, s, w), t scaled for
+// conditioning; a, b, c into `row` (its other fields kept). False when the system is singular or
+// the result is not finite. Each row's own fit (rows.cpp) and the frame's turns here use it.
+bool fit_row(const std::vector<cv::Vec3d>& pts, bool bend, CropRow& row);
+
 // rows: a, b, c in the frame turned psi_rad from the robot frame (s = x cos psi + y sin psi,
 // t = -x sin psi + y cos psi). seen(X, Y): the floor point is on the grid and in the image.
 // Returns ok = false, the rows as given, for fewer than two rows with cells, options that are not

@@ -78,35 +78,6 @@ double sharpness(const Profile& p) {
   return score;
 }
 
-// Weighted least squares s = a + b t (+ c t^2) over (t, s, w); t scaled for conditioning.
-bool fit_row(const std::vector<cv::Vec3d>& pts, bool quadratic, CropRow& row) {
-  const int n = quadratic ? 3 : 2;
-  cv::Matx33d A = cv::Matx33d::zeros();
-  cv::Vec3d rhs(0, 0, 0);
-  double t_scale = 0, wsum = 0;
-  for (const cv::Vec3d& p : pts) {
-    t_scale += p[2] * std::abs(p[0]);
-    wsum += p[2];
-  }
-  if (wsum <= 0) return false;
-  t_scale = std::max(1e-3, t_scale / wsum);
-  for (const cv::Vec3d& p : pts) {
-    const double t = p[0] / t_scale;
-    const double f[3] = {1, t, t * t};
-    for (int i = 0; i < n; ++i) {
-      rhs[i] += p[2] * f[i] * p[1];
-      for (int j = 0; j < n; ++j) A(i, j) += p[2] * f[i] * f[j];
-    }
-  }
-  if (!quadratic) A(2, 2) = 1;
-  cv::Vec3d x;
-  if (!cv::solve(A, rhs, x, cv::DECOMP_CHOLESKY) && !cv::solve(A, rhs, x, cv::DECOMP_SVD)) return false;
-  row.a = x[0];
-  row.b = x[1] / t_scale;
-  row.c = quadratic ? x[2] / (t_scale * t_scale) : 0.0;
-  return std::isfinite(row.a) && std::isfinite(row.b) && std::isfinite(row.c);
-}
-
 // Rows are sown a fixed pitch apart, so their offsets lie on a comb a_k = a0 + k d, k counted
 // from the row `base`; rows more than a quarter spacing off it (false or displaced rows) are left
 // out. n: the rows on it; fitted: a0 and d were fitted (two teeth or more).
@@ -507,6 +478,11 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
     return (1 - a) * (1 - b) * votes.at<float>(i0, j0) + a * (1 - b) * votes.at<float>(i0, j0 + 1) +
            (1 - a) * b * votes.at<float>(i0 + 1, j0) + a * b * votes.at<float>(i0 + 1, j0 + 1);
   };
+  // A cell's stem votes relative to their mean on the plants: the weight of a far leaf with stems.
+  const auto vote_weight = [&](float x, float y) {
+    int i = 0, j = 0;
+    return grid_index(x, y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
+  };
   std::vector<std::vector<cv::Vec3d>> row_points;  // (t, s, w) of the cells each row was fitted to
   std::vector<cv::Vec2d> stems_found;              // (t, s) of the stems the rows were fitted to
   // The plant cells in the row frame, once: each row's passes look only at these.
@@ -553,8 +529,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
         const double z = d / (0.2 * spacing);
         double w = pass < 2 ? k.w : k.w * std::exp(-0.5 * z * z);
         if (use_stems) {
-          int i = 0, j = 0;
-          w *= grid_index(k.x, k.y, i, j) ? votes.at<float>(i, j) / mean_vote : 0.0;
+          w *= vote_weight(k.x, k.y);
           if (w <= 0) continue;
         }
         pts.emplace_back(t, s, w);
@@ -677,8 +652,7 @@ RowsResult detect_rows(const cv::Mat& mask_in, const GroundCamera& camera, const
       const int i = std::clamp(static_cast<int>((k.y - out.near_m) / o.cell_m), 0, ny - 1);
       float w = k.w * row_weight[i];
       if (out.used_stems) {
-        int gi = 0, gj = 0;
-        w *= grid_index(k.x, k.y, gi, gj) ? static_cast<float>(votes.at<float>(gi, gj) / mean_vote) : 0.0f;
+        w *= static_cast<float>(vote_weight(k.x, k.y));
         if (w <= 0) continue;
       }
       floor_plants.push_back({k.x, k.y, w});

@@ -43,12 +43,16 @@ class SegmentationRowsPanelTest : public ::testing::Test {
     o.seed = 3;
     o.poses = furrow::synth::pair_poses({kTrueLateral[0], kTrueLateral[1], kTrueLateral[2]},
                                         {kTrueHeading[0], kTrueHeading[1], kTrueHeading[2]}, 0, 3, 2.0);
-    furrow::synth::write_farm_dataset(dir_ / "maize", o);
-    furrow::io::Workspace w = furrow::io::Workspace::create(dir_ / "maize");
+    write_workspace(dir_ / "maize", "simulated maize", o);
+  }
+  // A workspace at `folder` holding the rendered set as one image dataset with its masks and truth.
+  static void write_workspace(const fs::path& folder, const std::string& name, const furrow::synth::FarmDatasetOptions& o) {
+    furrow::synth::write_farm_dataset(folder, o);
+    furrow::io::Workspace w = furrow::io::Workspace::create(folder);
     furrow::io::Dataset d;
-    d.name = "simulated maize";
+    d.name = name;
     d.kind = furrow::io::DatasetKind::ImageSet;
-    for (int i = 0; i < 3; ++i) d.files.push_back("images/00" + std::to_string(i) + ".png");
+    for (size_t i = 0; i < o.poses.size(); ++i) d.files.push_back("images/00" + std::to_string(i) + ".png");
     d.meta = {{"masks", "masks"}, {"truth", "truth.yaml"}, {"factor", "2G-R-B"}};
     w.add_dataset(d);
     w.save();
@@ -185,15 +189,7 @@ TEST_F(SegmentationRowsPanelTest, ABentSceneTurnsOnCurvedRowsAndTheLineFollowsTh
   o.seed = 5;
   const furrow::synth::FarmPose pose{0.06, -4.0, 1.5};
   o.poses = {pose};
-  furrow::synth::write_farm_dataset(dir_ / "bent", o);
-  furrow::io::Workspace w = furrow::io::Workspace::create(dir_ / "bent");
-  furrow::io::Dataset d;
-  d.name = "bent maize";
-  d.kind = furrow::io::DatasetKind::ImageSet;
-  d.files = {"images/000.png"};
-  d.meta = {{"masks", "masks"}, {"truth", "truth.yaml"}, {"factor", "2G-R-B"}};
-  w.add_dataset(d);
-  w.save();
+  write_workspace(dir_ / "bent", "bent maize", o);
 
   HeadlessWorkbench bench(1400, 900, settings_);
   ASSERT_TRUE(bench.shell().open_workspace(dir_ / "bent"));

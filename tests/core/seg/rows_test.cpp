@@ -294,6 +294,20 @@ double bent_leaf_fit_lateral_error_m(const synth::RowsOptions& o, uint64_t seed,
   return (right ? 1 : -1) * std::sqrt(best_d2) - synth::pose_from_centre_line(pose, k, o.row_spacing_m).lateral_offset_m;
 }
 
+// `synth rows --width W --height H --curvature-per-m K`'s scene, and the detector's options for it.
+synth::RowsOptions bent_maize(int width, int height, double curvature_per_m) {
+  synth::RowsOptions o;
+  o.camera.width = width;
+  o.camera.height = height;
+  o.curvature_per_m = curvature_per_m;
+  return o;
+}
+RowOptions curved_rows() {
+  RowOptions ro;
+  ro.curved = true;
+  return ro;
+}
+
 // The views of `furrow synth rows --seed SEED --views N --curvature-per-m K`: pair_poses' draws,
 // each placed from the bent centre line where it is, as the CLI places them.
 std::vector<synth::FarmPose> bent_views(int views, uint64_t seed, double plant_spacing_m, double curvature_per_m) {
@@ -670,13 +684,9 @@ TEST(Rows, DISABLED_LeafFitAcrossFields) {
 //   build/release/tests/furrow_core_tests --gtest_also_run_disabled_tests
 //     --gtest_filter='Rows.DISABLED_CurvedRowsAcrossFields'  (one command line)
 TEST(Rows, DISABLED_CurvedRowsAcrossFields) {
-  RowOptions ro;
-  ro.curved = true;
+  const RowOptions ro = curved_rows();
   for (const double k : {0.03, -0.03}) {
-    synth::RowsOptions o;
-    o.camera.width = 320;
-    o.camera.height = 180;
-    o.curvature_per_m = k;
+    const synth::RowsOptions o = bent_maize(320, 180, k);
     std::vector<double> det, leaf, head;
     for (uint64_t seed = 300; seed <= 315; ++seed)
       for (const synth::FarmPose& p : bent_views(5, seed, o.plant_spacing_m, k)) {
@@ -807,12 +817,8 @@ TEST(Rows, GentlyCurvedRowsFollowThePlants) {
 // 144/144 rows, at most 0.95 cm and 0.28 degrees).
 TEST(Rows, CurvedRowsAt320x180TwentyFrames) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "20 renders at 320 x 180; the release suite runs it";
-  synth::RowsOptions o;
-  o.camera.width = 320;
-  o.camera.height = 180;
-  o.curvature_per_m = 0.03;
-  RowOptions ro;
-  ro.curved = true;
+  const synth::RowsOptions o = bent_maize(320, 180, 0.03);
+  const RowOptions ro = curved_rows();
   Figures f;
   for (const synth::FarmPose& p : bent_views(20, 5, o.plant_spacing_m, o.curvature_per_m)) {
     RowsResult r;
@@ -862,12 +868,8 @@ cv::Mat stem_disc_mask(const synth::RowsOptions& o, uint64_t seed, const synth::
 // average).
 TEST(Rows, CurvedRowsErrorIsTheLeavesNotTheFit) {
   if (test::kUnderSanitizer) GTEST_SKIP() << "5 renders at 320 x 180 and a floor sweep; the release suite runs it";
-  synth::RowsOptions o;
-  o.camera.width = 320;
-  o.camera.height = 180;
-  o.curvature_per_m = 0.03;
-  RowOptions ro;
-  ro.curved = true;
+  const synth::RowsOptions o = bent_maize(320, 180, 0.03);
+  const RowOptions ro = curved_rows();
   double mean_det = 0, mean_leaf = 0, worst_stems = 0;
   int n = 0;
   for (const synth::FarmPose& p : bent_views(5, 303, o.plant_spacing_m, o.curvature_per_m)) {
